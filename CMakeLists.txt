@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(granular_wave_cosim LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# Every dependency is a Debian package (scripts/bootstrap installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(box2d 2.4 REQUIRED)
+find_package(cppzmq REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+
+enable_testing()
+
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(fluid_service)
+add_subdirectory(grain_service)
+add_subdirectory(orchestrator)
+add_subdirectory(client)
+add_subdirectory(bench)
+add_subdirectory(tests)

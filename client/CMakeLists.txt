@@ -1,0 +1,1 @@
+# Monitoring clients arrive with the monitoring issue.

@@ -1,0 +1,30 @@
+# One GoogleTest executable per tests/<area>/test_*.cpp file.
+# Files named test_*_long.cpp carry the ctest label "long" and are left out of
+# the README's test command (scripts/test runs ctest -LE long).
+include(GoogleTest)
+
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+foreach(source ${TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(dir ${source} DIRECTORY)
+  get_filename_component(area ${dir} NAME)
+  set(target ${area}_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE cosim_runner cosim_fluid cosim_grain cosim_common
+                        GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${target} PRIVATE COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             COSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(name MATCHES "_long$")
+    gtest_discover_tests(${target} PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${target} PROPERTIES LABELS ${area} DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+
+# Shell-level tests (bad-scene corpus, launcher) live in tests/cli.
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli_${name} COMMAND bash ${script} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(cli_${name} PROPERTIES LABELS cli TIMEOUT 600)
+endforeach()
