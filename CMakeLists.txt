@@ -26,6 +26,21 @@ find_package(Threads REQUIRED)
 
 enable_testing()
 
+# A library from a glob of sources; while a library has no sources yet it is an
+# interface target, so the tree configures at every stage of its growth.
+function(cosim_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;INCLUDE;LINK" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(${name} STATIC ${ARG_SOURCES})
+    target_include_directories(${name} PUBLIC ${ARG_INCLUDE})
+    target_link_libraries(${name} PUBLIC ${ARG_LINK})
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${ARG_INCLUDE})
+    target_link_libraries(${name} INTERFACE ${ARG_LINK})
+  endif()
+endfunction()
+
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(fluid_service)

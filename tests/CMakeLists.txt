@@ -10,8 +10,18 @@ foreach(source ${TEST_SOURCES})
   get_filename_component(area ${dir} NAME)
   set(target ${area}_${name})
   add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE cosim_runner cosim_fluid cosim_grain cosim_common
-                        GTest::gtest_main GTest::gmock)
+  # Each area links only its own library, so one area's build break does not
+  # stop another's tests.
+  if(area STREQUAL "fluid")
+    set(area_library cosim_fluid)
+  elseif(area STREQUAL "grain")
+    set(area_library cosim_grain)
+  elseif(area STREQUAL "common")
+    set(area_library cosim_common)
+  else()
+    set(area_library cosim_runner)
+  endif()
+  target_link_libraries(${target} PRIVATE ${area_library} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${target} PRIVATE COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              COSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(name MATCHES "_long$")
