@@ -12,6 +12,11 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# GCC 12 at -O3 reports std::string concatenation as overlapping memcpy
+# (GCC bug 105329, a false positive inside libstdc++).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # Every dependency is a Debian package (scripts/bootstrap installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

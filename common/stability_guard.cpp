@@ -1,0 +1,185 @@
+#include "stability_guard.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "grain_file.h"
+#include "scene_validation.h"
+
+namespace cosim {
+
+namespace {
+
+std::string fmt(const char* format, double value) {
+  char buffer[128];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+double smallest_grain_radius(const LoadedScene& loaded) {
+  const auto& grains = loaded.scene.grains();
+  if (grains.has_sample()) return 0.5 * grains.sample().d_min();
+  const auto records = read_grain_file(resolve_scene_path(loaded, grains.grain_file()));
+  double r = records.front().r;
+  for (const auto& g : records) r = std::min(r, g.r);
+  return r;
+}
+
+bool has_several_grains(const LoadedScene& loaded) {
+  const auto& grains = loaded.scene.grains();
+  if (grains.has_sample()) return grains.sample().count() != 1;
+  return read_grain_file(resolve_scene_path(loaded, grains.grain_file())).size() > 1;
+}
+
+}  // namespace
+
+double dem_critical_time_step(double k_n, double reduced_mass, double alpha) {
+  const double omega = std::sqrt(k_n / reduced_mass);
+  return 2.0 / omega * (std::sqrt(1.0 + alpha * alpha) - alpha);
+}
+
+DerivedParameters derive_parameters(const LoadedScene& loaded) {
+  const auto& scene = loaded.scene;
+  DerivedParameters d;
+  d.end_seconds = to_seconds(scene.run().end(), scene);
+  const bool lbm = scene.has_fluid() && scene.fluid().model() != scene::SHALLOW_WATER;
+  if (lbm) {
+    d.lattice = derive_lattice_units(scene);
+    d.fluid_steps = to_steps(d.end_seconds, d.lattice->dt);
+    const double real_bytes = scene.fluid().precision() == scene::FLOAT ? 4.0 : 8.0;
+    // Two copies of 9 distributions, plus mass, fill, density and velocity in
+    // double, plus one byte of cell type.
+    const double bytes_per_cell = 2 * 9 * real_bytes + 5 * 8.0 + 1;
+    d.memory_bytes = bytes_per_cell * d.lattice->nx * d.lattice->ny;
+  }
+  if (scene.has_grains()) {
+    d.has_grains = true;
+    const auto& grains = scene.grains();
+    d.smallest_radius = smallest_grain_radius(loaded);
+    const double grain_mass = grains.material().density() * M_PI * d.smallest_radius *
+                              d.smallest_radius;
+    d.dem_critical_dt =
+        dem_critical_time_step(grains.contact().k_n(), 0.5 * grain_mass, grains.contact().alpha());
+    d.dem_dt_fraction = grains.dem().has_max_dt_fraction()
+                            ? grains.dem().max_dt_fraction()
+                            : kGuardThresholds.dem_dt_fraction_default;
+    const double dem_dt_limit = d.dem_dt_fraction * d.dem_critical_dt;
+    if (lbm) {
+      const double fluid_dt = d.lattice->dt;
+      d.dem_substeps = scene.coupling().substeps() > 0
+                           ? scene.coupling().substeps()
+                           : std::max(1, static_cast<int>(std::ceil(fluid_dt / dem_dt_limit)));
+      d.dem_dt = fluid_dt / d.dem_substeps;
+      const double dx = d.lattice->dx;
+      const double kappa_for_gap =
+          1.0 - kGuardThresholds.min_fluid_gap_cells * dx / (2.0 * d.smallest_radius);
+      if (scene.coupling().has_hydraulic_radius_factor()) {
+        d.hydraulic_radius_factor = scene.coupling().hydraulic_radius_factor();
+      } else {
+        d.hydraulic_radius_factor =
+            has_several_grains(loaded) ? std::min(1.0, kappa_for_gap) : 1.0;
+      }
+      d.fluid_gap_cells = 2.0 * d.smallest_radius * (1.0 - d.hydraulic_radius_factor) / dx;
+    } else {
+      d.dem_substeps = 1;
+      d.dem_dt = dem_dt_limit;
+      d.dem_steps = static_cast<int64_t>(std::ceil(d.end_seconds / d.dem_dt));
+    }
+  }
+  return d;
+}
+
+GuardReport run_stability_guard(const LoadedScene& loaded) {
+  const auto& scene = loaded.scene;
+  const auto& t = kGuardThresholds;
+  GuardReport report;
+  const DerivedParameters d = derive_parameters(loaded);
+  auto warn = [&](const std::string& field, const std::string& text) {
+    report.warnings.push_back(loaded.locate(field) + ": " + field + ": warning: " + text);
+  };
+  auto refuse = [&](const std::string& field, const std::string& text) {
+    report.errors.push_back(loaded.locate(field) + ": " + field + ": " + text);
+  };
+
+  if (d.lattice) {
+    const auto& u = *d.lattice;
+    const auto& collision = scene.fluid().collision();
+    const bool subgrid = collision.smagorinsky();
+    const bool bgk = collision.op() == scene::BGK;
+    const double margin = u.tau - 0.5;
+    const double margin_error = subgrid ? t.subgrid_tau_margin_error
+                                : bgk   ? t.bgk_tau_margin_error
+                                        : t.trt_tau_margin_error;
+    const double margin_warning = subgrid ? t.subgrid_tau_margin_warning
+                                  : bgk   ? t.bgk_tau_margin_warning
+                                          : t.trt_tau_margin_warning;
+    const std::string op = std::string(bgk ? "BGK" : "TRT") + (subgrid ? "+Smagorinsky" : "");
+    const std::string tau_text = fmt("tau = %.6g", u.tau) + " (tau - 1/2 = " + fmt("%.3g", margin) +
+                                 ") for " + op;
+    if (margin <= margin_error) {
+      refuse("fluid.kinematic_viscosity",
+             tau_text + " is below the stable margin " + fmt("%.3g", margin_error) +
+                 ". Fix: switch on fluid.collision.smagorinsky, use TRT, coarsen the time step "
+                 "(raise fluid.resolution.mach), refine less, or raise the viscosity.");
+    } else if (margin < margin_warning) {
+      warn("fluid.kinematic_viscosity",
+           tau_text + " is close to 1/2 (margin " + fmt("%.3g", margin_warning) +
+               "); expect noise. Smagorinsky or TRT helps.");
+    }
+    if (u.mach > t.mach_error) {
+      refuse("fluid.resolution.mach", fmt("peak Mach %.3g", u.mach) + " exceeds " +
+                                          fmt("%.2g", t.mach_error) +
+                                          ". Fix: lower fluid.resolution.mach.");
+    } else if (u.mach > t.mach_warning) {
+      warn("fluid.resolution.mach", fmt("peak Mach %.3g", u.mach) + " exceeds " +
+                                        fmt("%.2g", t.mach_warning) +
+                                        "; compressibility errors grow as Ma^2.");
+    }
+    if (u.hydrostatic_variation > t.hydrostatic_error) {
+      refuse("fluid.resolution.mach",
+             fmt("hydrostatic density variation %.3g%%", 100 * u.hydrostatic_variation) +
+                 " over h0 exceeds " + fmt("%.2g%%", 100 * t.hydrostatic_error) +
+                 ". Fix: lower fluid.resolution.mach (the variation scales as Ma^2).");
+    } else if (u.hydrostatic_variation > t.hydrostatic_warning) {
+      warn("fluid.resolution.mach",
+           fmt("hydrostatic density variation %.3g%%", 100 * u.hydrostatic_variation) +
+               " over h0 exceeds " + fmt("%.2g%%", 100 * t.hydrostatic_warning));
+    }
+    if (u.nx < t.min_cells_per_side || u.ny < t.min_cells_per_side) {
+      refuse("fluid.resolution.cells_per_reference",
+             "the lattice " + std::to_string(u.nx) + " x " + std::to_string(u.ny) +
+                 " cells is too coarse. Fix: raise fluid.resolution.cells_per_reference.");
+    }
+    if (d.memory_bytes > t.memory_error_bytes) {
+      refuse("fluid.resolution.cells_per_reference",
+             fmt("the lattice needs about %.3g GiB", d.memory_bytes / (1024.0 * 1024 * 1024)) +
+                 ". Fix: lower fluid.resolution.cells_per_reference.");
+    }
+  }
+  if (d.has_grains) {
+    if (d.dem_dt > d.dem_dt_fraction * d.dem_critical_dt * (1 + 1e-12)) {
+      refuse("coupling.substeps",
+             fmt("the DEM step %.3g s", d.dem_dt) + fmt(" is %.3g", d.dem_dt / d.dem_critical_dt) +
+                 " of the critical step " + fmt("%.3g s", d.dem_critical_dt) +
+                 fmt(", above the allowed fraction %.3g", d.dem_dt_fraction) +
+                 ". Fix: raise coupling.substeps or set it to 0 (automatic).");
+    }
+    if (d.lattice && d.fluid_gap_cells + 1e-9 < t.min_fluid_gap_cells &&
+        scene.coupling().has_hydraulic_radius_factor()) {
+      refuse("coupling.hydraulic_radius_factor",
+             fmt("kappa = %.3g leaves ", d.hydraulic_radius_factor) +
+                 fmt("%.2g fluid cells", d.fluid_gap_cells) +
+                 " between the smallest touching grains; at least " +
+                 fmt("%.0f", t.min_fluid_gap_cells) +
+                 " are needed so that the pore water percolates. Fix: lower kappa or refine.");
+    }
+    if (d.lattice && d.hydraulic_radius_factor < 0.5) {
+      refuse("fluid.resolution.cells_per_reference",
+             fmt("the grains are resolved too coarsely: kappa would be %.3g", d.hydraulic_radius_factor) +
+                 " to keep 2 fluid cells between touching grains. Fix: refine the lattice.");
+    }
+  }
+  return report;
+}
+
+}  // namespace cosim

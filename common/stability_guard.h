@@ -1,0 +1,79 @@
+// The stability guard: refuses, before anything runs, a scene outside the
+// region where the methods are known to work, and says how to fix it.
+//
+// Every threshold lives in kGuardThresholds below, with the reason for it.
+// Later work (the stability maps) charts where the methods really fail and
+// adjusts this table; docs/stability.md mirrors it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene_loader.h"
+#include "units.h"
+
+namespace cosim {
+
+struct GuardThresholds {
+  // tau - 1/2 margins, per operator, without a subgrid model.
+  double bgk_tau_margin_warning = 0.05;
+  double bgk_tau_margin_error = 0.01;
+  double trt_tau_margin_warning = 0.01;
+  double trt_tau_margin_error = 0.0005;
+  // With Smagorinsky the effective tau grows with the local strain rate, so
+  // only the molecular tau must stay above 1/2.
+  double subgrid_tau_margin_warning = 1e-4;
+  double subgrid_tau_margin_error = 0.0;
+  // Peak Mach number on the expected peak speed (compressibility error ~ Ma^2).
+  double mach_warning = 0.1;
+  double mach_error = 0.3;
+  // Hydrostatic density variation 3*g*h over the reference depth (lattice units).
+  double hydrostatic_warning = 0.01;
+  double hydrostatic_error = 0.03;
+  // DEM: default largest step as a fraction of the critical step.
+  double dem_dt_fraction_default = 0.1;
+  // Fluid nodes (cell widths) between two touching grains after the
+  // hydraulic-radius reduction; 2D pores do not percolate below this.
+  double min_fluid_gap_cells = 2.0;
+  // Smallest lattice that still resolves anything, cells per side.
+  int min_cells_per_side = 4;
+  // Memory above which a scene is refused (bytes), to fail before allocating.
+  double memory_error_bytes = 16.0 * 1024 * 1024 * 1024;
+};
+
+inline constexpr GuardThresholds kGuardThresholds{};
+
+// Everything `cosim check` prints, derived once from a validated scene.
+struct DerivedParameters {
+  std::optional<LatticeUnits> lattice;  // LBM scenes only
+  double end_seconds = 0;
+  int64_t fluid_steps = 0;  // LBM scenes
+  double memory_bytes = 0;  // estimated, fluid lattice
+
+  // Grains.
+  bool has_grains = false;
+  double smallest_radius = 0;   // m
+  double dem_critical_dt = 0;   // s, stiffest (smallest) grain-grain contact
+  double dem_dt_fraction = 0;   // allowed fraction of the critical step
+  double dem_dt = 0;            // s, chosen DEM step
+  int dem_substeps = 0;         // per fluid step (1 for dry scenes)
+  int64_t dem_steps = 0;        // for dry scenes
+  double hydraulic_radius_factor = 1;  // kappa, chosen or given
+  double fluid_gap_cells = 0;          // between the two smallest touching grains
+};
+
+DerivedParameters derive_parameters(const LoadedScene& loaded);
+
+struct GuardReport {
+  std::vector<std::string> warnings;
+  std::vector<std::string> errors;
+};
+
+GuardReport run_stability_guard(const LoadedScene& loaded);
+
+// The linear spring-dashpot's critical step 2/omega*(sqrt(1+alpha^2)-alpha),
+// omega = sqrt(k_n/m) with m the reduced mass (kg/m) and k_n in N/m per m.
+double dem_critical_time_step(double k_n, double reduced_mass, double alpha);
+
+}  // namespace cosim
