@@ -1,0 +1,584 @@
+#include "dem_engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace cosim::grain {
+
+namespace {
+
+constexpr uint64_t pair_key(int32_t a, int32_t b) {
+  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
+}
+
+// Raw little-endian byte stream for checkpoints: doubles are copied bit for
+// bit, which is what makes the restore bit-identical.
+class ByteWriter {
+ public:
+  template <typename T>
+  void put(const T& value) {
+    const auto* p = reinterpret_cast<const char*>(&value);
+    bytes_.append(p, sizeof(T));
+  }
+  template <typename T>
+  void put_vector(const std::vector<T>& values) {
+    put<uint64_t>(values.size());
+    if (!values.empty()) {
+      bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+    }
+  }
+  std::string take() { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(const std::string& bytes) : bytes_(bytes) {}
+  template <typename T>
+  T get() {
+    T value;
+    require(sizeof(T));
+    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
+    offset_ += sizeof(T);
+    return value;
+  }
+  template <typename T>
+  void get_vector(std::vector<T>& values) {
+    const auto n = get<uint64_t>();
+    require(n * sizeof(T));
+    values.resize(n);
+    if (n > 0) std::memcpy(values.data(), bytes_.data() + offset_, n * sizeof(T));
+    offset_ += n * sizeof(T);
+  }
+  bool done() const { return offset_ == bytes_.size(); }
+
+ private:
+  void require(std::size_t n) const {
+    if (offset_ + n > bytes_.size()) {
+      throw std::invalid_argument("DEM restore_state: truncated checkpoint");
+    }
+  }
+  const std::string& bytes_;
+  std::size_t offset_ = 0;
+};
+
+constexpr uint32_t kCheckpointMagic = 0x314d4544;  // "DEM1"
+
+}  // namespace
+
+DemEngine::DemEngine(const GrainEngineConfig& config) : config_(config) {
+  const auto& c = config_.contact;
+  if (!(c.k_n > 0)) throw std::invalid_argument("DEM: contact k_n must be positive");
+  if (c.alpha < 0 || c.alpha >= 1) throw std::invalid_argument("DEM: alpha must be in [0, 1)");
+  if (c.beta < 0 || c.mu < 0 || c.k_t < 0) {
+    throw std::invalid_argument("DEM: beta, mu and k_t must be non-negative");
+  }
+  if (!(config_.max_dt_fraction > 0)) {
+    throw std::invalid_argument("DEM: max_dt_fraction must be positive");
+  }
+  mu_wall_ = c.wall_friction();
+}
+
+int DemEngine::add_disc(const Disc& disc) {
+  if (!(disc.radius > 0)) throw std::invalid_argument("DEM add_disc: radius must be positive");
+  const double mass = disc_mass(disc);
+  if (!(mass > 0)) throw std::invalid_argument("DEM add_disc: mass or density must be positive");
+  const double inertia = 0.5 * mass * disc.radius * disc.radius;
+  x_.push_back(disc.x);
+  y_.push_back(disc.y);
+  angle_.push_back(0.0);
+  vx_.push_back(disc.vx);
+  vy_.push_back(disc.vy);
+  omega_.push_back(config_.lock_rotation ? 0.0 : disc.omega);
+  radius_.push_back(disc.radius);
+  mass_.push_back(mass);
+  inv_mass_.push_back(1.0 / mass);
+  inv_inertia_.push_back(config_.lock_rotation ? 0.0 : 1.0 / inertia);
+  for (auto* v : {&fx_, &fy_, &torque_, &ext_fx_, &ext_fy_, &ext_torque_, &force_magnitude_}) {
+    v->push_back(0.0);
+  }
+  x_at_build_.push_back(disc.x);
+  y_at_build_.push_back(disc.y);
+  max_radius_ = std::max(max_radius_, disc.radius);
+  min_mass_ = min_mass_ == 0 ? mass : std::min(min_mass_, mass);
+  neighbours_valid_ = false;
+  forces_valid_ = false;
+  return static_cast<int>(x_.size() - 1);
+}
+
+int DemEngine::add_wall(const WallSegment& wall) {
+  const double length = std::hypot(wall.bx - wall.ax, wall.by - wall.ay);
+  if (!(length > 0)) throw std::invalid_argument("DEM add_wall: segment has zero length");
+  walls_.push_back(Wall{wall});
+  neighbours_valid_ = false;
+  forces_valid_ = false;
+  return static_cast<int>(walls_.size() - 1);
+}
+
+void DemEngine::remove_wall(int wall_id) {
+  if (wall_id < 0 || wall_id >= static_cast<int>(walls_.size()) || !walls_[wall_id].active) {
+    throw std::invalid_argument("DEM remove_wall: no such wall " + std::to_string(wall_id));
+  }
+  walls_[wall_id].active = false;
+  neighbours_valid_ = false;
+  forces_valid_ = false;
+}
+
+void DemEngine::move_wall(int wall_id, const WallSegment& wall, double vx, double vy) {
+  if (wall_id < 0 || wall_id >= static_cast<int>(walls_.size()) || !walls_[wall_id].active) {
+    throw std::invalid_argument("DEM move_wall: no such wall " + std::to_string(wall_id));
+  }
+  Wall& w = walls_[wall_id];
+  const double moved = std::max(std::hypot(wall.ax - w.segment.ax, wall.ay - w.segment.ay),
+                                std::hypot(wall.bx - w.segment.bx, wall.by - w.segment.by));
+  w.moved_since_build += moved;
+  w.segment = wall;
+  w.vx = vx;
+  w.vy = vy;
+}
+
+std::array<double, 2> DemEngine::wall_force(int wall_id) const {
+  const Wall& w = walls_.at(static_cast<std::size_t>(wall_id));
+  return {w.force_x, w.force_y};
+}
+
+void DemEngine::set_external_load(int body_id, double fx, double fy, double torque) {
+  const auto i = static_cast<std::size_t>(body_id);
+  ext_fx_.at(i) = fx;
+  ext_fy_[i] = fy;
+  ext_torque_[i] = torque;
+}
+
+void DemEngine::set_external_loads(const std::vector<double>& fx, const std::vector<double>& fy,
+                                   const std::vector<double>& torque) {
+  if (fx.size() != x_.size() || fy.size() != x_.size() || torque.size() != x_.size()) {
+    throw std::invalid_argument("DEM set_external_loads: expected one entry per body");
+  }
+  ext_fx_ = fx;
+  ext_fy_ = fy;
+  ext_torque_ = torque;
+}
+
+double DemEngine::critical_time_step() const {
+  if (x_.empty()) return 0.0;
+  // The lightest pair of discs has the smallest reduced mass (m_min/2); a lone
+  // disc against a wall has m_min.
+  const double reduced = x_.size() >= 2 ? 0.5 * min_mass_ : min_mass_;
+  const double omega = std::sqrt(config_.contact.k_n / reduced);
+  const double alpha = config_.contact.alpha;
+  return 2.0 / omega * (std::sqrt(1.0 + alpha * alpha) - alpha);
+}
+
+void DemEngine::check_step(double h) const {
+  const double critical = critical_time_step();
+  if (critical > 0 && h > config_.max_dt_fraction * critical) {
+    std::ostringstream message;
+    message << "DEM time step " << h << " s is above max_dt_fraction = " << config_.max_dt_fraction
+            << " of the critical step " << critical << " s (it is " << h / critical
+            << " of it); use more sub-steps or a softer contact (k_n)";
+    throw std::invalid_argument(message.str());
+  }
+}
+
+void DemEngine::advance(double dt, int substeps) {
+  if (substeps < 1) throw std::invalid_argument("DEM advance: substeps must be >= 1");
+  if (!(dt > 0)) throw std::invalid_argument("DEM advance: dt must be positive");
+  const double h = dt / substeps;
+  check_step(h);
+  for (int s = 0; s < substeps; ++s) step(h);
+}
+
+bool DemEngine::needs_rebuild() const {
+  if (!neighbours_valid_) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  const std::size_t n = x_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x_[i] - x_at_build_[i];
+    const double dy = y_[i] - y_at_build_[i];
+    if (dx * dx + dy * dy > limit2) return true;
+  }
+  for (const Wall& w : walls_) {
+    if (w.active && w.moved_since_build > 0.5 * skin_) return true;
+  }
+  return false;
+}
+
+void DemEngine::rebuild_neighbours() {
+  const std::size_t n = x_.size();
+  skin_ = 0.3 * max_radius_;
+  // Keep the old lists to carry the tangential history over.
+  std::vector<uint64_t> old_key;
+  std::vector<double> old_xi;
+  old_key.swap(pair_key_);
+  old_xi.swap(pair_xi_);
+
+  pair_i_.clear();
+  pair_j_.clear();
+  if (n >= 2) {
+    double xmin = x_[0], xmax = x_[0], ymin = y_[0], ymax = y_[0];
+    for (std::size_t i = 1; i < n; ++i) {
+      xmin = std::min(xmin, x_[i]);
+      xmax = std::max(xmax, x_[i]);
+      ymin = std::min(ymin, y_[i]);
+      ymax = std::max(ymax, y_[i]);
+    }
+    double cell = 2.0 * max_radius_ + skin_;
+    // A few far-flung discs must not blow the grid up: cap the cell count.
+    const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
+    while (((xmax - xmin) / cell + 1.0) * ((ymax - ymin) / cell + 1.0) > max_cells) cell *= 1.5;
+    const int nx = static_cast<int>((xmax - xmin) / cell) + 1;
+    const int ny = static_cast<int>((ymax - ymin) / cell) + 1;
+    const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    cell_start_.assign(cells + 1, 0);
+    cell_of_.resize(n);
+    cell_order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int cx = std::min(nx - 1, static_cast<int>((x_[i] - xmin) / cell));
+      const int cy = std::min(ny - 1, static_cast<int>((y_[i] - ymin) / cell));
+      cell_of_[i] = cy * nx + cx;
+      ++cell_start_[static_cast<std::size_t>(cell_of_[i]) + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    {
+      std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        cell_order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_[i])]++)] =
+            static_cast<int32_t>(i);
+      }
+    }
+    pair_key_.reserve(old_key.size() + n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int cx = cell_of_[i] % nx;
+      const int cy = cell_of_[i] / nx;
+      for (int oy = std::max(0, cy - 1); oy <= std::min(ny - 1, cy + 1); ++oy) {
+        for (int ox = std::max(0, cx - 1); ox <= std::min(nx - 1, cx + 1); ++ox) {
+          const std::size_t c = static_cast<std::size_t>(oy * nx + ox);
+          for (int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+            const auto j = static_cast<std::size_t>(cell_order_[static_cast<std::size_t>(k)]);
+            if (j <= i) continue;
+            const double dx = x_[j] - x_[i];
+            const double dy = y_[j] - y_[i];
+            const double reach = radius_[i] + radius_[j] + skin_;
+            if (dx * dx + dy * dy < reach * reach) {
+              pair_key_.push_back(pair_key(static_cast<int32_t>(i), static_cast<int32_t>(j)));
+            }
+          }
+        }
+      }
+    }
+    std::sort(pair_key_.begin(), pair_key_.end());
+  }
+  pair_xi_.assign(pair_key_.size(), 0.0);
+  pair_i_.resize(pair_key_.size());
+  pair_j_.resize(pair_key_.size());
+  for (std::size_t p = 0, q = 0; p < pair_key_.size(); ++p) {
+    pair_i_[p] = static_cast<int32_t>(pair_key_[p] >> 32);
+    pair_j_[p] = static_cast<int32_t>(pair_key_[p] & 0xffffffffu);
+    while (q < old_key.size() && old_key[q] < pair_key_[p]) ++q;
+    if (q < old_key.size() && old_key[q] == pair_key_[p]) pair_xi_[p] = old_xi[q];
+  }
+
+  // Disc-wall candidates.
+  std::vector<uint64_t> old_wall_key;
+  std::vector<double> old_wall_xi;
+  old_wall_key.swap(wall_key_);
+  old_wall_xi.swap(wall_xi_);
+  wall_disc_.clear();
+  wall_index_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const Wall& wall = walls_[w];
+      if (!wall.active) continue;
+      const WallSegment& s = wall.segment;
+      const double ex = s.bx - s.ax, ey = s.by - s.ay;
+      double t = ((x_[i] - s.ax) * ex + (y_[i] - s.ay) * ey) / (ex * ex + ey * ey);
+      t = std::clamp(t, 0.0, 1.0);
+      const double dx = x_[i] - (s.ax + t * ex);
+      const double dy = y_[i] - (s.ay + t * ey);
+      const double reach = radius_[i] + skin_;
+      if (dx * dx + dy * dy < reach * reach) {
+        wall_key_.push_back(pair_key(static_cast<int32_t>(i), static_cast<int32_t>(w)));
+      }
+    }
+  }
+  wall_xi_.assign(wall_key_.size(), 0.0);
+  wall_disc_.resize(wall_key_.size());
+  wall_index_.resize(wall_key_.size());
+  for (std::size_t p = 0, q = 0; p < wall_key_.size(); ++p) {
+    wall_disc_[p] = static_cast<int32_t>(wall_key_[p] >> 32);
+    wall_index_[p] = static_cast<int32_t>(wall_key_[p] & 0xffffffffu);
+    while (q < old_wall_key.size() && old_wall_key[q] < wall_key_[p]) ++q;
+    if (q < old_wall_key.size() && old_wall_key[q] == wall_key_[p]) wall_xi_[p] = old_wall_xi[q];
+  }
+
+  x_at_build_ = x_;
+  y_at_build_ = y_;
+  for (Wall& w : walls_) w.moved_since_build = 0;
+  neighbours_valid_ = true;
+}
+
+void DemEngine::compute_forces(double h) {
+  if (needs_rebuild()) rebuild_neighbours();
+  const std::size_t n = x_.size();
+  const double g = config_.gravity;
+  for (std::size_t i = 0; i < n; ++i) {
+    fx_[i] = ext_fx_[i];
+    fy_[i] = ext_fy_[i] - mass_[i] * g;
+    torque_[i] = ext_torque_[i];
+    force_magnitude_[i] = 0.0;
+  }
+  const ContactParameters& c = config_.contact;
+  const double k_n = c.k_n;
+  const double k_t = c.k_t;
+  const double beta = c.beta;
+  // 2*alpha*sqrt(k_n): times sqrt(reduced mass) gives the dashpot constant.
+  const double damping = 2.0 * c.alpha * std::sqrt(k_n);
+  const bool clamp = c.clamp_normal;
+  const bool spring = k_t > 0;
+  double max_overlap = 0;
+  std::size_t contacts = 0;
+
+  const double* __restrict px = x_.data();
+  const double* __restrict py = y_.data();
+  // Damping and friction see the velocities predicted at the end of the step
+  // (v(n+1/2) + h/2*a(n)): the half-step velocities alone lag by h/2 and bias
+  // the restitution by a few per cent at 100 steps per contact.
+  const bool predicted = h > 0;
+  const double* __restrict pvx = predicted ? vx_pred_.data() : vx_.data();
+  const double* __restrict pvy = predicted ? vy_pred_.data() : vy_.data();
+  const double* __restrict pw = predicted ? omega_pred_.data() : omega_.data();
+  const double* __restrict pr = radius_.data();
+  const double* __restrict pm = mass_.data();
+  double* __restrict pfx = fx_.data();
+  double* __restrict pfy = fy_.data();
+  double* __restrict ptq = torque_.data();
+  double* __restrict pmag = force_magnitude_.data();
+
+  // Shared by disc-disc and disc-wall contacts: normal and tangential force
+  // from the gap, its rate, the tangential velocity and the spring history.
+  auto contact_forces = [&](double gap, double gap_rate, double v_t, double reduced_mass, double mu,
+                            double& xi, double& normal, double& tangential) {
+    normal = -k_n * gap - damping * std::sqrt(reduced_mass) * gap_rate;
+    if (clamp && normal < 0) normal = 0;
+    const double cap = mu * std::max(normal, 0.0);
+    if (spring) {
+      xi += v_t * h;
+      tangential = -k_t * xi - beta * v_t;
+      if (std::abs(tangential) > cap) {
+        tangential = std::copysign(cap, tangential);
+        // Slip: the spring keeps only what the Coulomb cap allows.
+        xi = -tangential / k_t;
+      }
+    } else {
+      tangential = -std::copysign(std::min(beta * std::abs(v_t), cap), v_t);
+    }
+  };
+
+  const std::size_t pairs = pair_i_.size();
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const auto i = static_cast<std::size_t>(pair_i_[p]);
+    const auto j = static_cast<std::size_t>(pair_j_[p]);
+    const double dx = px[j] - px[i];
+    const double dy = py[j] - py[i];
+    const double reach = pr[i] + pr[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= reach * reach) {
+      pair_xi_[p] = 0.0;
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    const double nx = dx / d, ny = dy / d;  // from i to j
+    const double gap = d - reach;
+    // Contact-point velocity of j relative to i; tangent t = (-ny, nx).
+    const double rvx = pvx[j] - pvx[i] + ny * (pw[j] * pr[j] + pw[i] * pr[i]);
+    const double rvy = pvy[j] - pvy[i] - nx * (pw[j] * pr[j] + pw[i] * pr[i]);
+    const double gap_rate = rvx * nx + rvy * ny;
+    const double v_t = -rvx * ny + rvy * nx;
+    const double reduced = pm[i] * pm[j] / (pm[i] + pm[j]);
+    double normal, tangential;
+    contact_forces(gap, gap_rate, v_t, reduced, c.mu, pair_xi_[p], normal, tangential);
+    // Force on j: normal*n + tangential*t; i gets the opposite.
+    const double fx = normal * nx - tangential * ny;
+    const double fy = normal * ny + tangential * nx;
+    pfx[j] += fx;
+    pfy[j] += fy;
+    pfx[i] -= fx;
+    pfy[i] -= fy;
+    ptq[i] -= pr[i] * tangential;
+    ptq[j] -= pr[j] * tangential;
+    const double magnitude = std::sqrt(normal * normal + tangential * tangential);
+    pmag[i] += magnitude;
+    pmag[j] += magnitude;
+    max_overlap = std::max(max_overlap, -gap);
+    ++contacts;
+  }
+
+  for (Wall& w : walls_) w.force_x = w.force_y = 0;
+  const std::size_t wall_pairs = wall_disc_.size();
+  for (std::size_t p = 0; p < wall_pairs; ++p) {
+    const auto i = static_cast<std::size_t>(wall_disc_[p]);
+    Wall& wall = walls_[static_cast<std::size_t>(wall_index_[p])];
+    const WallSegment& s = wall.segment;
+    const double ex = s.bx - s.ax, ey = s.by - s.ay;
+    double t = ((px[i] - s.ax) * ex + (py[i] - s.ay) * ey) / (ex * ex + ey * ey);
+    t = std::clamp(t, 0.0, 1.0);
+    const double dx = px[i] - (s.ax + t * ex);
+    const double dy = py[i] - (s.ay + t * ey);
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= pr[i] * pr[i] || d2 == 0.0) {
+      wall_xi_[p] = 0.0;
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    const double nx = dx / d, ny = dy / d;  // from the wall to the disc
+    const double gap = d - pr[i];
+    // Velocity of the disc's contact point (at -r*n) relative to the wall.
+    const double rvx = pvx[i] - wall.vx - ny * pw[i] * pr[i];
+    const double rvy = pvy[i] - wall.vy + nx * pw[i] * pr[i];
+    const double gap_rate = rvx * nx + rvy * ny;
+    const double v_t = -rvx * ny + rvy * nx;
+    double normal, tangential;
+    contact_forces(gap, gap_rate, v_t, pm[i], mu_wall_, wall_xi_[p], normal, tangential);
+    const double fx = normal * nx - tangential * ny;
+    const double fy = normal * ny + tangential * nx;
+    pfx[i] += fx;
+    pfy[i] += fy;
+    ptq[i] -= pr[i] * tangential;
+    pmag[i] += std::sqrt(normal * normal + tangential * tangential);
+    wall.force_x -= fx;
+    wall.force_y -= fy;
+    max_overlap = std::max(max_overlap, -gap);
+  }
+  max_overlap_ = max_overlap;
+  active_contacts_ = contacts;
+  forces_valid_ = true;
+}
+
+void DemEngine::step(double h) {
+  const std::size_t n = x_.size();
+  // The first step (or one after a wall change) needs the forces at the
+  // start; h = 0 so that the tangential springs are not stretched twice.
+  if (!forces_valid_) compute_forces(0.0);
+  const double half = 0.5 * h;
+  vx_pred_.resize(n);
+  vy_pred_.resize(n);
+  omega_pred_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ax = fx_[i] * inv_mass_[i];
+    const double ay = fy_[i] * inv_mass_[i];
+    const double aw = torque_[i] * inv_inertia_[i];
+    vx_[i] += half * ax;
+    vy_[i] += half * ay;
+    omega_[i] += half * aw;
+    x_[i] += h * vx_[i];
+    y_[i] += h * vy_[i];
+    angle_[i] += h * omega_[i];
+    vx_pred_[i] = vx_[i] + half * ax;
+    vy_pred_[i] = vy_[i] + half * ay;
+    omega_pred_[i] = omega_[i] + half * aw;
+  }
+  compute_forces(h);
+  for (std::size_t i = 0; i < n; ++i) {
+    vx_[i] += half * fx_[i] * inv_mass_[i];
+    vy_[i] += half * fy_[i] * inv_mass_[i];
+    omega_[i] += half * torque_[i] * inv_inertia_[i];
+  }
+  ++step_count_;
+}
+
+void DemEngine::read_states(BodyStates& states) const {
+  const std::size_t n = x_.size();
+  states.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    states.id[i] = static_cast<int32_t>(i);
+    states.x[i] = x_[i];
+    states.y[i] = y_[i];
+    states.angle[i] = angle_[i];
+    states.vx[i] = vx_[i];
+    states.vy[i] = vy_[i];
+    states.omega[i] = omega_[i];
+    states.radius[i] = radius_[i];
+  }
+}
+
+std::vector<double> DemEngine::contact_force_magnitudes() const {
+  return force_magnitude_;
+}
+
+double DemEngine::kinetic_energy() const {
+  double energy = 0;
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    const double inertia = 0.5 * mass_[i] * radius_[i] * radius_[i];
+    energy += 0.5 * mass_[i] * (vx_[i] * vx_[i] + vy_[i] * vy_[i]) +
+              0.5 * inertia * omega_[i] * omega_[i];
+  }
+  return energy;
+}
+
+std::string DemEngine::save_state() const {
+  ByteWriter out;
+  out.put(kCheckpointMagic);
+  out.put(step_count_);
+  for (const auto* v : {&x_, &y_, &angle_, &vx_, &vy_, &omega_, &radius_, &inv_mass_, &inv_inertia_,
+                        &mass_, &fx_, &fy_, &torque_, &ext_fx_, &ext_fy_, &ext_torque_,
+                        &force_magnitude_, &x_at_build_, &y_at_build_}) {
+    out.put_vector(*v);
+  }
+  out.put<uint64_t>(walls_.size());
+  for (const Wall& w : walls_) out.put(w);
+  out.put_vector(pair_key_);
+  out.put_vector(pair_i_);
+  out.put_vector(pair_j_);
+  out.put_vector(pair_xi_);
+  out.put_vector(wall_key_);
+  out.put_vector(wall_disc_);
+  out.put_vector(wall_index_);
+  out.put_vector(wall_xi_);
+  out.put(skin_);
+  out.put(max_radius_);
+  out.put(min_mass_);
+  out.put(neighbours_valid_);
+  out.put(forces_valid_);
+  out.put(max_overlap_);
+  out.put<uint64_t>(active_contacts_);
+  return out.take();
+}
+
+void DemEngine::restore_state(const std::string& bytes) {
+  ByteReader in(bytes);
+  if (in.get<uint32_t>() != kCheckpointMagic) {
+    throw std::invalid_argument("DEM restore_state: not a DEM checkpoint");
+  }
+  step_count_ = in.get<int64_t>();
+  for (auto* v : {&x_, &y_, &angle_, &vx_, &vy_, &omega_, &radius_, &inv_mass_, &inv_inertia_,
+                  &mass_, &fx_, &fy_, &torque_, &ext_fx_, &ext_fy_, &ext_torque_, &force_magnitude_,
+                  &x_at_build_, &y_at_build_}) {
+    in.get_vector(*v);
+  }
+  walls_.resize(in.get<uint64_t>());
+  for (Wall& w : walls_) w = in.get<Wall>();
+  in.get_vector(pair_key_);
+  in.get_vector(pair_i_);
+  in.get_vector(pair_j_);
+  in.get_vector(pair_xi_);
+  in.get_vector(wall_key_);
+  in.get_vector(wall_disc_);
+  in.get_vector(wall_index_);
+  in.get_vector(wall_xi_);
+  skin_ = in.get<double>();
+  max_radius_ = in.get<double>();
+  min_mass_ = in.get<double>();
+  neighbours_valid_ = in.get<bool>();
+  forces_valid_ = in.get<bool>();
+  max_overlap_ = in.get<double>();
+  active_contacts_ = static_cast<std::size_t>(in.get<uint64_t>());
+  if (!in.done()) throw std::invalid_argument("DEM restore_state: trailing bytes in checkpoint");
+}
+
+}  // namespace cosim::grain
