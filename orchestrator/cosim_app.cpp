@@ -1,0 +1,159 @@
+// cosim_app: validates and runs scenes. scripts/cosim is the user-facing
+// launcher around it (it bootstraps and builds first).
+//
+// Exit codes: 0 done, 2 bad input (nothing written), 3 failure during a run.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bad_input.h"
+#include "run_folder.h"
+#include "run_loop.h"
+#include "scene_loader.h"
+#include "stability_guard.h"
+#include "units.h"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage:
+  cosim check SCENE [--set path=value]...
+  cosim run   SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d] [--quiet]
+
+check  validates a scene and prints the derived lattice, DEM and memory figures.
+run    runs a scene and writes its outputs into DIR (default runs/<scene name>/).
+
+--set path=value       override any scalar field, e.g. --set fluid.resolution.mach=0.05
+                       or --set outputs.probes[0].x=0.2; enum values by name.
+--grain-engine NAME    same as --set grains.engine=NAME
+--quiet                no progress display
+
+Exit codes: 0 done, 2 bad input (the message names file, line and field), 3 run failure.
+)";
+
+struct CommandLine {
+  std::string command;
+  std::string scene;
+  std::string out;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+CommandLine parse_command_line(int argc, char** argv) {
+  CommandLine cl;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* flag) {
+      if (i + 1 >= args.size()) throw cosim::BadInput(std::string(flag) + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      cl.command = "help";
+      return cl;
+    } else if (a == "--set") {
+      cl.overrides.push_back(value("--set"));
+    } else if (a.rfind("--set=", 0) == 0) {
+      cl.overrides.push_back(a.substr(6));
+    } else if (a == "--out") {
+      cl.out = value("--out");
+    } else if (a == "--grain-engine") {
+      cl.overrides.push_back("grains.engine=" + value("--grain-engine"));
+    } else if (a == "--quiet") {
+      cl.quiet = true;
+    } else if (a.rfind("--", 0) == 0) {
+      throw cosim::BadInput("unknown option " + a + " (see --help)");
+    } else if (cl.command.empty()) {
+      cl.command = a;
+    } else if (cl.scene.empty()) {
+      cl.scene = a;
+    } else {
+      throw cosim::BadInput("unexpected argument " + a + " (see --help)");
+    }
+  }
+  if (cl.command.empty()) throw cosim::BadInput("no command given (see --help)");
+  if (cl.command != "check" && cl.command != "run") {
+    throw cosim::BadInput("unknown command '" + cl.command + "' (choose check or run)");
+  }
+  if (cl.scene.empty()) throw cosim::BadInput(cl.command + ": no scene file given");
+  return cl;
+}
+
+void print_check(const cosim::LoadedScene& loaded) {
+  const auto& scene = loaded.scene;
+  const cosim::DerivedParameters d = cosim::derive_parameters(loaded);
+  std::printf("scene: %s (%s)\n", scene.name().c_str(), loaded.path.c_str());
+  std::printf("domain: %g m x %g m, gravity %g m/s^2\n", scene.domain().length(),
+              scene.domain().height(), cosim::scene_gravity(scene));
+  std::printf("end: t = %g s (T = %g with sqrt(h0/g) = %g s)\n", d.end_seconds,
+              d.end_seconds / cosim::reference_time(scene), cosim::reference_time(scene));
+  if (d.lattice) {
+    const auto& u = *d.lattice;
+    std::printf("lattice: %d x %d cells, dx = %.6g m, dt = %.6g s, %lld steps\n", u.nx, u.ny,
+                u.dx, u.dt, static_cast<long long>(d.fluid_steps));
+    std::printf("relaxation: tau = %.6g, lattice viscosity = %.6g, lattice gravity = %.6g\n",
+                u.tau, u.nu_lattice, u.g_lattice);
+    std::printf("expected peak velocity: %.4g m/s (%s), Mach = %.4g\n", u.peak_velocity,
+                scene.fluid().resolution().has_peak_velocity() ? "given"
+                                                               : "2*sqrt(g*h0), dry-bed front",
+                u.mach);
+    std::printf("hydrostatic density variation over h0: %.4g%%\n", 100 * u.hydrostatic_variation);
+    std::printf("memory estimate: %.1f MiB\n", d.memory_bytes / (1024.0 * 1024.0));
+  } else if (scene.has_fluid()) {
+    std::printf("fluid: shallow-water model, %d cells\n", scene.fluid().shallow_water_cells());
+  }
+  if (d.has_grains) {
+    std::printf("grains: engine %s, smallest radius %.4g m\n", scene.grains().engine().c_str(),
+                d.smallest_radius);
+    std::printf("DEM: critical step %.4g s, step %.4g s (%.3g of critical, allowed %.3g), "
+                "%d sub-steps per fluid step\n",
+                d.dem_critical_dt, d.dem_dt, d.dem_dt / d.dem_critical_dt, d.dem_dt_fraction,
+                d.dem_substeps);
+    if (d.lattice) {
+      std::printf("hydraulic radius factor kappa = %.4g (%.3g fluid cells between the smallest "
+                  "touching grains)\n",
+                  d.hydraulic_radius_factor, d.fluid_gap_cells);
+    } else {
+      std::printf("DEM steps: %lld\n", static_cast<long long>(d.dem_steps));
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const CommandLine cl = parse_command_line(argc, argv);
+    if (cl.command == "help") {
+      std::fputs(kUsage, stdout);
+      return cosim::kExitDone;
+    }
+    std::vector<std::string> warnings;
+    const cosim::LoadedScene loaded = cosim::load_scene(cl.scene, cl.overrides, &warnings);
+    for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    if (cl.command == "check") {
+      print_check(loaded);
+      std::printf("scene is valid\n");
+      return cosim::kExitDone;
+    }
+    cosim::RunOptions options;
+    options.output_folder =
+        cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out;
+    options.show_progress = !cl.quiet;
+    const int code = cosim::run_scene(loaded, options);
+    if (code == cosim::kExitDone) {
+      std::printf("results: %s/ (summary.json, probes.csv%s)\n", options.output_folder.c_str(),
+                  loaded.scene.outputs().profiles_size() > 0 ? ", profiles/, snapshots/" : "");
+    } else {
+      std::printf("partial results kept in %s/\n", options.output_folder.c_str());
+    }
+    return code;
+  } catch (const cosim::BadInput& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return cosim::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return cosim::kExitRunFailure;
+  }
+}

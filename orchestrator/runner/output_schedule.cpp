@@ -1,0 +1,42 @@
+#include "output_schedule.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "units.h"
+
+namespace cosim {
+
+std::string time_label(const scene::Time& time) {
+  char buffer[64];
+  if (time.has_seconds()) {
+    std::snprintf(buffer, sizeof buffer, "t%gs", time.seconds());
+  } else {
+    std::snprintf(buffer, sizeof buffer, "T%g", time.t());
+  }
+  return buffer;
+}
+
+OutputSchedule make_output_schedule(const scene::Scene& scene, double dt) {
+  OutputSchedule s;
+  const auto& outputs = scene.outputs();
+  s.total_steps = std::max<int64_t>(1, to_steps(to_seconds(scene.run().end(), scene), dt));
+  const bool has_probe_interval =
+      outputs.probe_interval().has_t() || outputs.probe_interval().has_seconds();
+  s.probe_every = has_probe_interval
+                      ? to_steps(to_seconds(outputs.probe_interval(), scene), dt)
+                      : s.total_steps / kDefaultProbeRows;
+  s.probe_every = std::max<int64_t>(1, s.probe_every);
+  if (outputs.field_interval().has_t() || outputs.field_interval().has_seconds()) {
+    s.field_every = std::max<int64_t>(1, to_steps(to_seconds(outputs.field_interval(), scene), dt));
+  }
+  for (const auto& time : outputs.profiles()) {
+    s.profiles[std::min(s.total_steps, to_steps(to_seconds(time, scene), dt))] = time_label(time);
+  }
+  for (const auto& time : outputs.snapshots()) {
+    s.snapshots[std::min(s.total_steps, to_steps(to_seconds(time, scene), dt))] = time_label(time);
+  }
+  return s;
+}
+
+}  // namespace cosim
