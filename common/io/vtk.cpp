@@ -1,0 +1,354 @@
+#include "io/vtk.h"
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "io/atomic_file.h"
+#include "io/number_format.h"
+
+namespace cosim::io {
+
+size_t VtkArray::value_count() const {
+  return std::visit([](const auto& v) { return v.size(); }, values);
+}
+
+const char* VtkArray::vtk_type() const {
+  struct Namer {
+    const char* operator()(const std::vector<float>&) const { return "Float32"; }
+    const char* operator()(const std::vector<double>&) const { return "Float64"; }
+    const char* operator()(const std::vector<uint8_t>&) const { return "UInt8"; }
+    const char* operator()(const std::vector<int32_t>&) const { return "Int32"; }
+    const char* operator()(const std::vector<int64_t>&) const { return "Int64"; }
+  };
+  return std::visit(Namer{}, values);
+}
+
+// ------------------------------------------------------------------ arrays
+
+void VtkArraySet::check_new(const std::string& name, size_t size) const {
+  if (name.empty()) throw std::invalid_argument("VTK array without a name");
+  for (const auto& array : arrays_)
+    if (array.name == name) throw std::invalid_argument("VTK array name used twice: " + name);
+  if (size != tuples_)
+    throw std::invalid_argument("VTK array " + name + " has " + std::to_string(size) +
+                                " tuples, expected " + std::to_string(tuples_));
+}
+
+namespace {
+
+template <typename T>
+VtkArray make_scalars(const std::string& name, std::span<const T> values) {
+  VtkArray array;
+  array.name = name;
+  array.components = 1;
+  array.values = std::vector<T>(values.begin(), values.end());
+  return array;
+}
+
+template <typename T>
+VtkArray make_vectors(const std::string& name, std::span<const T> x, std::span<const T> y,
+                      std::span<const T> z) {
+  std::vector<T> interleaved(3 * x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    interleaved[3 * i] = x[i];
+    interleaved[3 * i + 1] = y[i];
+    interleaved[3 * i + 2] = z.empty() ? T(0) : z[i];
+  }
+  VtkArray array;
+  array.name = name;
+  array.components = 3;
+  array.values = std::move(interleaved);
+  return array;
+}
+
+template <typename T>
+void check_components(const std::string& name, std::span<const T> x, std::span<const T> y,
+                      std::span<const T> z) {
+  if (y.size() != x.size() || (!z.empty() && z.size() != x.size()))
+    throw std::invalid_argument("VTK vector array " + name + ": components differ in length");
+}
+
+}  // namespace
+
+void VtkArraySet::add_scalars(const std::string& name, std::span<const double> values) {
+  check_new(name, values.size());
+  arrays_.push_back(make_scalars(name, values));
+}
+void VtkArraySet::add_scalars(const std::string& name, std::span<const float> values) {
+  check_new(name, values.size());
+  arrays_.push_back(make_scalars(name, values));
+}
+void VtkArraySet::add_scalars(const std::string& name, std::span<const uint8_t> values) {
+  check_new(name, values.size());
+  arrays_.push_back(make_scalars(name, values));
+}
+void VtkArraySet::add_scalars(const std::string& name, std::span<const int32_t> values) {
+  check_new(name, values.size());
+  arrays_.push_back(make_scalars(name, values));
+}
+void VtkArraySet::add_vectors(const std::string& name, std::span<const double> x,
+                              std::span<const double> y, std::span<const double> z) {
+  check_components(name, x, y, z);
+  check_new(name, x.size());
+  arrays_.push_back(make_vectors(name, x, y, z));
+}
+void VtkArraySet::add_vectors(const std::string& name, std::span<const float> x,
+                              std::span<const float> y, std::span<const float> z) {
+  check_components(name, x, y, z);
+  check_new(name, x.size());
+  arrays_.push_back(make_vectors(name, x, y, z));
+}
+
+// ------------------------------------------------------------- XML output
+
+namespace {
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+const char* byte_order() {
+  return std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
+}
+
+std::string file_header(const char* type) {
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"";
+  out += type;
+  out += "\" version=\"1.0\" byte_order=\"";
+  out += byte_order();
+  out += "\" header_type=\"UInt64\">\n";
+  return out;
+}
+
+// Emits DataArray elements, inline (ASCII) or as blocks of the appended
+// section, which finish() closes the file with.
+class DataArrayWriter {
+ public:
+  explicit DataArrayWriter(VtkEncoding encoding) : encoding_(encoding) {}
+
+  void write(std::string& out, const VtkArray& array, const std::string& indent) {
+    out += indent;
+    out += "<DataArray type=\"";
+    out += array.vtk_type();
+    out += '"';
+    if (!array.name.empty()) {
+      out += " Name=\"";
+      out += xml_escape(array.name);
+      out += '"';
+    }
+    out += " NumberOfComponents=\"" + std::to_string(array.components) + '"';
+    if (encoding_ == VtkEncoding::kRawAppended) {
+      out += " format=\"appended\" offset=\"" + std::to_string(appended_.size()) + "\"/>\n";
+      std::visit([this](const auto& v) { append_block(v); }, array.values);
+    } else {
+      out += " format=\"ascii\">\n";
+      std::visit([&](const auto& v) { append_ascii(out, v, indent + "  "); }, array.values);
+      out += indent;
+      out += "</DataArray>\n";
+    }
+  }
+
+  void finish(std::string& out) const {
+    if (encoding_ == VtkEncoding::kRawAppended && !appended_.empty()) {
+      out += "  <AppendedData encoding=\"raw\">\n   _";
+      out += appended_;
+      out += "\n  </AppendedData>\n";
+    }
+    out += "</VTKFile>\n";
+  }
+
+ private:
+  template <typename T>
+  void append_block(const std::vector<T>& values) {
+    const uint64_t bytes = values.size() * sizeof(T);
+    char header[sizeof bytes];
+    std::memcpy(header, &bytes, sizeof bytes);
+    appended_.append(header, sizeof header);
+    if (bytes) appended_.append(reinterpret_cast<const char*>(values.data()), bytes);
+  }
+
+  template <typename T>
+  static void append_ascii(std::string& out, const std::vector<T>& values,
+                           const std::string& indent) {
+    constexpr size_t kPerLine = 12;
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (i % kPerLine == 0) {
+        if (i) out += '\n';
+        out += indent;
+      } else {
+        out += ' ';
+      }
+      if constexpr (std::is_same_v<T, float> || std::is_same_v<T, double>)
+        append_number(out, values[i]);
+      else
+        append_number(out, static_cast<int64_t>(values[i]));
+    }
+    if (!values.empty()) out += '\n';
+  }
+
+  VtkEncoding encoding_;
+  std::string appended_;
+};
+
+std::string triple(const std::array<double, 3>& v) {
+  std::string out;
+  for (int i = 0; i < 3; ++i) {
+    if (i) out += ' ';
+    append_number(out, v[static_cast<size_t>(i)]);
+  }
+  return out;
+}
+
+}  // namespace
+
+// -------------------------------------------------------------- ImageData
+
+namespace {
+size_t cell_count(const std::array<int, 3>& cells) {
+  for (const int n : cells)
+    if (n < 1) throw std::invalid_argument("VtkImageData: every dimension needs >= 1 cell");
+  return static_cast<size_t>(cells[0]) * static_cast<size_t>(cells[1]) *
+         static_cast<size_t>(cells[2]);
+}
+}  // namespace
+
+VtkImageData::VtkImageData(std::array<int, 3> cells, std::array<double, 3> origin,
+                           std::array<double, 3> spacing)
+    : cells_(cells), origin_(origin), spacing_(spacing), cell_data_(cell_count(cells)) {}
+
+std::string VtkImageData::to_string(VtkEncoding encoding) const {
+  const int z_points = cells_[2] == 1 ? 0 : cells_[2];
+  const std::string extent = "0 " + std::to_string(cells_[0]) + " 0 " + std::to_string(cells_[1]) +
+                             " 0 " + std::to_string(z_points);
+  std::string out = file_header("ImageData");
+  out += "  <ImageData WholeExtent=\"" + extent + "\" Origin=\"" + triple(origin_) +
+         "\" Spacing=\"" + triple(spacing_) + "\">\n";
+  out += "    <Piece Extent=\"" + extent + "\">\n";
+  out += "      <CellData>\n";
+  DataArrayWriter writer(encoding);
+  for (const auto& array : cell_data_.arrays()) writer.write(out, array, "        ");
+  out += "      </CellData>\n    </Piece>\n  </ImageData>\n";
+  writer.finish(out);
+  return out;
+}
+
+bool VtkImageData::write(const std::string& path, VtkEncoding encoding, std::string* error) const {
+  return write_file_atomic(path, to_string(encoding), error);
+}
+
+// --------------------------------------------------------------- PolyData
+
+VtkPolyData::VtkPolyData(std::span<const double> x, std::span<const double> y,
+                         std::span<const double> z)
+    : point_data_(x.size()) {
+  if (y.size() != x.size() || (!z.empty() && z.size() != x.size()))
+    throw std::invalid_argument("VtkPolyData: coordinate arrays differ in length");
+  coordinates_.resize(3 * x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    coordinates_[3 * i] = x[i];
+    coordinates_[3 * i + 1] = y[i];
+    coordinates_[3 * i + 2] = z.empty() ? 0.0 : z[i];
+  }
+}
+
+std::string VtkPolyData::to_string(VtkEncoding encoding) const {
+  const size_t n = points();
+  const std::string count = std::to_string(n);
+  std::string out = file_header("PolyData");
+  out += "  <PolyData>\n";
+  out += "    <Piece NumberOfPoints=\"" + count + "\" NumberOfVerts=\"" + count +
+         "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  DataArrayWriter writer(encoding);
+  out += "      <PointData>\n";
+  for (const auto& array : point_data_.arrays()) writer.write(out, array, "        ");
+  out += "      </PointData>\n";
+
+  VtkArray points_array;
+  points_array.name = "Points";
+  points_array.components = 3;
+  points_array.values = coordinates_;
+  out += "      <Points>\n";
+  writer.write(out, points_array, "        ");
+  out += "      </Points>\n";
+
+  // One vertex cell per point: connectivity i, offsets i + 1.
+  std::vector<int64_t> connectivity(n), offsets(n);
+  for (size_t i = 0; i < n; ++i) {
+    connectivity[i] = static_cast<int64_t>(i);
+    offsets[i] = static_cast<int64_t>(i + 1);
+  }
+  VtkArray connectivity_array{"connectivity", 1, std::move(connectivity)};
+  VtkArray offsets_array{"offsets", 1, std::move(offsets)};
+  out += "      <Verts>\n";
+  writer.write(out, connectivity_array, "        ");
+  writer.write(out, offsets_array, "        ");
+  out += "      </Verts>\n";
+  out += "    </Piece>\n  </PolyData>\n";
+  writer.finish(out);
+  return out;
+}
+
+bool VtkPolyData::write(const std::string& path, VtkEncoding encoding, std::string* error) const {
+  return write_file_atomic(path, to_string(encoding), error);
+}
+
+// -------------------------------------------------------------------- PVD
+
+PvdSeries::PvdSeries(std::string pvd_path) : pvd_path_(std::move(pvd_path)) {}
+
+bool PvdSeries::add(double time, const std::string& dataset_path, std::string* error) {
+  namespace fs = std::filesystem;
+  std::string file = dataset_path;
+  const fs::path dataset(dataset_path);
+  if (dataset.is_absolute()) {
+    std::error_code ignored;
+    const fs::path folder = fs::absolute(fs::path(pvd_path_), ignored).parent_path();
+    const fs::path relative = dataset.lexically_relative(folder);
+    if (!relative.empty()) file = relative.generic_string();
+  }
+  entries_.push_back({time, file});
+  if (!write_file_atomic(pvd_path_, to_string(), error)) {
+    // Keep memory in step with the file on disk, so a retry rewrites the same
+    // set plus the new frame.
+    entries_.pop_back();
+    return false;
+  }
+  return true;
+}
+
+std::string PvdSeries::to_string() const {
+  std::string out =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"";
+  out += byte_order();
+  out += "\">\n  <Collection>\n";
+  for (const auto& entry : entries_) {
+    out += "    <DataSet timestep=\"";
+    append_number(out, entry.time);
+    out += "\" group=\"\" part=\"0\" file=\"" + xml_escape(entry.file) + "\"/>\n";
+  }
+  out += "  </Collection>\n</VTKFile>\n";
+  return out;
+}
+
+}  // namespace cosim::io

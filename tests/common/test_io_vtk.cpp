@@ -1,0 +1,438 @@
+// VTK XML writers: the files parse as XML (a small strict reader below) with
+// the element structure ParaView expects (VTK file format documentation,
+// "VTK XML Formats"), and every array reads back with the right size and the
+// exact values, in both the ASCII and the raw appended encodings.
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "io/vtk.h"
+
+namespace fs = std::filesystem;
+using cosim::io::PvdSeries;
+using cosim::io::VtkEncoding;
+using cosim::io::VtkImageData;
+using cosim::io::VtkPolyData;
+
+namespace {
+
+// ---- a minimal strict XML reader: elements, attributes, text; throws on any
+// malformation. A raw <AppendedData> section is not parsed: its binary start
+// offset is recorded instead.
+struct Element {
+  std::string name;
+  std::map<std::string, std::string> attributes;
+  std::string text;
+  std::vector<std::unique_ptr<Element>> children;
+
+  const Element& child(const std::string& n) const {
+    for (const auto& c : children)
+      if (c->name == n) return *c;
+    throw std::runtime_error("no child " + n + " in " + name);
+  }
+  std::vector<const Element*> all(const std::string& n) const {
+    std::vector<const Element*> out;
+    for (const auto& c : children)
+      if (c->name == n) out.push_back(c.get());
+    return out;
+  }
+  const std::string& attribute(const std::string& n) const {
+    const auto it = attributes.find(n);
+    if (it == attributes.end()) throw std::runtime_error("no attribute " + n + " on " + name);
+    return it->second;
+  }
+};
+
+class XmlReader {
+ public:
+  explicit XmlReader(std::string text) : s_(std::move(text)) {}
+
+  std::unique_ptr<Element> parse() {
+    skip_space();
+    if (s_.compare(i_, 5, "<?xml") == 0) {
+      const size_t end = s_.find("?>", i_);
+      if (end == std::string::npos) fail("unterminated declaration");
+      i_ = end + 2;
+    }
+    skip_space();
+    auto root = element();
+    skip_space();
+    if (i_ != s_.size()) fail("content after the root element");
+    return root;
+  }
+  size_t appended_start() const { return appended_start_; }
+  const std::string& text() const { return s_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& why) const {
+    throw std::runtime_error("XML error at byte " + std::to_string(i_) + ": " + why);
+  }
+  void skip_space() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  std::string name() {
+    const size_t start = i_;
+    while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
+      ++i_;
+    if (i_ == start) fail("expected a name");
+    return s_.substr(start, i_ - start);
+  }
+  static std::string unescape(const std::string& v) {
+    std::string out;
+    for (size_t k = 0; k < v.size(); ++k) {
+      if (v[k] != '&') {
+        out += v[k];
+        continue;
+      }
+      const size_t end = v.find(';', k);
+      const std::string entity = v.substr(k, end - k + 1);
+      if (entity == "&amp;")
+        out += '&';
+      else if (entity == "&lt;")
+        out += '<';
+      else if (entity == "&gt;")
+        out += '>';
+      else if (entity == "&quot;")
+        out += '"';
+      else
+        throw std::runtime_error("unknown entity " + entity);
+      k = end;
+    }
+    return out;
+  }
+  std::unique_ptr<Element> element() {
+    if (s_[i_] != '<') fail("expected <");
+    ++i_;
+    auto e = std::make_unique<Element>();
+    e->name = name();
+    for (;;) {
+      skip_space();
+      if (i_ >= s_.size()) fail("unterminated tag");
+      if (s_.compare(i_, 2, "/>") == 0) {
+        i_ += 2;
+        return e;
+      }
+      if (s_[i_] == '>') {
+        ++i_;
+        break;
+      }
+      const std::string key = name();
+      if (s_[i_] != '=' || s_[i_ + 1] != '"') fail("expected =\"");
+      i_ += 2;
+      const size_t end = s_.find('"', i_);
+      if (end == std::string::npos) fail("unterminated attribute");
+      const std::string value = s_.substr(i_, end - i_);
+      if (value.find('<') != std::string::npos) fail("< in attribute");
+      if (!e->attributes.emplace(key, unescape(value)).second) fail("duplicate attribute");
+      i_ = end + 1;
+    }
+    if (e->name == "AppendedData" && e->attributes.count("encoding") &&
+        e->attributes.at("encoding") == "raw") {
+      const size_t marker = s_.find('_', i_);
+      if (marker == std::string::npos) fail("no _ in AppendedData");
+      appended_start_ = marker + 1;
+      const size_t close = s_.rfind("</AppendedData>");
+      if (close == std::string::npos || close < marker) fail("unterminated AppendedData");
+      i_ = close + std::strlen("</AppendedData>");
+      return e;
+    }
+    for (;;) {
+      const size_t start = i_;
+      while (i_ < s_.size() && s_[i_] != '<') ++i_;
+      e->text += s_.substr(start, i_ - start);
+      if (i_ >= s_.size()) fail("unterminated element " + e->name);
+      if (s_.compare(i_, 2, "</") == 0) {
+        i_ += 2;
+        if (name() != e->name) fail("mismatched end tag for " + e->name);
+        skip_space();
+        if (s_[i_] != '>') fail("expected >");
+        ++i_;
+        return e;
+      }
+      e->children.push_back(element());
+    }
+  }
+
+  std::string s_;
+  size_t i_ = 0;
+  size_t appended_start_ = std::string::npos;
+};
+
+std::string read_all(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder =
+      fs::temp_directory_path() / ("cosim_io_vtk_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+size_t files_in(const fs::path& folder) {
+  size_t n = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(folder)) ++n;
+  return n;
+}
+
+size_t type_size(const std::string& type) {
+  if (type == "Float64" || type == "Int64") return 8;
+  if (type == "Float32" || type == "Int32") return 4;
+  if (type == "UInt8") return 1;
+  throw std::runtime_error("unexpected type " + type);
+}
+
+// The values of one DataArray as doubles, from either encoding.
+std::vector<double> array_values(const Element& array, const XmlReader& reader) {
+  const std::string& type = array.attribute("type");
+  std::vector<double> out;
+  if (array.attribute("format") == "ascii") {
+    std::istringstream in(array.text);
+    double v;
+    while (in >> v) out.push_back(v);
+    return out;
+  }
+  EXPECT_EQ(array.attribute("format"), "appended");
+  const size_t offset = std::stoul(array.attribute("offset"));
+  const char* block = reader.text().data() + reader.appended_start() + offset;
+  uint64_t bytes;
+  std::memcpy(&bytes, block, sizeof bytes);
+  const size_t size = type_size(type);
+  if (bytes % size != 0) throw std::runtime_error("block size not a multiple of the type");
+  const char* data = block + sizeof bytes;
+  if (reader.appended_start() + offset + sizeof bytes + bytes > reader.text().size())
+    throw std::runtime_error("block runs past the end of the file");
+  for (size_t k = 0; k < bytes / size; ++k) {
+    const char* p = data + k * size;
+    if (type == "Float64") {
+      double v;
+      std::memcpy(&v, p, 8);
+      out.push_back(v);
+    } else if (type == "Float32") {
+      float v;
+      std::memcpy(&v, p, 4);
+      out.push_back(v);
+    } else if (type == "Int64") {
+      int64_t v;
+      std::memcpy(&v, p, 8);
+      out.push_back(static_cast<double>(v));
+    } else if (type == "Int32") {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      out.push_back(v);
+    } else {
+      out.push_back(static_cast<unsigned char>(*p));
+    }
+  }
+  return out;
+}
+
+const Element& array_named(const Element& parent, const std::string& name) {
+  for (const auto* a : parent.all("DataArray"))
+    if (a->attribute("Name") == name) return *a;
+  throw std::runtime_error("no DataArray " + name);
+}
+
+class VtkEncodings : public ::testing::TestWithParam<VtkEncoding> {};
+
+}  // namespace
+
+TEST_P(VtkEncodings, ImageDataArraysReadBackExactly) {
+  const int nx = 5, ny = 3;
+  const size_t n = nx * ny;
+  std::vector<double> depth(n), ux(n), uy(n);
+  std::vector<float> fill(n);
+  std::vector<uint8_t> type(n);
+  for (size_t i = 0; i < n; ++i) {
+    depth[i] = 0.1 * static_cast<double>(i) + 1.0 / 3.0;
+    fill[i] = static_cast<float>(i) / 7.0f;
+    type[i] = static_cast<uint8_t>(i % 4);
+    ux[i] = -static_cast<double>(i) * 1e-3;
+    uy[i] = 2.0 / (1.0 + static_cast<double>(i));
+  }
+  VtkImageData image({nx, ny, 1}, {0.0, -0.5, 0.0}, {0.01, 0.01, 0.01});
+  image.cell_data().add_scalars("depth", depth);
+  image.cell_data().add_scalars("fill", fill);
+  image.cell_data().add_scalars("cell_type", type);
+  image.cell_data().add_vectors("velocity", ux, uy);
+
+  const fs::path folder = fresh_folder("vti");
+  const fs::path path = folder / "field.vti";
+  std::string error;
+  ASSERT_TRUE(image.write(path.string(), GetParam(), &error)) << error;
+  EXPECT_EQ(files_in(folder), 1u);
+
+  XmlReader reader(read_all(path));
+  const auto root = reader.parse();
+  EXPECT_EQ(root->name, "VTKFile");
+  EXPECT_EQ(root->attribute("type"), "ImageData");
+  const Element& grid = root->child("ImageData");
+  EXPECT_EQ(grid.attribute("WholeExtent"), "0 5 0 3 0 0");
+  EXPECT_EQ(grid.attribute("Origin"), "0 -0.5 0");
+  EXPECT_EQ(grid.attribute("Spacing"), "0.01 0.01 0.01");
+  const Element& cells = grid.child("Piece").child("CellData");
+  ASSERT_EQ(cells.all("DataArray").size(), 4u);
+
+  const auto depth_read = array_values(array_named(cells, "depth"), reader);
+  ASSERT_EQ(depth_read.size(), n);
+  for (size_t i = 0; i < n; ++i) EXPECT_EQ(depth_read[i], depth[i]);
+  EXPECT_EQ(array_named(cells, "fill").attribute("type"), "Float32");
+  const auto fill_read = array_values(array_named(cells, "fill"), reader);
+  ASSERT_EQ(fill_read.size(), n);
+  for (size_t i = 0; i < n; ++i) EXPECT_EQ(static_cast<float>(fill_read[i]), fill[i]);
+  EXPECT_EQ(array_named(cells, "cell_type").attribute("type"), "UInt8");
+  const auto type_read = array_values(array_named(cells, "cell_type"), reader);
+  ASSERT_EQ(type_read.size(), n);
+  for (size_t i = 0; i < n; ++i) EXPECT_EQ(type_read[i], type[i]);
+  const Element& velocity = array_named(cells, "velocity");
+  EXPECT_EQ(velocity.attribute("NumberOfComponents"), "3");
+  const auto velocity_read = array_values(velocity, reader);
+  ASSERT_EQ(velocity_read.size(), 3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(velocity_read[3 * i], ux[i]);
+    EXPECT_EQ(velocity_read[3 * i + 1], uy[i]);
+    EXPECT_EQ(velocity_read[3 * i + 2], 0.0);
+  }
+  fs::remove_all(folder);
+}
+
+TEST_P(VtkEncodings, PolyDataOfDiscsReadsBack) {
+  const std::vector<double> x = {0.1, 0.2, 0.35}, y = {0.05, 0.15, 0.4};
+  const std::vector<double> radius = {0.01, 0.02, 0.005};
+  const std::vector<double> vx = {1, 2, 3}, vy = {-1, -2, -3};
+  const std::vector<int32_t> id = {7, 8, 9};
+  VtkPolyData discs(x, y);
+  discs.point_data().add_scalars("radius", radius);
+  discs.point_data().add_scalars("id", id);
+  discs.point_data().add_vectors("velocity", vx, vy);
+
+  const fs::path folder = fresh_folder("vtp");
+  const fs::path path = folder / "grains.vtp";
+  ASSERT_TRUE(discs.write(path.string(), GetParam()));
+  XmlReader reader(read_all(path));
+  const auto root = reader.parse();
+  EXPECT_EQ(root->attribute("type"), "PolyData");
+  const Element& piece = root->child("PolyData").child("Piece");
+  EXPECT_EQ(piece.attribute("NumberOfPoints"), "3");
+  EXPECT_EQ(piece.attribute("NumberOfVerts"), "3");
+  const auto points = array_values(piece.child("Points").child("DataArray"), reader);
+  ASSERT_EQ(points.size(), 9u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(points[3 * i], x[i]);
+    EXPECT_EQ(points[3 * i + 1], y[i]);
+    EXPECT_EQ(points[3 * i + 2], 0.0);
+  }
+  const auto r = array_values(array_named(piece.child("PointData"), "radius"), reader);
+  ASSERT_EQ(r, radius);
+  EXPECT_EQ(array_values(array_named(piece.child("PointData"), "id"), reader),
+            (std::vector<double>{7, 8, 9}));
+  EXPECT_EQ(array_values(array_named(piece.child("PointData"), "velocity"), reader).size(), 9u);
+  const auto connectivity = array_values(array_named(piece.child("Verts"), "connectivity"), reader);
+  const auto offsets = array_values(array_named(piece.child("Verts"), "offsets"), reader);
+  EXPECT_EQ(connectivity, (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(offsets, (std::vector<double>{1, 2, 3}));
+  fs::remove_all(folder);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothEncodings, VtkEncodings,
+                         ::testing::Values(VtkEncoding::kRawAppended, VtkEncoding::kAscii));
+
+TEST(Vtk, ThreeDimensionalExtentAndEmptyPolyData) {
+  VtkImageData volume({2, 3, 4}, {0, 0, 0}, {1, 1, 1});
+  volume.cell_data().add_scalars("p", std::vector<double>(24, 1.0));
+  XmlReader reader(volume.to_string());
+  const auto root = reader.parse();
+  EXPECT_EQ(root->child("ImageData").attribute("WholeExtent"), "0 2 0 3 0 4");
+  EXPECT_EQ(
+      array_values(root->child("ImageData").child("Piece").child("CellData").child("DataArray"),
+                   reader)
+          .size(),
+      24u);
+
+  VtkPolyData none(std::vector<double>{}, std::vector<double>{});
+  XmlReader empty_reader(none.to_string());
+  const auto empty_root = empty_reader.parse();
+  EXPECT_EQ(empty_root->child("PolyData").child("Piece").attribute("NumberOfPoints"), "0");
+}
+
+TEST(Vtk, NamesAreEscapedInTheXml) {
+  VtkImageData image({1, 1, 1}, {0, 0, 0}, {1, 1, 1});
+  image.cell_data().add_scalars("a<b & \"c\"", std::vector<double>{1.0});
+  XmlReader reader(image.to_string(VtkEncoding::kAscii));
+  const auto root = reader.parse();
+  EXPECT_EQ(root->child("ImageData")
+                .child("Piece")
+                .child("CellData")
+                .child("DataArray")
+                .attribute("Name"),
+            "a<b & \"c\"");
+}
+
+TEST(Vtk, WrongSizesAndDuplicateNamesThrow) {
+  VtkImageData image({4, 2, 1}, {0, 0, 0}, {1, 1, 1});
+  EXPECT_THROW(image.cell_data().add_scalars("short", std::vector<double>(7)),
+               std::invalid_argument);
+  image.cell_data().add_scalars("ok", std::vector<double>(8));
+  EXPECT_THROW(image.cell_data().add_scalars("ok", std::vector<double>(8)), std::invalid_argument);
+  EXPECT_THROW(image.cell_data().add_vectors("v", std::vector<double>(8), std::vector<double>(7)),
+               std::invalid_argument);
+  EXPECT_THROW(VtkImageData({0, 1, 1}, {0, 0, 0}, {1, 1, 1}), std::invalid_argument);
+  EXPECT_THROW(VtkPolyData(std::vector<double>(3), std::vector<double>(2)), std::invalid_argument);
+}
+
+TEST(Vtk, WriteToAMissingFolderFailsCleanly) {
+  const fs::path folder = fresh_folder("missing");
+  VtkImageData image({1, 1, 1}, {0, 0, 0}, {1, 1, 1});
+  std::string error;
+  EXPECT_FALSE(
+      image.write((folder / "nope" / "a.vti").string(), VtkEncoding::kRawAppended, &error));
+  EXPECT_FALSE(error.empty());
+  EXPECT_EQ(files_in(folder), 0u);
+  fs::remove_all(folder);
+}
+
+TEST(Pvd, SeriesIsRewrittenReadablyAfterEveryFrame) {
+  const fs::path folder = fresh_folder("pvd");
+  PvdSeries series((folder / "fields.pvd").string());
+  for (int k = 0; k < 3; ++k) {
+    const std::string name = "fields_" + std::to_string(k) + ".vti";
+    // The first frame by a relative name, the others by absolute paths.
+    const std::string dataset = k == 0 ? name : (folder / name).string();
+    std::string error;
+    ASSERT_TRUE(series.add(0.125 * k, dataset, &error)) << error;
+    // After each frame the file on disk is a complete series of k + 1 frames.
+    XmlReader reader(read_all(folder / "fields.pvd"));
+    const auto root = reader.parse();
+    EXPECT_EQ(root->attribute("type"), "Collection");
+    const auto datasets = root->child("Collection").all("DataSet");
+    ASSERT_EQ(datasets.size(), static_cast<size_t>(k + 1));
+    for (int j = 0; j <= k; ++j) {
+      EXPECT_EQ(datasets[j]->attribute("file"), "fields_" + std::to_string(j) + ".vti");
+      EXPECT_EQ(std::stod(datasets[j]->attribute("timestep")), 0.125 * j);
+    }
+    EXPECT_EQ(files_in(folder), 1u);  // no temporary left beside it
+  }
+  fs::remove_all(folder);
+}
+
+TEST(Pvd, FailedRewriteKeepsTheEntriesInStepWithTheDisk) {
+  const fs::path folder = fresh_folder("pvd_fail");
+  PvdSeries series((folder / "gone" / "fields.pvd").string());
+  EXPECT_FALSE(series.add(0.0, "a.vti"));
+  EXPECT_TRUE(series.entries().empty());
+  fs::remove_all(folder);
+}
