@@ -17,7 +17,8 @@ namespace cosim {
 namespace pb = google::protobuf;
 
 struct LoadedScene::Locations {
-  std::unique_ptr<pb::TextFormat::ParseInfoTree> tree = std::make_unique<pb::TextFormat::ParseInfoTree>();
+  std::unique_ptr<pb::TextFormat::ParseInfoTree> tree =
+      std::make_unique<pb::TextFormat::ParseInfoTree>();
 };
 
 namespace {
@@ -68,17 +69,30 @@ std::string known_fields(const pb::Descriptor* type) {
 
 class CollectingErrors : public pb::io::ErrorCollector {
  public:
-  explicit CollectingErrors(std::string file) : file_(std::move(file)) {}
+  CollectingErrors(std::string file, const std::string& text)
+      : file_(std::move(file)), text_(text) {}
   void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
     if (!first_.empty()) return;  // the first error is the one that explains the rest
     first_ = file_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) +
              ": syntax error: " + message;
+    // Quote the line itself: parser messages do not always name the field.
+    const std::string source = source_line(line);
+    if (!source.empty()) first_ += "\n  " + source;
   }
   void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
   const std::string& first() const { return first_; }
 
  private:
+  std::string source_line(int line) const {
+    std::stringstream in(text_);
+    std::string content;
+    for (int i = 0; i <= line && std::getline(in, content); ++i) {
+    }
+    const auto start = content.find_first_not_of(" \t");
+    return start == std::string::npos ? "" : content.substr(start);
+  }
   std::string file_;
+  const std::string& text_;
   std::string first_;
 };
 
@@ -90,7 +104,7 @@ LoadedScene parse_text(const std::string& text, const std::string& name,
   if (loaded.directory.empty()) loaded.directory = ".";
   auto locations = std::make_shared<LoadedScene::Locations>();
 
-  CollectingErrors errors(name);
+  CollectingErrors errors(name, text);
   pb::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(locations->tree.get());

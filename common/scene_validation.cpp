@@ -56,7 +56,9 @@ void check_time(Problems& problems, const scene::Scene& scene, const std::string
   }
 }
 
-bool inside(double v, double lo, double hi) { return v >= lo && v <= hi; }
+bool inside(double v, double lo, double hi) {
+  return v >= lo && v <= hi;
+}
 
 void check_walls(Problems& problems, const scene::Domain& domain) {
   using scene::WallKind;
@@ -86,8 +88,7 @@ void check_walls(Problems& problems, const scene::Domain& domain) {
   if (bottom_periodic != top_periodic) {
     problems.add("domain.bottom.kind", "PERIODIC must be set on both bottom and top");
   }
-  if (domain.left().kind() == scene::VELOCITY_INLET &&
-      !(std::abs(domain.left().velocity()) > 0)) {
+  if (domain.left().kind() == scene::VELOCITY_INLET && !(std::abs(domain.left().velocity()) > 0)) {
     problems.add("domain.left.velocity", "a velocity inlet needs a non-zero velocity (m/s)");
   }
 }
@@ -111,8 +112,8 @@ void check_fluid(Problems& problems, const scene::Scene& scene) {
       problems.add(field, "needs x0 < x1 and y0 < y1");
     }
     if (box.x0() < 0 || box.x1() > domain.length() * (1 + 1e-12) || box.y0() < 0) {
-      problems.add(field, "lies outside the domain [0, " + Problems::format(domain.length()) +
-                              "] m");
+      problems.add(field,
+                   "lies outside the domain [0, " + Problems::format(domain.length()) + "] m");
     }
     if (box.y1() > domain.height() * (1 + 1e-12)) {
       problems.add(field + ".y1", "water " + Problems::format(box.y1()) +
@@ -136,7 +137,8 @@ void check_fluid(Problems& problems, const scene::Scene& scene) {
     problems.require_positive("fluid.resolution.reference_length", res.reference_length(), "m");
   }
   if (res.has_mach() && !(res.mach() > 0 && res.mach() < 1)) {
-    problems.add("fluid.resolution.mach", "must lie in (0, 1), got " + Problems::format(res.mach()));
+    problems.add("fluid.resolution.mach",
+                 "must lie in (0, 1), got " + Problems::format(res.mach()));
   }
   if (res.has_peak_velocity()) {
     problems.require_positive("fluid.resolution.peak_velocity", res.peak_velocity(), "m/s");
@@ -161,8 +163,8 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
   const auto& contact = grains.contact();
   problems.require_positive("grains.contact.k_n", contact.k_n(), "N/m per m");
   if (!(contact.alpha() >= 0 && contact.alpha() < 1)) {
-    problems.add("grains.contact.alpha", "damping ratio must lie in [0, 1), got " +
-                                             Problems::format(contact.alpha()));
+    problems.add("grains.contact.alpha",
+                 "damping ratio must lie in [0, 1), got " + Problems::format(contact.alpha()));
   }
   problems.require_non_negative("grains.contact.beta", contact.beta());
   problems.require_non_negative("grains.contact.mu", contact.mu());
@@ -184,7 +186,8 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
     problems.require_positive("grains.sample.beta_a", s.beta_a(), "shape parameter");
     problems.require_positive("grains.sample.beta_b", s.beta_b(), "shape parameter");
     problems.require_positive("grains.sample.column_width", s.column_width(), "m");
-    if (s.count() <= 0) problems.require_positive("grains.sample.column_height", s.column_height(), "m");
+    if (s.count() <= 0)
+      problems.require_positive("grains.sample.column_height", s.column_height(), "m");
     if (s.count() < 0) problems.add("grains.sample.count", "must be zero (derived) or positive");
     if (s.x0() < 0 || s.x0() + s.column_width() > domain.length()) {
       problems.add("grains.sample.column_width", "the column [" + Problems::format(s.x0()) + ", " +
@@ -201,9 +204,9 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
       for (const auto& g : records) {
         if (g.x - g.r < 0 || g.x + g.r > domain.length() || g.y - g.r < 0 ||
             g.y + g.r > domain.height()) {
-          problems.add("grains.grain_file", "grain " + std::to_string(g.id) + " at (" +
-                                                Problems::format(g.x) + ", " +
-                                                Problems::format(g.y) + ") m lies outside the domain");
+          problems.add("grains.grain_file",
+                       "grain " + std::to_string(g.id) + " at (" + Problems::format(g.x) + ", " +
+                           Problems::format(g.y) + ") m lies outside the domain");
           break;
         }
       }
@@ -220,12 +223,13 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
 
 void check_coupling(Problems& problems, const scene::Scene& scene) {
   const auto& coupling = scene.coupling();
-  if (coupling.substeps() < 0) problems.add("coupling.substeps", "must be 0 (automatic) or positive");
+  if (coupling.substeps() < 0)
+    problems.add("coupling.substeps", "must be 0 (automatic) or positive");
   if (coupling.has_hydraulic_radius_factor() &&
       !(coupling.hydraulic_radius_factor() > 0 && coupling.hydraulic_radius_factor() <= 1)) {
-    problems.add("coupling.hydraulic_radius_factor", "kappa must lie in (0, 1], got " +
-                                                         Problems::format(
-                                                             coupling.hydraulic_radius_factor()));
+    problems.add(
+        "coupling.hydraulic_radius_factor",
+        "kappa must lie in (0, 1], got " + Problems::format(coupling.hydraulic_radius_factor()));
   }
 }
 
@@ -254,8 +258,8 @@ void check_outputs(Problems& problems, const scene::Scene& scene) {
     const auto& probe = outputs.probes(i);
     const std::string field = "outputs.probes[" + std::to_string(i) + "]";
     if (!std::regex_match(probe.name(), name_pattern)) {
-      problems.add(field + ".name", "'" + probe.name() +
-                                        "' is not a valid column name (letters, digits and _)");
+      problems.add(field + ".name",
+                   "'" + probe.name() + "' is not a valid column name (letters, digits and _)");
     } else if (!names.insert(probe.name()).second) {
       problems.add(field + ".name", "probe name '" + probe.name() + "' is used twice");
     }

@@ -56,8 +56,8 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
     d.has_grains = true;
     const auto& grains = scene.grains();
     d.smallest_radius = smallest_grain_radius(loaded);
-    const double grain_mass = grains.material().density() * M_PI * d.smallest_radius *
-                              d.smallest_radius;
+    const double grain_mass =
+        grains.material().density() * M_PI * d.smallest_radius * d.smallest_radius;
     d.dem_critical_dt =
         dem_critical_time_step(grains.contact().k_n(), 0.5 * grain_mass, grains.contact().alpha());
     d.dem_dt_fraction = grains.dem().has_max_dt_fraction()
@@ -76,8 +76,7 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
       if (scene.coupling().has_hydraulic_radius_factor()) {
         d.hydraulic_radius_factor = scene.coupling().hydraulic_radius_factor();
       } else {
-        d.hydraulic_radius_factor =
-            has_several_grains(loaded) ? std::min(1.0, kappa_for_gap) : 1.0;
+        d.hydraulic_radius_factor = has_several_grains(loaded) ? std::min(1.0, kappa_for_gap) : 1.0;
       }
       d.fluid_gap_cells = 2.0 * d.smallest_radius * (1.0 - d.hydraulic_radius_factor) / dx;
     } else {
@@ -114,8 +113,8 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
                                   : bgk   ? t.bgk_tau_margin_warning
                                           : t.trt_tau_margin_warning;
     const std::string op = std::string(bgk ? "BGK" : "TRT") + (subgrid ? "+Smagorinsky" : "");
-    const std::string tau_text = fmt("tau = %.6g", u.tau) + " (tau - 1/2 = " + fmt("%.3g", margin) +
-                                 ") for " + op;
+    const std::string tau_text =
+        fmt("tau = %.6g", u.tau) + " (tau - 1/2 = " + fmt("%.3g", margin) + ") for " + op;
     if (margin <= margin_error) {
       refuse("fluid.kinematic_viscosity",
              tau_text + " is below the stable margin " + fmt("%.3g", margin_error) +
@@ -124,7 +123,9 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
     } else if (margin < margin_warning) {
       warn("fluid.kinematic_viscosity",
            tau_text + " is close to 1/2 (margin " + fmt("%.3g", margin_warning) +
-               "); expect noise. Smagorinsky or TRT helps.");
+               "); expect noise." +
+               (subgrid ? std::string(" Raise the Mach number or the viscosity if it shows.")
+                        : std::string(" Fix: switch on fluid.collision.smagorinsky.")));
     }
     if (u.mach > t.mach_error) {
       refuse("fluid.resolution.mach", fmt("peak Mach %.3g", u.mach) + " exceeds " +
@@ -158,11 +159,11 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
   }
   if (d.has_grains) {
     if (d.dem_dt > d.dem_dt_fraction * d.dem_critical_dt * (1 + 1e-12)) {
-      refuse("coupling.substeps",
-             fmt("the DEM step %.3g s", d.dem_dt) + fmt(" is %.3g", d.dem_dt / d.dem_critical_dt) +
-                 " of the critical step " + fmt("%.3g s", d.dem_critical_dt) +
-                 fmt(", above the allowed fraction %.3g", d.dem_dt_fraction) +
-                 ". Fix: raise coupling.substeps or set it to 0 (automatic).");
+      refuse("coupling.substeps", fmt("the DEM step %.3g s", d.dem_dt) +
+                                      fmt(" is %.3g", d.dem_dt / d.dem_critical_dt) +
+                                      " of the critical step " + fmt("%.3g s", d.dem_critical_dt) +
+                                      fmt(", above the allowed fraction %.3g", d.dem_dt_fraction) +
+                                      ". Fix: raise coupling.substeps or set it to 0 (automatic).");
     }
     if (d.lattice && d.fluid_gap_cells + 1e-9 < t.min_fluid_gap_cells &&
         scene.coupling().has_hydraulic_radius_factor()) {
@@ -175,7 +176,8 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
     }
     if (d.lattice && d.hydraulic_radius_factor < 0.5) {
       refuse("fluid.resolution.cells_per_reference",
-             fmt("the grains are resolved too coarsely: kappa would be %.3g", d.hydraulic_radius_factor) +
+             fmt("the grains are resolved too coarsely: kappa would be %.3g",
+                 d.hydraulic_radius_factor) +
                  " to keep 2 fluid cells between touching grains. Fix: refine the lattice.");
     }
   }

@@ -53,12 +53,12 @@ struct DerivedParameters {
 
   // Grains.
   bool has_grains = false;
-  double smallest_radius = 0;   // m
-  double dem_critical_dt = 0;   // s, stiffest (smallest) grain-grain contact
-  double dem_dt_fraction = 0;   // allowed fraction of the critical step
-  double dem_dt = 0;            // s, chosen DEM step
-  int dem_substeps = 0;         // per fluid step (1 for dry scenes)
-  int64_t dem_steps = 0;        // for dry scenes
+  double smallest_radius = 0;          // m
+  double dem_critical_dt = 0;          // s, stiffest (smallest) grain-grain contact
+  double dem_dt_fraction = 0;          // allowed fraction of the critical step
+  double dem_dt = 0;                   // s, chosen DEM step
+  int dem_substeps = 0;                // per fluid step (1 for dry scenes)
+  int64_t dem_steps = 0;               // for dry scenes
   double hydraulic_radius_factor = 1;  // kappa, chosen or given
   double fluid_gap_cells = 0;          // between the two smallest touching grains
 };

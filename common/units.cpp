@@ -21,7 +21,9 @@ double to_seconds(const scene::Time& time, const scene::Scene& scene) {
   return 0.0;
 }
 
-int64_t to_steps(double seconds, double dt) { return std::llround(seconds / dt); }
+int64_t to_steps(double seconds, double dt) {
+  return std::llround(seconds / dt);
+}
 
 LatticeUnits derive_lattice_units(const scene::Scene& scene) {
   LatticeUnits u;

@@ -17,11 +17,11 @@ struct LatticeUnits {
   double rho_reference = 0;  // kg/m^3 per unit lattice density
   int nx = 0, ny = 0;        // lattice size, cells
 
-  double tau = 0;            // relaxation time from the physical viscosity
-  double nu_lattice = 0;     // (tau - 1/2)/3
-  double g_lattice = 0;      // lattice gravity magnitude (points -y)
-  double peak_velocity = 0;  // m/s, expected
-  double mach = 0;           // peak lattice speed over c_s
+  double tau = 0;                    // relaxation time from the physical viscosity
+  double nu_lattice = 0;             // (tau - 1/2)/3
+  double g_lattice = 0;              // lattice gravity magnitude (points -y)
+  double peak_velocity = 0;          // m/s, expected
+  double mach = 0;                   // peak lattice speed over c_s
   double hydrostatic_variation = 0;  // 3*g*h in lattice units over h0
 
   double gravity = 0;  // m/s^2

@@ -90,14 +90,14 @@ void print_check(const cosim::LoadedScene& loaded) {
               d.end_seconds / cosim::reference_time(scene), cosim::reference_time(scene));
   if (d.lattice) {
     const auto& u = *d.lattice;
-    std::printf("lattice: %d x %d cells, dx = %.6g m, dt = %.6g s, %lld steps\n", u.nx, u.ny,
-                u.dx, u.dt, static_cast<long long>(d.fluid_steps));
-    std::printf("relaxation: tau = %.6g, lattice viscosity = %.6g, lattice gravity = %.6g\n",
-                u.tau, u.nu_lattice, u.g_lattice);
-    std::printf("expected peak velocity: %.4g m/s (%s), Mach = %.4g\n", u.peak_velocity,
-                scene.fluid().resolution().has_peak_velocity() ? "given"
-                                                               : "2*sqrt(g*h0), dry-bed front",
-                u.mach);
+    std::printf("lattice: %d x %d cells, dx = %.6g m, dt = %.6g s, %lld steps\n", u.nx, u.ny, u.dx,
+                u.dt, static_cast<long long>(d.fluid_steps));
+    std::printf("relaxation: tau = %.6g, lattice viscosity = %.6g, lattice gravity = %.6g\n", u.tau,
+                u.nu_lattice, u.g_lattice);
+    std::printf(
+        "expected peak velocity: %.4g m/s (%s), Mach = %.4g\n", u.peak_velocity,
+        scene.fluid().resolution().has_peak_velocity() ? "given" : "2*sqrt(g*h0), dry-bed front",
+        u.mach);
     std::printf("hydrostatic density variation over h0: %.4g%%\n", 100 * u.hydrostatic_variation);
     std::printf("memory estimate: %.1f MiB\n", d.memory_bytes / (1024.0 * 1024.0));
   } else if (scene.has_fluid()) {
@@ -106,14 +106,16 @@ void print_check(const cosim::LoadedScene& loaded) {
   if (d.has_grains) {
     std::printf("grains: engine %s, smallest radius %.4g m\n", scene.grains().engine().c_str(),
                 d.smallest_radius);
-    std::printf("DEM: critical step %.4g s, step %.4g s (%.3g of critical, allowed %.3g), "
-                "%d sub-steps per fluid step\n",
-                d.dem_critical_dt, d.dem_dt, d.dem_dt / d.dem_critical_dt, d.dem_dt_fraction,
-                d.dem_substeps);
+    std::printf(
+        "DEM: critical step %.4g s, step %.4g s (%.3g of critical, allowed %.3g), "
+        "%d sub-steps per fluid step\n",
+        d.dem_critical_dt, d.dem_dt, d.dem_dt / d.dem_critical_dt, d.dem_dt_fraction,
+        d.dem_substeps);
     if (d.lattice) {
-      std::printf("hydraulic radius factor kappa = %.4g (%.3g fluid cells between the smallest "
-                  "touching grains)\n",
-                  d.hydraulic_radius_factor, d.fluid_gap_cells);
+      std::printf(
+          "hydraulic radius factor kappa = %.4g (%.3g fluid cells between the smallest "
+          "touching grains)\n",
+          d.hydraulic_radius_factor, d.fluid_gap_cells);
     } else {
       std::printf("DEM steps: %lld\n", static_cast<long long>(d.dem_steps));
     }

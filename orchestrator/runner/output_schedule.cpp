@@ -23,9 +23,8 @@ OutputSchedule make_output_schedule(const scene::Scene& scene, double dt) {
   s.total_steps = std::max<int64_t>(1, to_steps(to_seconds(scene.run().end(), scene), dt));
   const bool has_probe_interval =
       outputs.probe_interval().has_t() || outputs.probe_interval().has_seconds();
-  s.probe_every = has_probe_interval
-                      ? to_steps(to_seconds(outputs.probe_interval(), scene), dt)
-                      : s.total_steps / kDefaultProbeRows;
+  s.probe_every = has_probe_interval ? to_steps(to_seconds(outputs.probe_interval(), scene), dt)
+                                     : s.total_steps / kDefaultProbeRows;
   s.probe_every = std::max<int64_t>(1, s.probe_every);
   if (outputs.field_interval().has_t() || outputs.field_interval().has_seconds()) {
     s.field_every = std::max<int64_t>(1, to_steps(to_seconds(outputs.field_interval(), scene), dt));

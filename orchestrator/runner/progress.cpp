@@ -36,8 +36,9 @@ void ProgressDisplay::update(int64_t step, double T, const std::string& diagnost
   const auto now = std::chrono::steady_clock::now();
   const double fraction = static_cast<double>(step) / static_cast<double>(total_);
   const int decile = static_cast<int>(fraction * 10);
-  const bool redraw = terminal_ ? now - last_draw_ > std::chrono::milliseconds(200) || step == total_
-                                : decile != last_decile_;
+  const bool redraw = terminal_
+                          ? now - last_draw_ > std::chrono::milliseconds(200) || step == total_
+                          : decile != last_decile_;
   if (!redraw) return;
   last_draw_ = now;
   last_decile_ = decile;

@@ -2,14 +2,16 @@
 
 #include <filesystem>
 
-#include "io/atomic_file.h"
 #include "bad_input.h"
+#include "io/atomic_file.h"
 
 namespace cosim {
 
 namespace fs = std::filesystem;
 
-std::string default_run_folder(const std::string& scene_name) { return "runs/" + scene_name; }
+std::string default_run_folder(const std::string& scene_name) {
+  return "runs/" + scene_name;
+}
 
 void prepare_run_folder(const std::string& folder) {
   std::error_code ec;
@@ -17,8 +19,9 @@ void prepare_run_folder(const std::string& folder) {
     if (!fs::is_directory(folder, ec)) throw BadInput(folder + ": exists and is not a folder");
     const bool empty = fs::is_empty(folder, ec);
     if (!empty && !fs::exists(fs::path(folder) / kRunMarker, ec)) {
-      throw BadInput(folder + ": folder exists and does not hold an earlier run; refusing to "
-                              "write into it (choose another --out)");
+      throw BadInput(folder +
+                     ": folder exists and does not hold an earlier run; refusing to "
+                     "write into it (choose another --out)");
     }
     fs::remove_all(folder, ec);
     if (ec) throw BadInput(folder + ": cannot clear the earlier run: " + ec.message());

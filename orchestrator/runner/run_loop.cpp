@@ -6,18 +6,18 @@
 #include <fstream>
 #include <memory>
 
-#include "io/atomic_file.h"
 #include "bad_input.h"
-#include "io/csv.h"
 #include "fluid_model.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
 #include "io/json.h"
 #include "io/number_format.h"
+#include "io/vtk.h"
 #include "output_schedule.h"
 #include "progress.h"
 #include "run_folder.h"
 #include "stability_guard.h"
 #include "units.h"
-#include "io/vtk.h"
 
 namespace cosim {
 
@@ -156,7 +156,8 @@ int run_fluid_scene(const LoadedScene& loaded, const RunOptions& options,
                     model->surface_profile());
     }
     if (auto it = schedule.snapshots.find(s); it != schedule.snapshots.end()) {
-      const std::string path = (folder / "snapshots" / ("snapshot_" + it->second + ".png")).string();
+      const std::string path =
+          (folder / "snapshots" / ("snapshot_" + it->second + ".png")).string();
       if (!model->write_snapshot_png(path)) throw RunFailure(path + ": cannot write snapshot");
     }
     if (series && schedule.field_due(s)) {
@@ -175,8 +176,9 @@ int run_fluid_scene(const LoadedScene& loaded, const RunOptions& options,
       write_outputs(step);
       const double T = static_cast<double>(step) * dt / reference_time;
       progress.update(step, T,
-                      "mass drift " + fmt("%.1e", (diagnostics.total_mass - initial_mass) /
-                                                       (initial_mass != 0 ? initial_mass : 1)) +
+                      "mass drift " +
+                          fmt("%.1e", (diagnostics.total_mass - initial_mass) /
+                                          (initial_mass != 0 ? initial_mass : 1)) +
                           " Ma " + fmt("%.3f", diagnostics.peak_mach));
     }
     step = schedule.total_steps;
@@ -186,8 +188,9 @@ int run_fluid_scene(const LoadedScene& loaded, const RunOptions& options,
     exit_code = kExitRunFailure;
   }
   const double wall = progress.elapsed_seconds();
-  progress.finish(exit_code == kExitDone ? "done in " + format_duration(wall)
-                                         : "FAILED at step " + std::to_string(step) + ": " + reason);
+  progress.finish(exit_code == kExitDone
+                      ? "done in " + format_duration(wall)
+                      : "FAILED at step " + std::to_string(step) + ": " + reason);
 
   diagnostics = model->diagnostics();
   summary.set("status", status);
@@ -201,8 +204,9 @@ int run_fluid_scene(const LoadedScene& loaded, const RunOptions& options,
   auto& conservation = summary.object("conservation");
   conservation.set("initial_mass_kg_per_m", initial_mass);
   conservation.set("final_mass_kg_per_m", diagnostics.total_mass);
-  conservation.set("relative_mass_drift",
-                   initial_mass != 0 ? (diagnostics.total_mass - initial_mass) / initial_mass : 0.0);
+  conservation.set(
+      "relative_mass_drift",
+      initial_mass != 0 ? (diagnostics.total_mass - initial_mass) / initial_mass : 0.0);
   auto& facts = summary.object("fluid");
   for (const auto& [key, value] : model->summary_facts()) facts.set(key, value);
   if (!summary.write((folder / "summary.json").string(), &error)) {
