@@ -1,0 +1,948 @@
+#include "free_surface_lbm.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "lbm_collision.h"
+#include "lbm_d2q9.h"
+
+namespace cosim::fluid {
+namespace {
+
+using namespace d2q9;
+
+// Node kinds in the low nibble of the node byte. Real cells use the CellType
+// values; the ghost layer around the domain carries the boundary kinds.
+enum NodeKind : uint8_t {
+  kNodeGas = 0,
+  kNodeInterface = 1,
+  kNodeFluid = 2,
+  kNodeObstacle = 3,
+  kNodeGrain = 4,
+  kNodeWallNoSlip = 5,
+  kNodeWallFreeSlipY = 6,  // wall of normal y (bottom, top)
+  kNodeWallFreeSlipX = 7,  // wall of normal x (left, right)
+  kNodeInlet = 8,
+  kNodeOutlet = 9,
+};
+constexpr uint8_t kKindMask = 0x0F;
+// Fluid cell whose eight neighbours are all fluid: the branch-free kernel applies.
+constexpr uint8_t kBulkBit = 0x10;
+// Interface classes of Thuerey's refined mass exchange.
+constexpr uint8_t kNoFluidNeighboursBit = 0x20;
+constexpr uint8_t kNoGasNeighboursBit = 0x40;
+constexpr uint8_t kBulkFluid = kNodeFluid | kBulkBit;
+
+// Tiles of the activity map. Wide tiles keep the streams of the pull kernel long.
+constexpr int kTileX = 128;
+constexpr int kTileY = 8;
+
+inline bool is_liquid(uint8_t node) {
+  const uint8_t kind = node & kKindMask;
+  return kind == kNodeFluid || kind == kNodeInterface;
+}
+
+// 0 standard, 1 no fluid neighbours, 2 no gas neighbours.
+inline int interface_class(uint8_t node) {
+  if ((node & kNoFluidNeighboursBit) && !(node & kNoGasNeighboursBit)) return 1;
+  if ((node & kNoGasNeighboursBit) && !(node & kNoFluidNeighboursBit)) return 2;
+  return 0;
+}
+
+// Thuerey (2007) table 4.1: a cell without fluid neighbours only gives, a
+// cell without gas neighbours only receives. The table is antisymmetric, so
+// what one cell gains its neighbour loses.
+inline double refined_exchange(int class_self, int class_other, double f_in, double f_out) {
+  if (class_self == class_other) return f_in - f_out;
+  switch (class_self) {
+    case 0:
+      return class_other == 1 ? f_in : -f_out;
+    case 1:
+      return -f_out;
+    default:
+      return f_in;
+  }
+}
+
+struct TileOutput {
+  double peak_speed2 = 0;
+  double inflow = 0;
+  int64_t updates = 0;
+  std::vector<int64_t> to_fluid;
+  std::vector<int64_t> to_gas;
+};
+
+template <typename Real>
+class FreeSurfaceLbm final : public LbmEngine {
+ public:
+  explicit FreeSurfaceLbm(const LbmConfig& config);
+
+  void initialise(const std::vector<double>& fill, const std::vector<uint8_t>& obstacle) override;
+  void initialise_uniform(double density, double ux, double uy) override;
+  void step() override;
+  int64_t step_count() const override { return steps_; }
+  const LbmConfig& config() const override { return config_; }
+  StoragePrecision precision() const override {
+    return sizeof(Real) == sizeof(double) ? StoragePrecision::kDouble : StoragePrecision::kFloat;
+  }
+  std::string description() const override;
+  CellState cell(int x, int y) const override;
+  std::vector<double> fill_field() const override;
+  std::vector<CellType> type_field() const override;
+  void macroscopic_fields(std::vector<double>& density, std::vector<double>& ux,
+                          std::vector<double>& uy) const override;
+  double total_mass() const override;
+  double mass_ledger() const override { return ledger_; }
+  double boundary_inflow() const override { return boundary_inflow_; }
+  double peak_speed() const override { return peak_speed_; }
+  int64_t active_cells() const override { return active_cells_; }
+  int64_t total_cell_updates() const override { return total_updates_; }
+  bool finite() const override { return finite_; }
+
+ private:
+  size_t index(int x, int y) const { return static_cast<size_t>(y + 1) * width_ + (x + 1); }
+  int cell_x(size_t c) const { return static_cast<int>(c % width_) - 1; }
+  int cell_y(size_t c) const { return static_cast<int>(c / width_) - 1; }
+  size_t tile_of(size_t c) const {
+    return static_cast<size_t>(cell_y(c) / kTileY) * tiles_x_ + cell_x(c) / kTileX;
+  }
+  // Real cell behind an index, following periodic edges; -1 for a wall ghost.
+  int64_t resolve(size_t c) const;
+  uint8_t kind(size_t c) const { return node_[c] & kKindMask; }
+
+  // Distribution q of cell c in buffer b, as stored: the deviation f - w
+  // from the rest state (better resolved in float, and all arithmetic stays
+  // on deviations so that round-off scales with them).
+  double load_shifted(int b, int q, size_t c) const {
+    return static_cast<double>(f_[b][q * cells_ + c]);
+  }
+  void store_shifted(int b, int q, size_t c, double value) {
+    f_[b][q * cells_ + c] = static_cast<Real>(value);
+  }
+  CellMoments moments(int b, size_t c) const;
+  void set_equilibrium(int b, size_t c, double rho, double ux, double uy, bool at_rest_under_force);
+
+  void setup_ghosts();
+  void sync_periodic_ghosts(int b);
+  void refresh_flags(size_t c);
+  void refresh_all_flags();
+  void set_kind(size_t c, uint8_t new_kind);
+
+  template <CollisionKind Op, bool Smag>
+  void run_kernel();
+  // Returns the largest squared speed of the run.
+  template <CollisionKind Op, bool Smag>
+  double bulk_run(size_t begin, size_t end);
+  template <CollisionKind Op, bool Smag>
+  void update_cell(size_t c, TileOutput& out);
+
+  void convert_cells();
+  double liquid_fraction(size_t c) const;  // in the new buffer, during conversions
+  void distribute_excess(size_t c, double excess, bool filled);
+
+  LbmConfig config_;
+  RelaxationParameters relaxation_;
+  int nx_, ny_;
+  size_t width_, height_, cells_;
+  int tiles_x_, tiles_y_;
+  int threads_;
+  bool periodic_x_, periodic_y_;
+  std::array<int64_t, kQ> offset_{};
+  std::vector<Real> f_[2];
+  std::vector<double> fill_[2];
+  std::vector<double> mass_;
+  std::vector<uint8_t> node_;
+  std::vector<uint8_t> scratch_;  // conversion markers, always zero between steps
+  std::vector<double> inlet_velocity_;  // per row
+  std::vector<std::pair<size_t, size_t>> periodic_ghosts_;  // (ghost, real partner)
+  std::vector<int> tile_liquid_;
+  std::vector<TileOutput> tile_out_;
+  std::vector<size_t> active_tiles_;
+  std::vector<size_t> changed_;
+  int cur_ = 0;
+  int64_t steps_ = 0;
+  double ledger_ = 0;
+  double boundary_inflow_ = 0;
+  double peak_speed_ = 0;
+  int64_t active_cells_ = 0;
+  int64_t total_updates_ = 0;
+  bool finite_ = true;
+};
+
+template <typename Real>
+FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
+    : config_(config), nx_(config.nx), ny_(config.ny) {
+  if (nx_ < 2 || ny_ < 2) throw std::invalid_argument("lattice must be at least 2x2 cells");
+  if (config.tau <= 0.5) throw std::invalid_argument("tau must exceed 1/2");
+  periodic_x_ = config.left == BoundaryKind::kPeriodic || config.right == BoundaryKind::kPeriodic;
+  periodic_y_ = config.bottom == BoundaryKind::kPeriodic || config.top == BoundaryKind::kPeriodic;
+  if (periodic_x_ && (config.left != config.right))
+    throw std::invalid_argument("periodic edges must be set on both left and right");
+  if (periodic_y_ && (config.bottom != config.top))
+    throw std::invalid_argument("periodic edges must be set on both bottom and top");
+  if (config.right == BoundaryKind::kVelocityInlet || config.left == BoundaryKind::kPressureOutlet ||
+      config.bottom == BoundaryKind::kVelocityInlet || config.top == BoundaryKind::kVelocityInlet ||
+      config.bottom == BoundaryKind::kPressureOutlet || config.top == BoundaryKind::kPressureOutlet)
+    throw std::invalid_argument("velocity inlet is left only, pressure outlet right only");
+
+  relaxation_.tau = config.tau;
+  relaxation_.trt_magic = config.trt_magic;
+  relaxation_.smagorinsky_c2 = config.smagorinsky_constant * config.smagorinsky_constant;
+  relaxation_.ax = config.body_force_x;
+  relaxation_.ay = -config.gravity;
+
+  width_ = static_cast<size_t>(nx_) + 2;
+  height_ = static_cast<size_t>(ny_) + 2;
+  cells_ = width_ * height_;
+  tiles_x_ = (nx_ + kTileX - 1) / kTileX;
+  tiles_y_ = (ny_ + kTileY - 1) / kTileY;
+  threads_ = config.threads > 0 ? config.threads : omp_get_max_threads();
+  for (int i = 0; i < kQ; ++i)
+    offset_[i] = kCx[i] + kCy[i] * static_cast<int64_t>(width_);
+
+  for (auto& buffer : f_) buffer.assign(kQ * cells_, Real(0));
+  for (auto& buffer : fill_) buffer.assign(cells_, 0.0);
+  mass_.assign(cells_, 0.0);
+  node_.assign(cells_, kNodeGas);
+  scratch_.assign(cells_, 0);
+  tile_liquid_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
+  tile_out_.resize(tile_liquid_.size());
+
+  inlet_velocity_.assign(ny_, 0.0);
+  for (int y = 0; y < ny_; ++y) {
+    const double s = (y + 0.5) / ny_;
+    inlet_velocity_[y] =
+        config.inlet_parabolic ? 4.0 * config.inlet_velocity * s * (1.0 - s) : config.inlet_velocity;
+  }
+  setup_ghosts();
+}
+
+template <typename Real>
+std::string FreeSurfaceLbm<Real>::description() const {
+  std::string d = config_.collision == CollisionKind::kBgk ? "bgk" : "trt";
+  if (config_.smagorinsky) d += "+smagorinsky";
+  d += sizeof(Real) == sizeof(double) ? "/double" : "/float";
+  return d;
+}
+
+template <typename Real>
+int64_t FreeSurfaceLbm<Real>::resolve(size_t c) const {
+  int x = cell_x(c);
+  int y = cell_y(c);
+  if (x < 0 || x >= nx_) {
+    if (!periodic_x_) return -1;
+    x = (x + nx_) % nx_;
+  }
+  if (y < 0 || y >= ny_) {
+    if (!periodic_y_) return -1;
+    y = (y + ny_) % ny_;
+  }
+  return static_cast<int64_t>(index(x, y));
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::setup_ghosts() {
+  auto ghost_kind = [](BoundaryKind kind, bool normal_x) -> uint8_t {
+    switch (kind) {
+      case BoundaryKind::kNoSlip:
+        return kNodeWallNoSlip;
+      case BoundaryKind::kFreeSlip:
+        return normal_x ? kNodeWallFreeSlipX : kNodeWallFreeSlipY;
+      case BoundaryKind::kVelocityInlet:
+        return kNodeInlet;
+      case BoundaryKind::kPressureOutlet:
+        return kNodeOutlet;
+      case BoundaryKind::kPeriodic:
+        return kNodeGas;  // replaced by the partner's kind at every sync
+    }
+    return kNodeWallNoSlip;
+  };
+  for (int y = -1; y <= ny_; ++y) {
+    for (int x = -1; x <= nx_; ++x) {
+      const bool outside_x = x < 0 || x >= nx_;
+      const bool outside_y = y < 0 || y >= ny_;
+      if (!outside_x && !outside_y) continue;
+      const size_t g = index(x, y);
+      const int64_t partner = resolve(g);
+      if (partner >= 0) {
+        periodic_ghosts_.emplace_back(g, static_cast<size_t>(partner));
+        continue;
+      }
+      uint8_t kind;
+      if (outside_x && outside_y) {
+        // A corner: behind a periodic edge it is the other edge's wall;
+        // between two walls, bounce-back (also the double reflection of two free-slip walls).
+        if (periodic_x_)
+          kind = ghost_kind(y < 0 ? config_.bottom : config_.top, false);
+        else if (periodic_y_)
+          kind = ghost_kind(x < 0 ? config_.left : config_.right, true);
+        else
+          kind = kNodeWallNoSlip;
+      } else if (outside_x) {
+        kind = ghost_kind(x < 0 ? config_.left : config_.right, true);
+      } else {
+        kind = ghost_kind(y < 0 ? config_.bottom : config_.top, false);
+      }
+      node_[g] = kind;
+    }
+  }
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::sync_periodic_ghosts(int b) {
+  for (const auto& [ghost, partner] : periodic_ghosts_) {
+    node_[ghost] = node_[partner];
+    fill_[b][ghost] = fill_[b][partner];
+    for (int q = 0; q < kQ; ++q) f_[b][q * cells_ + ghost] = f_[b][q * cells_ + partner];
+  }
+}
+
+template <typename Real>
+CellMoments FreeSurfaceLbm<Real>::moments(int b, size_t c) const {
+  double delta_rho = 0, jx = 0, jy = 0;
+  for (int q = 0; q < kQ; ++q) {
+    const double f = load_shifted(b, q, c);
+    delta_rho += f;
+    jx += kCx[q] * f;
+    jy += kCy[q] * f;
+  }
+  const double rho = 1.0 + delta_rho;
+  // Stored distributions are post-collision: Guo's collision adds the whole
+  // force to the momentum, so the physical velocity is (j - F/2)/rho.
+  if (rho <= 0) return {rho, 0, 0};
+  return {rho, jx / rho - 0.5 * relaxation_.ax, jy / rho - 0.5 * relaxation_.ay};
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::set_equilibrium(int b, size_t c, double rho, double ux, double uy,
+                                           bool at_rest_under_force) {
+  const double fx = rho * relaxation_.ax;
+  const double fy = rho * relaxation_.ay;
+  for (int q = 0; q < kQ; ++q) {
+    const double cu = kCx[q] * ux + kCy[q] * uy;
+    double f = kWeight[q] * ((rho - 1.0) + rho * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)));
+    // Post-collision state of a fluid at rest under Guo forcing: feq + S/2,
+    // whose pre-collision partner has momentum -F/2 and so velocity 0.
+    if (at_rest_under_force) f += 1.5 * kWeight[q] * (kCx[q] * fx + kCy[q] * fy);
+    store_shifted(b, q, c, f);
+  }
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::set_kind(size_t c, uint8_t new_kind) {
+  const bool was_liquid = is_liquid(node_[c]);
+  node_[c] = new_kind;
+  const bool now_liquid = is_liquid(new_kind);
+  if (was_liquid != now_liquid) tile_liquid_[tile_of(c)] += now_liquid ? 1 : -1;
+  changed_.push_back(c);
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::refresh_flags(size_t c) {
+  const uint8_t k = kind(c);
+  if (k != kNodeFluid && k != kNodeInterface) {
+    node_[c] = k;
+    return;
+  }
+  int fluid = 0, gas = 0;
+  for (int i = 1; i < kQ; ++i) {
+    const int64_t n = resolve(c + offset_[i]);
+    if (n < 0) continue;
+    const uint8_t nk = kind(static_cast<size_t>(n));
+    fluid += nk == kNodeFluid;
+    gas += nk == kNodeGas;
+  }
+  uint8_t node = k;
+  if (k == kNodeFluid) {
+    bool all_fluid = fluid == kQ - 1;
+    // A wall ghost next to the cell also needs the general kernel.
+    for (int i = 1; i < kQ && all_fluid; ++i)
+      if (resolve(c + offset_[i]) < 0) all_fluid = false;
+    if (all_fluid) node |= kBulkBit;
+  } else {
+    if (fluid == 0) node |= kNoFluidNeighboursBit;
+    if (gas == 0) node |= kNoGasNeighboursBit;
+  }
+  node_[c] = node;
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::refresh_all_flags() {
+  for (int y = 0; y < ny_; ++y)
+    for (int x = 0; x < nx_; ++x) refresh_flags(index(x, y));
+  std::fill(tile_liquid_.begin(), tile_liquid_.end(), 0);
+  for (int y = 0; y < ny_; ++y)
+    for (int x = 0; x < nx_; ++x)
+      if (is_liquid(node_[index(x, y)])) ++tile_liquid_[tile_of(index(x, y))];
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::initialise(const std::vector<double>& fill,
+                                      const std::vector<uint8_t>& obstacle) {
+  const size_t n = static_cast<size_t>(nx_) * ny_;
+  if (fill.size() != n || (!obstacle.empty() && obstacle.size() != n))
+    throw std::invalid_argument("initial fill and obstacle fields must have nx*ny values");
+  const double rho_a = config_.atmospheric_density;
+  for (int x = 0; x < nx_; ++x) {
+    double depth_above = 0;  // liquid height above the current cell, cells
+    for (int y = ny_ - 1; y >= 0; --y) {
+      const size_t k = static_cast<size_t>(y) * nx_ + x;
+      const size_t c = index(x, y);
+      if (!obstacle.empty() && obstacle[k]) {
+        node_[c] = kNodeObstacle;
+        set_equilibrium(cur_, c, rho_a, 0, 0, false);
+        continue;
+      }
+      const double eps = std::clamp(fill[k], 0.0, 1.0);
+      // Hydrostatic: c_s^2 d(rho)/dy = -rho g, so rho = rho_A exp(3 g d).
+      const double rho = rho_a * std::exp(3.0 * config_.gravity * (depth_above + 0.5 * eps));
+      depth_above += eps;
+      if (eps <= 0) {
+        node_[c] = kNodeGas;
+        set_equilibrium(cur_, c, rho_a, 0, 0, false);
+        mass_[c] = 0;
+        fill_[cur_][c] = 0;
+      } else {
+        node_[c] = eps >= 1 ? kNodeFluid : kNodeInterface;
+        set_equilibrium(cur_, c, rho, 0, 0, true);
+        mass_[c] = eps * rho;
+        fill_[cur_][c] = eps;
+      }
+    }
+  }
+  // A fluid cell must not touch gas: such cells become full interface cells.
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const size_t c = index(x, y);
+      if (kind(c) != kNodeFluid) continue;
+      for (int i = 1; i < kQ; ++i) {
+        const int64_t nb = resolve(c + offset_[i]);
+        if (nb >= 0 && kind(static_cast<size_t>(nb)) == kNodeGas) {
+          node_[c] = kNodeInterface;
+          fill_[cur_][c] = 1.0;
+          mass_[c] = moments(cur_, c).rho;
+          break;
+        }
+      }
+    }
+  }
+  refresh_all_flags();
+  changed_.clear();
+  steps_ = 0;
+  ledger_ = 0;
+  boundary_inflow_ = 0;
+  total_updates_ = 0;
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::initialise_uniform(double density, double ux, double uy) {
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const size_t c = index(x, y);
+      node_[c] = kNodeFluid;
+      set_equilibrium(cur_, c, density, ux, uy, false);
+      mass_[c] = density;
+      fill_[cur_][c] = 1.0;
+    }
+  }
+  refresh_all_flags();
+  changed_.clear();
+  steps_ = 0;
+  ledger_ = 0;
+  boundary_inflow_ = 0;
+  total_updates_ = 0;
+}
+
+// The general kernel: every link is resolved by the kind of the node it
+// comes from. Interface cells also exchange mass (paper eq. 6-9, with the
+// erratum of eq. 8: weight by the mean fill fraction).
+template <typename Real>
+template <CollisionKind Op, bool Smag>
+void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
+  const int b = cur_;
+  const int nb = 1 - cur_;
+  const bool interface = kind(c) == kNodeInterface;
+  const double eps_self = interface ? fill_[b][c] : 1.0;
+  const int class_self = interface ? interface_class(node_[c]) : 0;
+
+  double f[kQ];  // shifted: f_i - w_i
+  f[0] = load_shifted(b, 0, c);
+  double exchanged = 0;
+  double inflow = 0;
+  bool have_velocity = false;
+  double cell_ux = 0, cell_uy = 0;
+  auto cell_velocity = [&]() {
+    if (!have_velocity) {
+      const CellMoments m = moments(b, c);
+      cell_ux = m.ux;
+      cell_uy = m.uy;
+      have_velocity = true;
+    }
+  };
+
+  for (int i = 1; i < kQ; ++i) {
+    const int o = kOpposite[i];
+    const double f_out = load_shifted(b, o, c);  // what this cell sends back along the link
+    size_t source = c - offset_[i];
+    int direction = i;
+    uint8_t source_kind = kind(source);
+    if (source_kind == kNodeWallFreeSlipY || source_kind == kNodeWallFreeSlipX) {
+      // Specular reflection: the particle left the neighbour beside the wall.
+      if (source_kind == kNodeWallFreeSlipY) {
+        source = c - kCx[i];
+        direction = kMirrorY[i];
+      } else {
+        source = c - kCy[i] * static_cast<int64_t>(width_);
+        direction = kMirrorX[i];
+      }
+      source_kind = kind(source);
+      if (!(source_kind == kNodeFluid || source_kind == kNodeInterface || source_kind == kNodeGas))
+        source_kind = kNodeWallNoSlip;
+    }
+    switch (source_kind) {
+      case kNodeFluid:
+      case kNodeInterface: {
+        const double f_in = load_shifted(b, direction, source);
+        f[i] = f_in;
+        if (interface) {
+          if (source_kind == kNodeFluid) {
+            exchanged += f_in - f_out;
+          } else {
+            const double weight = 0.5 * (eps_self + fill_[b][source]);
+            exchanged += weight * refined_exchange(class_self, interface_class(node_[source]),
+                                                   f_in, f_out);
+          }
+        }
+        break;
+      }
+      case kNodeGas: {
+        // Atmospheric reconstruction (Koerner et al. 2005).
+        cell_velocity();
+        const double rho_a = config_.atmospheric_density;
+        f[i] = (equilibrium(i, rho_a, cell_ux, cell_uy) - kWeight[i]) +
+               (equilibrium(o, rho_a, cell_ux, cell_uy) - kWeight[o]) - f_out;
+        break;
+      }
+      case kNodeInlet: {
+        // Moving-wall bounce-back (Ladd 1994) at the reference density.
+        const double u_wall = inlet_velocity_[cell_y(c)];
+        f[i] = f_out + 6.0 * kWeight[i] * kCx[i] * u_wall;
+        if (interface) exchanged += f[i] - f_out;
+        inflow += f[i] - f_out;
+        break;
+      }
+      case kNodeOutlet: {
+        // Anti-bounce-back at the outlet density (Ginzburg et al. 2008).
+        cell_velocity();
+        const double cu = kCx[i] * cell_ux + kCy[i] * cell_uy;
+        const double uu = cell_ux * cell_ux + cell_uy * cell_uy;
+        f[i] = -f_out + 2.0 * kWeight[i] *
+                            (config_.outlet_density * (1.0 + 4.5 * cu * cu - 1.5 * uu) - 1.0);
+        if (interface) exchanged += f[i] - f_out;
+        inflow += f[i] - f_out;
+        break;
+      }
+      default:
+        f[i] = f_out;  // bounce-back
+        break;
+    }
+  }
+
+  const CellMoments m = collide<Op, Smag>(f, relaxation_);
+  for (int q = 0; q < kQ; ++q) store_shifted(nb, q, c, f[q]);
+  out.inflow += inflow;
+  ++out.updates;
+  const double speed2 = m.ux * m.ux + m.uy * m.uy;
+  if (!(speed2 <= out.peak_speed2)) out.peak_speed2 = speed2;  // also catches NaN
+
+  if (interface) {
+    const double mass = mass_[c] + exchanged;
+    mass_[c] = mass;
+    fill_[nb][c] = mass / m.rho;
+    const double h = config_.conversion_hysteresis;
+    const uint8_t node = node_[c];
+    const bool no_fluid = (node & kNoFluidNeighboursBit) != 0;
+    const bool no_gas = (node & kNoGasNeighboursBit) != 0;
+    // Thuerey (2007): besides the hysteresis thresholds, lonely interface
+    // cells are emptied (no fluid neighbour, under 10%) or filled (no gas
+    // neighbour, over 90%) so that no stray interface layer survives.
+    if (mass > (1.0 + h) * m.rho || (no_gas && !no_fluid && mass > 0.9 * m.rho))
+      out.to_fluid.push_back(static_cast<int64_t>(c));
+    else if (mass < -h * m.rho || (no_fluid && !no_gas && mass < 0.1 * m.rho))
+      out.to_gas.push_back(static_cast<int64_t>(c));
+  }
+}
+
+// Branch-free kernel for fluid cells surrounded by fluid.
+template <typename Real>
+template <CollisionKind Op, bool Smag>
+double FreeSurfaceLbm<Real>::bulk_run(size_t begin, size_t end) {
+  const Real* __restrict src = f_[cur_].data();
+  Real* __restrict dst = f_[1 - cur_].data();
+  const size_t n = cells_;
+  const int64_t w = static_cast<int64_t>(width_);
+  const RelaxationParameters p = relaxation_;
+  double peak2 = 0;
+  for (size_t c = begin; c < end; ++c) {
+    double f[kQ];
+    f[0] = static_cast<double>(src[c]);
+    f[1] = static_cast<double>(src[1 * n + c - 1]);
+    f[2] = static_cast<double>(src[2 * n + c - w]);
+    f[3] = static_cast<double>(src[3 * n + c + 1]);
+    f[4] = static_cast<double>(src[4 * n + c + w]);
+    f[5] = static_cast<double>(src[5 * n + c - w - 1]);
+    f[6] = static_cast<double>(src[6 * n + c - w + 1]);
+    f[7] = static_cast<double>(src[7 * n + c + w + 1]);
+    f[8] = static_cast<double>(src[8 * n + c + w - 1]);
+    const CellMoments m = collide<Op, Smag>(f, p);
+    for (int q = 0; q < kQ; ++q) dst[q * n + c] = static_cast<Real>(f[q]);
+    const double speed2 = m.ux * m.ux + m.uy * m.uy;
+    peak2 = speed2 > peak2 || speed2 != speed2 ? speed2 : peak2;
+  }
+  return peak2;
+}
+
+template <typename Real>
+template <CollisionKind Op, bool Smag>
+void FreeSurfaceLbm<Real>::run_kernel() {
+  const int64_t tile_count = static_cast<int64_t>(active_tiles_.size());
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 2)
+  for (int64_t t = 0; t < tile_count; ++t) {
+    const size_t tile = active_tiles_[t];
+    TileOutput& out = tile_out_[tile];
+    out.peak_speed2 = 0;
+    out.inflow = 0;
+    out.updates = 0;
+    out.to_fluid.clear();
+    out.to_gas.clear();
+    const int tx = static_cast<int>(tile % tiles_x_);
+    const int ty = static_cast<int>(tile / tiles_x_);
+    const int x0 = tx * kTileX, x1 = std::min(nx_, x0 + kTileX);
+    const int y0 = ty * kTileY, y1 = std::min(ny_, y0 + kTileY);
+    for (int y = y0; y < y1; ++y) {
+      const size_t row_end = index(x1 - 1, y) + 1;
+      size_t c = index(x0, y);
+      while (c < row_end) {
+        const uint8_t node = node_[c];
+        if (node == kBulkFluid) {
+          const size_t run_begin = c;
+          while (c < row_end && node_[c] == kBulkFluid) ++c;
+          const double speed2 = bulk_run<Op, Smag>(run_begin, c);
+          if (!(speed2 <= out.peak_speed2)) out.peak_speed2 = speed2;
+          out.updates += static_cast<int64_t>(c - run_begin);
+          continue;
+        }
+        if (is_liquid(node)) update_cell<Op, Smag>(c, out);
+        ++c;
+      }
+    }
+  }
+}
+
+template <typename Real>
+double FreeSurfaceLbm<Real>::liquid_fraction(size_t c) const {
+  switch (kind(c)) {
+    case kNodeFluid:
+      return 1.0;
+    case kNodeInterface:
+      return std::clamp(fill_[1 - cur_][c], 0.0, 1.0);
+    default:
+      return 0.0;
+  }
+}
+
+// Hands the excess (or missing) mass of a converted cell to its interface
+// neighbours, weighted by the surface normal (Thuerey 2007): a filled cell
+// pushes its excess outwards, an emptied one takes its deficit from inwards.
+// Mass that finds no interface neighbour waits in the ledger and joins the
+// next distribution that can place it.
+template <typename Real>
+void FreeSurfaceLbm<Real>::distribute_excess(size_t c, double excess, bool filled) {
+  const int nb = 1 - cur_;
+  auto fraction_at = [&](int64_t offset) {
+    const int64_t n = resolve(c + offset);
+    return n < 0 ? liquid_fraction(c) : liquid_fraction(static_cast<size_t>(n));
+  };
+  const int64_t w = static_cast<int64_t>(width_);
+  const double normal_x = 0.5 * (fraction_at(-1) - fraction_at(1));
+  const double normal_y = 0.5 * (fraction_at(-w) - fraction_at(w));
+
+  int64_t receivers[kQ];
+  double weights[kQ];
+  int count = 0;
+  double weight_sum = 0;
+  for (int i = 1; i < kQ; ++i) {
+    const int64_t n = resolve(c + offset_[i]);
+    if (n < 0) continue;
+    const size_t nn = static_cast<size_t>(n);
+    // Converted cells are fluid or gas by now; new interface cells do receive.
+    if (kind(nn) != kNodeInterface) continue;
+    const double along = kCx[i] * normal_x + kCy[i] * normal_y;
+    receivers[count] = n;
+    weights[count] = std::max(0.0, filled ? along : -along);
+    weight_sum += weights[count];
+    ++count;
+  }
+  if (count == 0) {
+    ledger_ += excess;
+    return;
+  }
+  excess += ledger_;
+  ledger_ = 0;
+  if (weight_sum <= 0) {
+    for (int k = 0; k < count; ++k) weights[k] = 1.0;
+    weight_sum = count;
+  }
+  double given = 0;
+  for (int k = 0; k < count; ++k) {
+    const size_t r = static_cast<size_t>(receivers[k]);
+    // The last receiver takes the remainder, so the sum is exact.
+    const double share = k + 1 == count ? excess - given : excess * weights[k] / weight_sum;
+    given += share;
+    mass_[r] += share;
+    fill_[nb][r] = mass_[r] / moments(nb, r).rho;
+  }
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::convert_cells() {
+  const int nb = 1 - cur_;
+  std::vector<size_t> to_fluid, to_gas;
+  for (const size_t tile : active_tiles_) {
+    for (const int64_t c : tile_out_[tile].to_fluid) to_fluid.push_back(static_cast<size_t>(c));
+    for (const int64_t c : tile_out_[tile].to_gas) to_gas.push_back(static_cast<size_t>(c));
+  }
+  if (to_fluid.empty() && to_gas.empty()) {
+    if (ledger_ == 0) return;
+  }
+  constexpr uint8_t kMarkFluid = 1, kMarkGas = 2, kMarkNew = 4;
+  for (const size_t c : to_fluid) scratch_[c] = kMarkFluid;
+  for (const size_t c : to_gas) scratch_[c] = kMarkGas;
+
+  // Filled cells: gas neighbours become interface cells, and neighbours about
+  // to empty stay interface so that fluid never touches gas.
+  std::vector<size_t> created;
+  for (const size_t c : to_fluid) {
+    for (int i = 1; i < kQ; ++i) {
+      const int64_t n = resolve(c + offset_[i]);
+      if (n < 0) continue;
+      const size_t nn = static_cast<size_t>(n);
+      if (scratch_[nn] == kMarkGas) {
+        scratch_[nn] = 0;
+      } else if (kind(nn) == kNodeGas && !(scratch_[nn] & kMarkNew)) {
+        scratch_[nn] = kMarkNew;
+        created.push_back(nn);
+      }
+    }
+  }
+  for (const size_t c : to_fluid) set_kind(c, kNodeFluid);
+  // New interface cells start at the equilibrium of their liquid neighbours'
+  // mean density and velocity, with no mass.
+  for (const size_t z : created) {
+    double rho = 0, ux = 0, uy = 0;
+    int count = 0;
+    for (int i = 1; i < kQ; ++i) {
+      const int64_t n = resolve(z + offset_[i]);
+      if (n < 0) continue;
+      const size_t nn = static_cast<size_t>(n);
+      if (!is_liquid(node_[nn]) || (scratch_[nn] & kMarkNew)) continue;
+      const CellMoments m = moments(nb, nn);
+      rho += m.rho;
+      ux += m.ux;
+      uy += m.uy;
+      ++count;
+    }
+    if (count > 0) {
+      rho /= count;
+      ux /= count;
+      uy /= count;
+    } else {
+      rho = config_.atmospheric_density;
+    }
+    set_equilibrium(nb, z, rho, ux, uy, false);
+    mass_[z] = 0;
+    fill_[nb][z] = 0;
+    set_kind(z, kNodeInterface);
+  }
+  // Emptied cells: fluid neighbours become interface cells holding their density.
+  std::vector<size_t> emptied;
+  for (const size_t c : to_gas) {
+    if (scratch_[c] != kMarkGas) continue;  // kept by a filling neighbour
+    emptied.push_back(c);
+    for (int i = 1; i < kQ; ++i) {
+      const int64_t n = resolve(c + offset_[i]);
+      if (n < 0) continue;
+      const size_t nn = static_cast<size_t>(n);
+      if (kind(nn) != kNodeFluid || scratch_[nn] == kMarkFluid) continue;
+      mass_[nn] = moments(nb, nn).rho;
+      fill_[nb][nn] = 1.0;
+      set_kind(nn, kNodeInterface);
+    }
+  }
+  for (const size_t c : emptied) set_kind(c, kNodeGas);
+
+  // Excess and missing mass, in list order (deterministic).
+  for (const size_t c : to_fluid) {
+    const double rho = moments(nb, c).rho;
+    const double excess = mass_[c] - rho;
+    mass_[c] = rho;
+    fill_[nb][c] = 1.0;
+    distribute_excess(c, excess, true);
+  }
+  for (const size_t c : emptied) {
+    const double excess = mass_[c];
+    mass_[c] = 0;
+    fill_[nb][c] = 0;
+    distribute_excess(c, excess, false);
+  }
+  for (const size_t c : to_fluid) scratch_[c] = 0;
+  for (const size_t c : to_gas) scratch_[c] = 0;
+  for (const size_t z : created) scratch_[z] = 0;
+
+  // Flags in the 3x3 neighbourhood of every changed cell.
+  for (const size_t c : changed_) {
+    for (int i = 0; i < kQ; ++i) {
+      const int64_t n = resolve(c + offset_[i]);
+      if (n >= 0) refresh_flags(static_cast<size_t>(n));
+    }
+  }
+  changed_.clear();
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::step() {
+  sync_periodic_ghosts(cur_);
+  active_tiles_.clear();
+  for (size_t t = 0; t < tile_liquid_.size(); ++t)
+    if (tile_liquid_[t] > 0) active_tiles_.push_back(t);
+
+  const bool bgk = config_.collision == CollisionKind::kBgk;
+  if (bgk && config_.smagorinsky)
+    run_kernel<CollisionKind::kBgk, true>();
+  else if (bgk)
+    run_kernel<CollisionKind::kBgk, false>();
+  else if (config_.smagorinsky)
+    run_kernel<CollisionKind::kTrt, true>();
+  else
+    run_kernel<CollisionKind::kTrt, false>();
+
+  double peak2 = 0;
+  int64_t updates = 0;
+  for (const size_t tile : active_tiles_) {
+    const TileOutput& out = tile_out_[tile];
+    if (!(out.peak_speed2 <= peak2)) peak2 = out.peak_speed2;
+    boundary_inflow_ += out.inflow;
+    updates += out.updates;
+  }
+  convert_cells();
+  cur_ = 1 - cur_;
+  ++steps_;
+  peak_speed_ = std::sqrt(peak2);
+  active_cells_ = updates;
+  total_updates_ += updates;
+  if (!std::isfinite(peak_speed_) || !std::isfinite(ledger_)) finite_ = false;
+}
+
+template <typename Real>
+CellState FreeSurfaceLbm<Real>::cell(int x, int y) const {
+  const size_t c = index(x, y);
+  CellState s;
+  s.type = static_cast<CellType>(kind(c));
+  if (!is_liquid(node_[c])) return s;
+  const CellMoments m = moments(cur_, c);
+  s.density = m.rho;
+  s.ux = m.ux;
+  s.uy = m.uy;
+  s.fill = s.type == CellType::kFluid ? 1.0 : fill_[cur_][c];
+  s.mass = s.type == CellType::kFluid ? m.rho : mass_[c];
+  return s;
+}
+
+template <typename Real>
+std::vector<double> FreeSurfaceLbm<Real>::fill_field() const {
+  std::vector<double> out(static_cast<size_t>(nx_) * ny_, 0.0);
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const size_t c = index(x, y);
+      const uint8_t k = kind(c);
+      out[static_cast<size_t>(y) * nx_ + x] =
+          k == kNodeFluid ? 1.0 : (k == kNodeInterface ? fill_[cur_][c] : 0.0);
+    }
+  }
+  return out;
+}
+
+template <typename Real>
+std::vector<CellType> FreeSurfaceLbm<Real>::type_field() const {
+  std::vector<CellType> out(static_cast<size_t>(nx_) * ny_);
+  for (int y = 0; y < ny_; ++y)
+    for (int x = 0; x < nx_; ++x)
+      out[static_cast<size_t>(y) * nx_ + x] = static_cast<CellType>(kind(index(x, y)));
+  return out;
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::macroscopic_fields(std::vector<double>& density, std::vector<double>& ux,
+                                              std::vector<double>& uy) const {
+  const size_t n = static_cast<size_t>(nx_) * ny_;
+  density.assign(n, 0.0);
+  ux.assign(n, 0.0);
+  uy.assign(n, 0.0);
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const size_t c = index(x, y);
+      if (!is_liquid(node_[c])) continue;
+      const CellMoments m = moments(cur_, c);
+      const size_t k = static_cast<size_t>(y) * nx_ + x;
+      density[k] = m.rho;
+      ux[k] = m.ux;
+      uy[k] = m.uy;
+    }
+  }
+}
+
+template <typename Real>
+double FreeSurfaceLbm<Real>::total_mass() const {
+  // Per-tile sums in a fixed cell order, then the tiles in index order: the
+  // result does not depend on the number of threads.
+  std::vector<double> tile_sum(tile_liquid_.size(), 0.0);
+  const int64_t tiles = static_cast<int64_t>(tile_sum.size());
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (int64_t t = 0; t < tiles; ++t) {
+    if (tile_liquid_[t] == 0) continue;
+    const int tx = static_cast<int>(t % tiles_x_);
+    const int ty = static_cast<int>(t / tiles_x_);
+    const int x0 = tx * kTileX, x1 = std::min(nx_, x0 + kTileX);
+    const int y0 = ty * kTileY, y1 = std::min(ny_, y0 + kTileY);
+    double sum = 0;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const size_t c = index(x, y);
+        const uint8_t k = kind(c);
+        if (k == kNodeInterface) {
+          sum += mass_[c];
+        } else if (k == kNodeFluid) {
+          double delta_rho = 0;
+          for (int q = 0; q < kQ; ++q) delta_rho += load_shifted(cur_, q, c);
+          sum += 1.0 + delta_rho;
+        }
+      }
+    }
+    tile_sum[t] = sum;
+  }
+  double total = ledger_;
+  for (const double s : tile_sum) total += s;
+  return total;
+}
+
+}  // namespace
+
+std::unique_ptr<LbmEngine> make_lbm_engine(const LbmConfig& config, StoragePrecision precision) {
+  if (precision == StoragePrecision::kFloat) return std::make_unique<FreeSurfaceLbm<float>>(config);
+  return std::make_unique<FreeSurfaceLbm<double>>(config);
+}
+
+}  // namespace cosim::fluid

@@ -1,0 +1,113 @@
+// Free-surface D2Q9 lattice Boltzmann engine in lattice units.
+//
+// Structure-of-arrays distributions, one fused pull-stream-collide kernel,
+// mass tracking for the free surface (Koerner et al. 2005; Thuerey 2007) and
+// Guo forcing for gravity. The engine knows nothing about scenes or SI units:
+// lbm_model.h builds it from a scene and converts its outputs.
+//
+// Storage precision (float or double) is a template parameter of the
+// implementation; LbmEngine is the precision-free interface at the level of
+// "advance one step", so no virtual call happens per cell.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cosim::fluid {
+
+enum class CellType : uint8_t {
+  kGas = 0,
+  kInterface = 1,
+  kFluid = 2,
+  kObstacle = 3,  // resting no-slip solid inside the domain
+  kGrain = 4,     // reserved for moving grains (coupling); treated as a resting solid for now
+};
+
+enum class CollisionKind { kBgk, kTrt };
+enum class StoragePrecision { kDouble, kFloat };
+
+enum class BoundaryKind {
+  kNoSlip,          // bounce-back, wall half-way between the last cell and the ghost
+  kFreeSlip,        // specular reflection
+  kPeriodic,        // both opposite sides must be periodic
+  kVelocityInlet,   // left side only: moving-wall bounce-back (Ladd)
+  kPressureOutlet,  // right side only: anti-bounce-back at the reference density
+};
+
+struct LbmConfig {
+  int nx = 0, ny = 0;  // cells
+  double tau = 0.6;
+  CollisionKind collision = CollisionKind::kTrt;
+  double trt_magic = 0.25;  // Lambda
+  bool smagorinsky = false;
+  double smagorinsky_constant = 0.1;
+  double gravity = 0;        // lattice units, points -y
+  double body_force_x = 0;   // lattice acceleration along +x (driven channels)
+  BoundaryKind left = BoundaryKind::kNoSlip;
+  BoundaryKind right = BoundaryKind::kNoSlip;
+  BoundaryKind bottom = BoundaryKind::kNoSlip;
+  BoundaryKind top = BoundaryKind::kNoSlip;
+  double inlet_velocity = 0;  // lattice units; peak velocity when parabolic
+  bool inlet_parabolic = false;
+  double outlet_density = 1.0;
+  // Interface conversions happen at m > (1 + h) rho and m < -h rho (Thuerey 2007).
+  double conversion_hysteresis = 1e-3;
+  // Atmospheric density at the free surface; the hydrostatic initialisation uses it too.
+  double atmospheric_density = 1.0;
+  int threads = 0;  // OpenMP threads; 0 keeps the runtime default
+};
+
+struct CellState {
+  CellType type = CellType::kGas;
+  double fill = 0;  // eps = m/rho, 1 in fluid, 0 in gas
+  double mass = 0;  // lattice mass
+  double density = 0;
+  double ux = 0, uy = 0;
+};
+
+class LbmEngine {
+ public:
+  virtual ~LbmEngine() = default;
+
+  // Initial liquid: fill fraction per cell (x fastest, y up, nx*ny values),
+  // obstacle mask (same layout, may be empty). Cells with fill >= 1 become
+  // fluid, 0 < fill < 1 interface. The density is hydrostatic in each column
+  // (rho = rho_A exp(3 g d), d the liquid depth above the cell centre) and the
+  // distributions are those of a fluid at rest under Guo forcing.
+  virtual void initialise(const std::vector<double>& fill, const std::vector<uint8_t>& obstacle) = 0;
+  // Periodic or pressure-driven flows without a free surface start uniform.
+  virtual void initialise_uniform(double density, double ux, double uy) = 0;
+
+  virtual void step() = 0;
+  virtual int64_t step_count() const = 0;
+
+  virtual const LbmConfig& config() const = 0;
+  virtual StoragePrecision precision() const = 0;
+  virtual std::string description() const = 0;  // e.g. "trt+smagorinsky/double"
+
+  virtual CellState cell(int x, int y) const = 0;
+  // Fill fraction of every cell (x fastest); obstacles report 0.
+  virtual std::vector<double> fill_field() const = 0;
+  virtual std::vector<CellType> type_field() const = 0;
+  // Density and velocity per cell; gas and obstacle cells report 0.
+  virtual void macroscopic_fields(std::vector<double>& density, std::vector<double>& ux,
+                                  std::vector<double>& uy) const = 0;
+
+  // Liquid mass: fluid density plus interface mass plus the ledger of excess
+  // mass not yet placed. Deterministic whatever the thread count.
+  virtual double total_mass() const = 0;
+  virtual double mass_ledger() const = 0;
+  // Net mass that entered through the inlet and outlet since the start.
+  virtual double boundary_inflow() const = 0;
+  // Peak lattice speed over liquid and interface cells, from the last step.
+  virtual double peak_speed() const = 0;
+  virtual int64_t active_cells() const = 0;  // liquid + interface cells updated last step
+  virtual int64_t total_cell_updates() const = 0;  // summed over all steps
+  virtual bool finite() const = 0;
+};
+
+std::unique_ptr<LbmEngine> make_lbm_engine(const LbmConfig& config, StoragePrecision precision);
+
+}  // namespace cosim::fluid

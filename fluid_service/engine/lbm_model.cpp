@@ -1,0 +1,302 @@
+#include "lbm_model.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "io/png_image.h"
+#include "io/vtk.h"
+
+namespace cosim::fluid {
+namespace {
+
+BoundaryKind boundary_of(const scene::Wall& wall) {
+  switch (wall.kind()) {
+    case scene::FREE_SLIP:
+      return BoundaryKind::kFreeSlip;
+    case scene::PERIODIC:
+      return BoundaryKind::kPeriodic;
+    case scene::VELOCITY_INLET:
+      return BoundaryKind::kVelocityInlet;
+    case scene::PRESSURE_OUTLET:
+      return BoundaryKind::kPressureOutlet;
+    default:
+      return BoundaryKind::kNoSlip;
+  }
+}
+
+std::string format_number(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+class LbmFluidModel final : public FluidModel {
+ public:
+  LbmFluidModel(const scene::Scene& scene, const LatticeUnits& units)
+      : units_(units),
+        engine_(make_lbm_engine(lbm_config_from_scene(scene, units),
+                                scene.fluid().precision() == scene::FLOAT
+                                    ? StoragePrecision::kFloat
+                                    : StoragePrecision::kDouble)) {
+    engine_->initialise(initial_fill_from_scene(scene, units), {});
+    initial_lattice_mass_ = engine_->total_mass();
+  }
+
+  void step() override {
+    const auto start = std::chrono::steady_clock::now();
+    engine_->step();
+    wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  int64_t step_count() const override { return engine_->step_count(); }
+  double dt() const override { return units_.dt; }
+  std::string description() const override { return "lbm/" + engine_->description(); }
+
+  FluidDiagnostics diagnostics() const override {
+    FluidDiagnostics d;
+    const double mass = engine_->total_mass();
+    d.total_mass = units_.physical_mass(mass);
+    d.initial_mass = units_.physical_mass(initial_lattice_mass_);
+    d.peak_velocity = units_.physical_velocity(engine_->peak_speed());
+    d.peak_mach = engine_->peak_speed() * std::sqrt(3.0);
+    d.active_cells = engine_->active_cells();
+    d.finite = engine_->finite() && std::isfinite(mass);
+    return d;
+  }
+
+  void evaluate_probes(const google::protobuf::RepeatedPtrField<scene::Probe>& probes,
+                       std::vector<ProbeColumn>& out) const override {
+    const int nx = units_.nx, ny = units_.ny;
+    std::vector<double> fill;
+    std::vector<CellType> types;
+    if (!probes.empty()) {
+      fill = engine_->fill_field();
+      types = engine_->type_field();
+    }
+    for (const auto& probe : probes) {
+      switch (probe.kind()) {
+        case scene::FRONT_POSITION: {
+          // Right edge of the furthest bottom-row cell at least half full,
+          // so that a column of width a starts at x = a.
+          int furthest = -1;
+          for (int x = 0; x < nx; ++x)
+            if (fill[static_cast<size_t>(x)] >= 0.5) furthest = x;
+          const double front = units_.metres(furthest + 1.0);
+          out.push_back({probe.name(), front});
+          if (probe.reference_length() > 0)
+            out.push_back({probe.name() + "_Z", front / probe.reference_length()});
+          break;
+        }
+        case scene::WATER_DEPTH: {
+          const int column = std::clamp(static_cast<int>(std::floor(probe.x() / units_.dx)), 0,
+                                        nx - 1);
+          const double h = units_.metres(column_surface_height(fill, types, nx, ny, column));
+          out.push_back({probe.name(), h});
+          out.push_back({probe.name() + "_H", units_.h0 > 0 ? h / units_.h0 : 0.0});
+          break;
+        }
+        case scene::TOTAL_MASS:
+          out.push_back({probe.name(), units_.physical_mass(engine_->total_mass())});
+          break;
+        case scene::MAX_VELOCITY:
+          out.push_back({probe.name(), units_.physical_velocity(engine_->peak_speed())});
+          out.push_back({probe.name() + "_mach", engine_->peak_speed() * std::sqrt(3.0)});
+          break;
+        default:
+          break;
+      }
+    }
+  }
+
+  std::vector<std::pair<double, double>> surface_profile() const override {
+    const std::vector<double> fill = engine_->fill_field();
+    const std::vector<CellType> types = engine_->type_field();
+    std::vector<std::pair<double, double>> profile;
+    profile.reserve(static_cast<size_t>(units_.nx));
+    for (int x = 0; x < units_.nx; ++x)
+      profile.emplace_back(units_.metres(x + 0.5),
+                           units_.metres(column_surface_height(fill, types, units_.nx,
+                                                               units_.ny, x)));
+    return profile;
+  }
+
+  bool write_fields(const std::string& path) const override {
+    const int nx = units_.nx, ny = units_.ny;
+    const size_t n = static_cast<size_t>(nx) * ny;
+    std::vector<double> density, ux, uy;
+    engine_->macroscopic_fields(density, ux, uy);
+    const std::vector<double> fill = engine_->fill_field();
+    const std::vector<CellType> types = engine_->type_field();
+    std::vector<uint8_t> type_codes(n);
+    std::vector<double> pressure(n, 0.0);
+    const double velocity_scale = units_.dx / units_.dt;
+    // p = c_s^2 (rho - rho_A) in lattice units, times rho_ref (dx/dt)^2.
+    const double pressure_scale =
+        units_.rho_reference * velocity_scale * velocity_scale / 3.0;
+    const double rho_a = engine_->config().atmospheric_density;
+    for (size_t k = 0; k < n; ++k) {
+      type_codes[k] = static_cast<uint8_t>(types[k]);
+      ux[k] *= velocity_scale;
+      uy[k] *= velocity_scale;
+      if (density[k] > 0) pressure[k] = (density[k] - rho_a) * pressure_scale;
+    }
+    io::VtkImageData image({nx, ny, 1}, {0.0, 0.0, 0.0}, {units_.dx, units_.dx, units_.dx});
+    image.cell_data().add_scalars("fill_fraction", fill);
+    image.cell_data().add_scalars("cell_type", type_codes);
+    image.cell_data().add_vectors("velocity", ux, uy);
+    image.cell_data().add_scalars("pressure", pressure);
+    return image.write(path);
+  }
+
+  bool write_snapshot_png(const std::string& path) const override {
+    const int nx = units_.nx, ny = units_.ny;
+    // At least 1 pixel per cell, and at most about 1600 pixels across.
+    const int scale = std::clamp(1600 / std::max(nx, 1), 1, 8);
+    io::RgbImage image(nx * scale, ny * scale, {236, 242, 248});
+    const std::vector<double> fill = engine_->fill_field();
+    const std::vector<CellType> types = engine_->type_field();
+    const io::Rgb water{38, 104, 178};
+    const io::Rgb sky{236, 242, 248};
+    const io::Rgb surface{10, 40, 90};
+    const io::Rgb obstacle{110, 110, 110};
+    const io::Rgb grain{150, 105, 60};
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        const size_t k = static_cast<size_t>(y) * nx + x;
+        io::Rgb colour = sky;
+        switch (types[k]) {
+          case CellType::kFluid:
+            colour = water;
+            break;
+          case CellType::kInterface: {
+            // Blend towards the water colour by the fill fraction, over a dark
+            // outline so that the free surface reads as a line.
+            const double t = std::clamp(fill[k], 0.0, 1.0);
+            auto mix = [t](uint8_t a, uint8_t b) {
+              return static_cast<uint8_t>(std::lround(a + t * (b - a)));
+            };
+            colour = {mix(surface.r, water.r), mix(surface.g, water.g), mix(surface.b, water.b)};
+            break;
+          }
+          case CellType::kObstacle:
+            colour = obstacle;
+            break;
+          case CellType::kGrain:
+            colour = grain;
+            break;
+          default:
+            break;
+        }
+        const int py = (ny - 1 - y) * scale;
+        image.fill_rect(x * scale, py, (x + 1) * scale, py + scale, colour);
+      }
+    }
+    return image.write_png(path);
+  }
+
+  std::vector<std::pair<std::string, std::string>> summary_facts() const override {
+    const LbmConfig& c = engine_->config();
+    const double mass = engine_->total_mass();
+    const double drift =
+        (mass - initial_lattice_mass_ - engine_->boundary_inflow()) / initial_lattice_mass_;
+    const double mlups = wall_seconds_ > 0
+                             ? static_cast<double>(engine_->total_cell_updates()) / wall_seconds_ / 1e6
+                             : 0.0;
+    std::vector<std::pair<std::string, std::string>> facts = {
+        {"model", "lbm"},
+        {"nx", std::to_string(c.nx)},
+        {"ny", std::to_string(c.ny)},
+        {"dx", format_number(units_.dx)},
+        {"dt", format_number(units_.dt)},
+        {"tau", format_number(c.tau)},
+        {"operator", c.collision == CollisionKind::kBgk ? "bgk" : "trt"},
+        {"trt_magic", format_number(c.trt_magic)},
+        {"smagorinsky", c.smagorinsky ? "true" : "false"},
+        {"smagorinsky_constant", format_number(c.smagorinsky_constant)},
+        {"precision", engine_->precision() == StoragePrecision::kFloat ? "float" : "double"},
+        {"g_lattice", format_number(c.gravity)},
+        {"mach", format_number(units_.mach)},
+        {"steps", std::to_string(engine_->step_count())},
+        {"fluid_wall_seconds", format_number(wall_seconds_)},
+        {"mlups", format_number(mlups)},
+        {"mass_drift", format_number(drift)},
+        {"mass_ledger", format_number(engine_->mass_ledger())},
+    };
+    return facts;
+  }
+
+ private:
+  LatticeUnits units_;
+  std::unique_ptr<LbmEngine> engine_;
+  double initial_lattice_mass_ = 0;
+  double wall_seconds_ = 0;
+};
+
+}  // namespace
+
+LbmConfig lbm_config_from_scene(const scene::Scene& scene, const LatticeUnits& units) {
+  LbmConfig c;
+  c.nx = units.nx;
+  c.ny = units.ny;
+  c.tau = units.tau;
+  const auto& collision = scene.fluid().collision();
+  c.collision = collision.op() == scene::BGK ? CollisionKind::kBgk : CollisionKind::kTrt;
+  c.trt_magic = collision.has_trt_magic() ? collision.trt_magic() : 0.25;
+  c.smagorinsky = collision.smagorinsky();
+  c.smagorinsky_constant =
+      collision.has_smagorinsky_constant() ? collision.smagorinsky_constant() : 0.1;
+  c.gravity = units.g_lattice;
+  const auto& domain = scene.domain();
+  c.left = boundary_of(domain.left());
+  c.right = boundary_of(domain.right());
+  c.bottom = boundary_of(domain.bottom());
+  c.top = boundary_of(domain.top());
+  if (domain.left().kind() == scene::VELOCITY_INLET) {
+    c.inlet_velocity = units.lattice_velocity(domain.left().velocity());
+    c.inlet_parabolic = domain.left().profile() == scene::PARABOLIC;
+  }
+  return c;
+}
+
+std::vector<double> initial_fill_from_scene(const scene::Scene& scene, const LatticeUnits& units) {
+  const int nx = units.nx, ny = units.ny;
+  std::vector<double> fill(static_cast<size_t>(nx) * ny, 0.0);
+  for (const auto& box : scene.fluid().water()) {
+    // Box edges in cells; each cell gets the area it shares with the box.
+    const double x0 = box.x0() / units.dx, x1 = box.x1() / units.dx;
+    const double y0 = box.y0() / units.dx, y1 = box.y1() / units.dx;
+    const int ix0 = std::max(0, static_cast<int>(std::floor(x0)));
+    const int ix1 = std::min(nx, static_cast<int>(std::ceil(x1)));
+    const int iy0 = std::max(0, static_cast<int>(std::floor(y0)));
+    const int iy1 = std::min(ny, static_cast<int>(std::ceil(y1)));
+    for (int y = iy0; y < iy1; ++y) {
+      const double cover_y = std::min(y1, y + 1.0) - std::max(y0, static_cast<double>(y));
+      if (cover_y <= 0) continue;
+      for (int x = ix0; x < ix1; ++x) {
+        const double cover_x = std::min(x1, x + 1.0) - std::max(x0, static_cast<double>(x));
+        if (cover_x <= 0) continue;
+        double& f = fill[static_cast<size_t>(y) * nx + x];
+        f = std::min(1.0, f + cover_x * cover_y);
+      }
+    }
+  }
+  return fill;
+}
+
+double column_surface_height(const std::vector<double>& fill, const std::vector<CellType>& types,
+                             int nx, int ny, int column) {
+  for (int y = ny - 1; y >= 0; --y) {
+    const size_t k = static_cast<size_t>(y) * nx + column;
+    if (types[k] == CellType::kFluid) return y + 1.0;
+    if (types[k] == CellType::kInterface) return y + std::clamp(fill[k], 0.0, 1.0);
+  }
+  return 0.0;
+}
+
+std::unique_ptr<FluidModel> make_lbm_model(const scene::Scene& scene, const LatticeUnits& units) {
+  return std::make_unique<LbmFluidModel>(scene, units);
+}
+
+}  // namespace cosim::fluid
