@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "bad_input.h"
+#include "lockstep.h"
 #include "run_folder.h"
-#include "run_loop.h"
 #include "scene_loader.h"
 #include "stability_guard.h"
 #include "units.h"
@@ -143,7 +143,9 @@ int main(int argc, char** argv) {
     options.output_folder =
         cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out;
     options.show_progress = !cl.quiet;
-    const int code = cosim::run_scene(loaded, options);
+    cosim::Participants participants =
+        cosim::make_in_process_participants(loaded, options.output_folder);
+    const int code = cosim::run_scene(loaded, participants, options);
     if (code == cosim::kExitDone) {
       std::printf("results: %s/ (summary.json, probes.csv%s)\n", options.output_folder.c_str(),
                   loaded.scene.outputs().profiles_size() > 0 ? ", profiles/, snapshots/" : "");

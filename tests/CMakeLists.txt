@@ -19,7 +19,7 @@ foreach(source ${TEST_SOURCES})
   elseif(area STREQUAL "common")
     set(area_library cosim_common)
   else()
-    set(area_library cosim_runner)
+    set(area_library cosim_orchestrator)
   endif()
   target_link_libraries(${target} PRIVATE ${area_library} GTest::gtest_main GTest::gmock)
   target_compile_definitions(${target} PRIVATE COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,158 @@
+#include "fluid_service_core.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "bad_input.h"
+#include "io/csv.h"
+#include "stability_guard.h"
+#include "units.h"
+
+namespace cosim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+LatticeUnits units_for(const scene::Scene& scene) {
+  LatticeUnits units;
+  if (scene.fluid().model() != scene::SHALLOW_WATER) units = derive_lattice_units(scene);
+  units.gravity = scene_gravity(scene);
+  units.h0 = scene.fluid().h0();
+  units.rho_reference = scene.fluid().density();
+  return units;
+}
+
+}  // namespace
+
+FluidServiceCore::FluidServiceCore(const LoadedScene& loaded, std::string run_folder)
+    : scene_(loaded.scene),
+      digest_(scene_digest(loaded.scene)),
+      engine_(loaded.scene.fluid().model() == scene::SHALLOW_WATER ? "shallow_water" : "lbm"),
+      folder_(std::move(run_folder)),
+      model_(fluid::make_fluid_model(loaded.scene, units_for(loaded.scene))),
+      initial_mass_(model_->diagnostics().total_mass) {}
+
+void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) {
+  reply.Clear();
+  try {
+    switch (request.body_case()) {
+      case wire::Request::kHello: {
+        const std::string mismatch = hello_mismatch(request.hello(), digest_, engine_);
+        if (!mismatch.empty()) {
+          reply.mutable_error()->set_message("fluid service: " + mismatch);
+          return;
+        }
+        if (!request.hello().run_folder().empty()) folder_ = request.hello().run_folder();
+        auto* hello = reply.mutable_hello();
+        hello->set_protocol_version(wire::PROTOCOL_CURRENT);
+        hello->set_scene_digest(digest_);
+        hello->set_engine(engine_);
+        hello->set_role("fluid");
+        hello->set_dt(model_->dt());
+        return;
+      }
+      case wire::Request::kStep:
+        step(request.step(), *reply.mutable_step());
+        return;
+      case wire::Request::kFinish: {
+        auto* finish = reply.mutable_finish();
+        for (const auto& [key, value] : model_->summary_facts()) {
+          auto* fact = finish->add_facts();
+          fact->set_key(key);
+          fact->set_value(value);
+        }
+        return;
+      }
+      case wire::Request::kHeartbeat:
+        reply.mutable_heartbeat()->set_sequence(request.heartbeat().sequence());
+        return;
+      case wire::Request::BODY_NOT_SET:
+        reply.mutable_error()->set_message("fluid service: empty request");
+        return;
+    }
+  } catch (const std::exception& e) {
+    failed_ = true;
+    reply.Clear();
+    reply.mutable_error()->set_message(std::string("fluid service: ") + e.what());
+    reply.mutable_error()->set_fatal(true);
+  }
+}
+
+void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& reply) {
+  if (failed_) throw RunFailure("the fluid model failed earlier");
+  if (request.step() != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
+    throw RunFailure("step " + std::to_string(request.step()) + " requested after step " +
+                     std::to_string(step_));
+  }
+  if (request.bodies().id_size() > 0) {
+    throw RunFailure("grains in the fluid need the coupling layer, which is not built yet");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (request.step() > 0) {
+    model_->step();
+    step_ = request.step();
+  }
+  write_outputs(request.outputs(), reply);
+  // Diagnostics scan the whole lattice, gas included: only with the probes.
+  if (request.outputs().probes()) {
+    const fluid::FluidDiagnostics d = model_->diagnostics();
+    if (!d.finite) {
+      throw RunFailure("the fluid became non-finite (NaN or Inf) at step " + std::to_string(step_) +
+                       ": the scene is unstable");
+    }
+    auto* diagnostics = reply.mutable_diagnostics();
+    diagnostics->set_total_mass(d.total_mass);
+    diagnostics->set_initial_mass(initial_mass_);
+    diagnostics->set_peak_velocity(d.peak_velocity);
+    diagnostics->set_peak_mach(d.peak_mach);
+    diagnostics->set_finite(d.finite);
+  }
+  reply.set_step(step_);
+  reply.set_compute_seconds(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+void FluidServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::StepReply& reply) {
+  const fs::path folder(folder_);
+  if (outputs.probes()) {
+    columns_.clear();
+    model_->evaluate_probes(scene_.outputs().probes(), columns_);
+    for (const auto& column : columns_) {
+      auto* probe = reply.add_probes();
+      probe->set_name(column.name);
+      probe->set_value(column.value);
+    }
+  }
+  if (!outputs.profile_label().empty()) {
+    fs::create_directories(folder / "profiles");
+    io::CsvTable table({"x", "h"});
+    for (const auto& [x, h] : model_->surface_profile()) table.add_row({x, h});
+    std::string error;
+    const auto path = folder / "profiles" / ("surface_" + outputs.profile_label() + ".csv");
+    if (!table.write(path.string(), &error)) throw RunFailure(error);
+  }
+  if (!outputs.snapshot_label().empty()) {
+    fs::create_directories(folder / "snapshots");
+    const auto path = folder / "snapshots" / ("snapshot_" + outputs.snapshot_label() + ".png");
+    if (!model_->write_snapshot_png(path.string())) {
+      throw RunFailure(path.string() + ": cannot write the snapshot");
+    }
+  }
+  if (outputs.fields()) {
+    fs::create_directories(folder / "fields");
+    if (!series_) series_ = std::make_unique<io::PvdSeries>((folder / "fluid.pvd").string());
+    char name[64];
+    std::snprintf(name, sizeof name, "fluid_%08lld.vti", static_cast<long long>(step_));
+    const auto path = folder / "fields" / name;
+    if (!model_->write_fields(path.string())) {
+      throw RunFailure(path.string() + ": cannot write the fields");
+    }
+    std::string error;
+    if (!series_->add(static_cast<double>(step_) * model_->dt(), path.string(), &error)) {
+      throw RunFailure(error);
+    }
+  }
+}
+
+}  // namespace cosim

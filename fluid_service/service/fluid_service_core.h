@@ -1,0 +1,42 @@
+// The fluid service's logic: drives a FluidModel one step per request,
+// writes the fluid's own outputs (profiles, snapshots, ParaView fields) into
+// the run folder, and returns probes, diagnostics and (coupled scenes) forces.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fluid_model.h"
+#include "io/vtk.h"
+#include "scene_loader.h"
+#include "service_core.h"
+
+namespace cosim {
+
+class FluidServiceCore : public ServiceCore {
+ public:
+  // Builds the model now, so that a bad scene fails before any handshake.
+  FluidServiceCore(const LoadedScene& loaded, std::string run_folder);
+  void handle(const wire::Request& request, wire::Reply& reply) override;
+
+  const std::string& engine() const { return engine_; }
+  double dt() const { return model_->dt(); }
+
+ private:
+  void step(const wire::StepRequest& request, wire::StepReply& reply);
+  void write_outputs(const wire::OutputRequest& outputs, wire::StepReply& reply);
+
+  scene::Scene scene_;
+  std::string digest_;
+  std::string engine_;
+  std::string folder_;
+  std::unique_ptr<fluid::FluidModel> model_;
+  std::unique_ptr<io::PvdSeries> series_;
+  std::vector<fluid::ProbeColumn> columns_;
+  int64_t step_ = 0;
+  double initial_mass_ = 0;
+  bool failed_ = false;
+};
+
+}  // namespace cosim

@@ -1,0 +1,340 @@
+#include "lockstep.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "bad_input.h"
+#include "fluid_service_core.h"
+#include "io/atomic_file.h"
+#include "io/json.h"
+#include "io/number_format.h"
+#include "output_schedule.h"
+#include "progress.h"
+#include "run_folder.h"
+#include "stability_guard.h"
+#include "units.h"
+
+namespace cosim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// probes.csv, one complete line per write and flushed, so that a run that
+// stops part-way leaves every row written so far intact.
+class ProbeFile {
+ public:
+  explicit ProbeFile(const std::string& path) : path_(path), out_(path) {
+    if (!out_) throw RunFailure(path + ": cannot open for writing");
+  }
+  void write_row(int64_t step, double t, double T, const std::vector<wire::ProbeValue>& columns) {
+    std::string line;
+    if (!header_written_) {
+      line = "step,t,T";
+      for (const auto& c : columns) line += "," + c.name();
+      line += "\n";
+      header_written_ = true;
+      column_count_ = columns.size();
+    }
+    if (columns.size() != column_count_) {
+      throw RunFailure(path_ + ": the probe columns changed during the run");
+    }
+    io::append_number(line, step);
+    line += ',';
+    io::append_number(line, t);
+    line += ',';
+    io::append_number(line, T);
+    for (const auto& c : columns) {
+      line += ',';
+      io::append_number(line, c.value());
+    }
+    line += '\n';
+    out_ << line;
+    out_.flush();
+    if (!out_) throw RunFailure(path_ + ": write failed");
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  bool header_written_ = false;
+  size_t column_count_ = 0;
+};
+
+std::string fmt(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, value);
+  return buffer;
+}
+
+// Time spent per participant: computing (as it reports) and in total
+// (computing + messaging + waiting), for summary.json.
+struct ParticipantClock {
+  double compute = 0;
+  double total = 0;
+};
+
+class LockstepRun {
+ public:
+  LockstepRun(const LoadedScene& loaded, Participants& participants, const RunOptions& options)
+      : loaded_(loaded), scene_(loaded.scene), participants_(participants), options_(options) {}
+
+  int run();
+
+ private:
+  void handshake(coupling::Participant& participant, const std::string& engine);
+  void check(const wire::Reply& reply, coupling::Participant& participant, int64_t step);
+  void do_step(int64_t step);
+  wire::OutputRequest outputs_due(int64_t step) const;
+  void write_summary(const std::string& status, const std::string& reason, int64_t steps,
+                     double wall);
+
+  const LoadedScene& loaded_;
+  const scene::Scene& scene_;
+  Participants& participants_;
+  RunOptions options_;
+  double dt_ = 0;
+  double reference_time_ = 1;
+  OutputSchedule schedule_;
+  std::unique_ptr<ProbeFile> probes_;
+  wire::Request fluid_request_, grain_request_;
+  wire::Reply fluid_reply_, grain_reply_;
+  std::vector<wire::ProbeValue> row_;
+  wire::Diagnostics fluid_diagnostics_;
+  ParticipantClock fluid_clock_, grain_clock_;
+  std::vector<std::pair<std::string, std::string>> fluid_facts_, grain_facts_;
+};
+
+void LockstepRun::handshake(coupling::Participant& participant, const std::string& engine) {
+  wire::Request request;
+  auto* hello = request.mutable_hello();
+  hello->set_protocol_version(wire::PROTOCOL_CURRENT);
+  hello->set_scene_digest(scene_digest(scene_));
+  hello->set_engine(engine);
+  hello->set_run_folder(options_.output_folder);
+  wire::Reply reply;
+  participant.exchange(request, reply);
+  if (reply.has_error()) {
+    throw BadInput("the " + participant.name() +
+                   " service refused the handshake: " + reply.error().message());
+  }
+  if (!reply.has_hello()) {
+    throw BadInput("the " + participant.name() + " service answered the handshake with " +
+                   "something else");
+  }
+  const auto& answer = reply.hello();
+  wire::Hello mirrored;
+  mirrored.set_protocol_version(answer.protocol_version());
+  mirrored.set_scene_digest(answer.scene_digest());
+  mirrored.set_engine(answer.engine());
+  const std::string mismatch = hello_mismatch(mirrored, scene_digest(scene_), answer.engine());
+  if (!mismatch.empty()) {
+    throw BadInput("orchestrator: the " + participant.name() + " service: " + mismatch);
+  }
+  if (participant.name() == "fluid") dt_ = answer.dt();
+}
+
+void LockstepRun::check(const wire::Reply& reply, coupling::Participant& participant,
+                        int64_t step) {
+  if (reply.has_error()) {
+    throw RunFailure("the " + participant.name() + " service failed at step " +
+                     std::to_string(step) + ": " + reply.error().message());
+  }
+  if (!reply.has_step() || reply.step().step() != step) {
+    throw RunFailure("the " + participant.name() + " service answered step " +
+                     std::to_string(step) + " out of turn");
+  }
+}
+
+wire::OutputRequest LockstepRun::outputs_due(int64_t step) const {
+  wire::OutputRequest outputs;
+  outputs.set_probes(schedule_.probe_due(step));
+  if (auto it = schedule_.profiles.find(step); it != schedule_.profiles.end()) {
+    outputs.set_profile_label(it->second);
+  }
+  if (auto it = schedule_.snapshots.find(step); it != schedule_.snapshots.end()) {
+    outputs.set_snapshot_label(it->second);
+  }
+  outputs.set_fields(schedule_.field_due(step));
+  return outputs;
+}
+
+void LockstepRun::do_step(int64_t step) {
+  const wire::OutputRequest outputs = outputs_due(step);
+  auto* fluid = participants_.fluid.get();
+  auto* grain = participants_.grain.get();
+  if (fluid != nullptr) {
+    auto* request = fluid_request_.mutable_step();
+    request->set_step(step);
+    *request->mutable_outputs() = outputs;
+  }
+  if (grain != nullptr) {
+    auto* request = grain_request_.mutable_step();
+    request->set_step(step);
+    *request->mutable_outputs() = outputs;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  // Only one participant in the scenes that run so far: the serial and the
+  // parallel schemes coincide.
+  if (fluid != nullptr) {
+    fluid->exchange(fluid_request_, fluid_reply_);
+    const auto t1 = std::chrono::steady_clock::now();
+    check(fluid_reply_, *fluid, step);
+    fluid_clock_.total += std::chrono::duration<double>(t1 - t0).count();
+    fluid_clock_.compute += fluid_reply_.step().compute_seconds();
+    if (fluid_reply_.step().has_diagnostics())
+      fluid_diagnostics_ = fluid_reply_.step().diagnostics();
+  }
+  if (outputs.probes()) {
+    row_.clear();
+    if (fluid != nullptr) {
+      for (const auto& p : fluid_reply_.step().probes()) row_.push_back(p);
+    }
+    const double t = static_cast<double>(step) * dt_;
+    probes_->write_row(step, t, t / reference_time_, row_);
+  }
+}
+
+void LockstepRun::write_summary(const std::string& status, const std::string& reason, int64_t steps,
+                                double wall) {
+  io::JsonObject summary;
+  summary.set("scene", scene_.name()).set("scene_file", loaded_.path);
+  summary.set("scene_digest", scene_digest(scene_));
+  summary.set_strings("overrides", loaded_.overrides);
+  summary.set("status", status);
+  if (!reason.empty()) summary.set("failure", reason);
+  const DerivedParameters derived = derive_parameters(loaded_);
+  if (derived.lattice) {
+    const auto& u = *derived.lattice;
+    auto& lattice = summary.object("lattice");
+    lattice.set("nx", u.nx).set("ny", u.ny).set("dx_m", u.dx).set("dt_s", u.dt);
+    lattice.set("tau", u.tau).set("nu_lattice", u.nu_lattice).set("g_lattice", u.g_lattice);
+    lattice.set("peak_velocity_m_per_s", u.peak_velocity).set("mach_expected", u.mach);
+    lattice.set("hydrostatic_density_variation", u.hydrostatic_variation);
+  }
+  summary.set("reference_time_s", reference_time_);
+  summary.set("dt_s", dt_).set("steps_planned", schedule_.total_steps).set("steps", steps);
+  summary.set("t_end_s", static_cast<double>(steps) * dt_);
+  summary.set("T_end", static_cast<double>(steps) * dt_ / reference_time_);
+  summary.set("wall_time_s", wall);
+  summary.set("steps_per_second", wall > 0 ? static_cast<double>(steps) / wall : 0.0);
+  auto add_clock = [&](const char* name, const ParticipantClock& clock) {
+    auto& o = summary.object("time_split").object(name);
+    o.set("compute_s", clock.compute);
+    o.set("messaging_and_waiting_s", clock.total - clock.compute);
+    o.set("steps_per_second", clock.total > 0 ? static_cast<double>(steps) / clock.total : 0.0);
+  };
+  if (participants_.fluid) {
+    add_clock("fluid", fluid_clock_);
+    const double initial = fluid_diagnostics_.initial_mass();
+    auto& conservation = summary.object("conservation");
+    conservation.set("initial_mass_kg_per_m", initial);
+    conservation.set("final_mass_kg_per_m", fluid_diagnostics_.total_mass());
+    conservation.set("relative_mass_drift",
+                     initial != 0 ? (fluid_diagnostics_.total_mass() - initial) / initial : 0.0);
+    auto& facts = summary.object("fluid");
+    for (const auto& [key, value] : fluid_facts_) facts.set(key, value);
+  }
+  if (participants_.grain) add_clock("grain", grain_clock_);
+  std::string error;
+  if (!summary.write((fs::path(options_.output_folder) / "summary.json").string(), &error)) {
+    std::fprintf(stderr, "error: %s\n", error.c_str());
+  }
+}
+
+int LockstepRun::run() {
+  if (scene_.has_fluid() != (participants_.fluid != nullptr) ||
+      scene_.has_grains() != (participants_.grain != nullptr)) {
+    if (scene_.has_grains() && !participants_.grain) {
+      throw BadInput(loaded_.locate("grains") +
+                     ": grains: scenes with grains need the grain service, which has not "
+                     "landed yet; `cosim check` validates such scenes");
+    }
+    throw BadInput("orchestrator: the participants do not match the scene");
+  }
+  if (participants_.fluid && participants_.grain) {
+    throw BadInput(loaded_.locate("grains") +
+                   ": grains: grains in water need the fluid-grain coupling layer, which has "
+                   "not landed yet; `cosim check` validates such scenes");
+  }
+  if (participants_.grain) {
+    throw BadInput(loaded_.locate("grains") +
+                   ": grains: dry grain scenes need the grain service, which has not landed "
+                   "yet; `cosim check` validates such scenes");
+  }
+  reference_time_ = reference_time(scene_);
+  if (participants_.fluid) {
+    handshake(*participants_.fluid,
+              scene_.fluid().model() == scene::SHALLOW_WATER ? "shallow_water" : "lbm");
+  }
+  schedule_ = make_output_schedule(scene_, dt_);
+
+  prepare_run_folder(options_.output_folder);
+  const fs::path folder(options_.output_folder);
+  std::string error;
+  if (!io::write_file_atomic((folder / "scene.pbtxt").string(), scene_to_text(scene_), &error)) {
+    throw RunFailure(error);
+  }
+  probes_ = std::make_unique<ProbeFile>((folder / "probes.csv").string());
+
+  ProgressDisplay progress(scene_.name(), schedule_.total_steps, options_.show_progress);
+  std::string status = "completed";
+  std::string reason;
+  int exit_code = kExitDone;
+  int64_t step = 0;
+  try {
+    for (; step <= schedule_.total_steps; ++step) {
+      do_step(step);
+      const double mass0 = fluid_diagnostics_.initial_mass();
+      progress.update(
+          step, static_cast<double>(step) * dt_ / reference_time_,
+          "mass drift " +
+              fmt("%.1e", mass0 != 0 ? fluid_diagnostics_.total_mass() / mass0 - 1 : 0.0) + " Ma " +
+              fmt("%.3f", fluid_diagnostics_.peak_mach()));
+    }
+    step = schedule_.total_steps;
+    wire::Request finish;
+    finish.mutable_finish()->set_step(step);
+    wire::Reply reply;
+    if (participants_.fluid) {
+      participants_.fluid->exchange(finish, reply);
+      for (const auto& fact : reply.finish().facts()) {
+        fluid_facts_.emplace_back(fact.key(), fact.value());
+      }
+    }
+  } catch (const std::exception& e) {
+    status = "failed";
+    reason = e.what();
+    exit_code = kExitRunFailure;
+    step = std::max<int64_t>(0, step - 1);
+  }
+  const double wall = progress.elapsed_seconds();
+  progress.finish(exit_code == kExitDone ? "done in " + format_duration(wall)
+                                         : "FAILED: " + reason);
+  write_summary(status, reason, step, wall);
+  if (exit_code != kExitDone) std::fprintf(stderr, "error: %s\n", reason.c_str());
+  return exit_code;
+}
+
+}  // namespace
+
+Participants make_in_process_participants(const LoadedScene& loaded,
+                                          const std::string& output_folder) {
+  Participants participants;
+  if (loaded.scene.has_fluid()) {
+    participants.fluid = std::make_unique<coupling::InProcessParticipant>(
+        "fluid", std::make_unique<FluidServiceCore>(loaded, output_folder));
+  }
+  return participants;
+}
+
+int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options) {
+  LockstepRun run(loaded, participants, options);
+  return run.run();
+}
+
+}  // namespace cosim
