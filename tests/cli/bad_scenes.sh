@@ -5,7 +5,7 @@
 set -u
 root="$1"
 build="$2"
-export COSIM_APP="$build/orchestrator/cosim_app"
+export COSIM_APP="$build/orchestrator/orchestrator"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 failures=0

@@ -1,5 +1,6 @@
-// cosim_app: validates and runs scenes. scripts/cosim is the user-facing
-// launcher around it (it bootstraps and builds first).
+// orchestrator: validates scenes and runs them, driving the fluid and grain
+// participants in lockstep. scripts/cosim is the user-facing launcher around
+// it (it bootstraps and builds first).
 //
 // Exit codes: 0 done, 2 bad input (nothing written), 3 failure during a run.
 #include <cmath>
