@@ -4,3 +4,11 @@ file(GLOB GRAIN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/eng
 cosim_library(cosim_grain SOURCES ${GRAIN_ENGINE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine
               LINK cosim_common box2d::box2d Eigen3::Eigen)
+
+# Command-line tools: grain_service/tools/<name>.cpp becomes grain_<name>.
+file(GLOB GRAIN_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+foreach(source ${GRAIN_TOOL_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(grain_${name} ${source})
+  target_link_libraries(grain_${name} PRIVATE cosim_grain cosim_common)
+endforeach()

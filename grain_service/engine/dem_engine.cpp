@@ -439,8 +439,8 @@ void DemEngine::compute_forces(double h) {
     const double nx = dx / d, ny = dy / d;  // from the wall to the disc
     const double gap = d - pr[i];
     // Velocity of the disc's contact point (at -r*n) relative to the wall.
-    const double rvx = pvx[i] - wall.vx - ny * pw[i] * pr[i];
-    const double rvy = pvy[i] - wall.vy + nx * pw[i] * pr[i];
+    const double rvx = pvx[i] - wall.vx + ny * pw[i] * pr[i];
+    const double rvy = pvy[i] - wall.vy - nx * pw[i] * pr[i];
     const double gap_rate = rvx * nx + rvy * ny;
     const double v_t = -rvx * ny + rvy * nx;
     double normal, tangential;
