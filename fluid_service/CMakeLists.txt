@@ -10,3 +10,12 @@ file(GLOB FLUID_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/se
 cosim_library(cosim_fluid_service SOURCES ${FLUID_SERVICE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/service
               LINK cosim_fluid cosim_common)
+# The fused stream-collide kernel is compute-bound at SSE2; vector units of
+# the build machine (AVX2/FMA) roughly double it. Off for portable binaries.
+option(COSIM_FLUID_NATIVE "Build the fluid engine for the host CPU (-march=native)" ON)
+if(COSIM_FLUID_NATIVE AND TARGET cosim_fluid)
+  get_target_property(cosim_fluid_type cosim_fluid TYPE)
+  if(NOT cosim_fluid_type STREQUAL "INTERFACE_LIBRARY")
+    target_compile_options(cosim_fluid PRIVATE -march=native)
+  endif()
+endif()

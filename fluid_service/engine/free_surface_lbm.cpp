@@ -141,6 +141,9 @@ class FreeSurfaceLbm final : public LbmEngine {
 
   void convert_cells();
   double liquid_fraction(size_t c) const;  // in the new buffer, during conversions
+  // Upward component of the unit outward surface normal -grad(eps)/|grad(eps)|
+  // of an interface cell, from the current fill fractions.
+  double interface_normal_y(size_t c) const;
   void distribute_excess(size_t c, double excess, bool filled);
 
   LbmConfig config_;
@@ -155,7 +158,7 @@ class FreeSurfaceLbm final : public LbmEngine {
   std::vector<double> fill_[2];
   std::vector<double> mass_;
   std::vector<uint8_t> node_;
-  std::vector<uint8_t> scratch_;  // conversion markers, always zero between steps
+  std::vector<uint8_t> scratch_;        // conversion markers, always zero between steps
   std::vector<double> inlet_velocity_;  // per row
   std::vector<std::pair<size_t, size_t>> periodic_ghosts_;  // (ghost, real partner)
   std::vector<int> tile_liquid_;
@@ -183,7 +186,8 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
     throw std::invalid_argument("periodic edges must be set on both left and right");
   if (periodic_y_ && (config.bottom != config.top))
     throw std::invalid_argument("periodic edges must be set on both bottom and top");
-  if (config.right == BoundaryKind::kVelocityInlet || config.left == BoundaryKind::kPressureOutlet ||
+  if (config.right == BoundaryKind::kVelocityInlet ||
+      config.left == BoundaryKind::kPressureOutlet ||
       config.bottom == BoundaryKind::kVelocityInlet || config.top == BoundaryKind::kVelocityInlet ||
       config.bottom == BoundaryKind::kPressureOutlet || config.top == BoundaryKind::kPressureOutlet)
     throw std::invalid_argument("velocity inlet is left only, pressure outlet right only");
@@ -200,8 +204,7 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
   tiles_x_ = (nx_ + kTileX - 1) / kTileX;
   tiles_y_ = (ny_ + kTileY - 1) / kTileY;
   threads_ = config.threads > 0 ? config.threads : omp_get_max_threads();
-  for (int i = 0; i < kQ; ++i)
-    offset_[i] = kCx[i] + kCy[i] * static_cast<int64_t>(width_);
+  for (int i = 0; i < kQ; ++i) offset_[i] = kCx[i] + kCy[i] * static_cast<int64_t>(width_);
 
   for (auto& buffer : f_) buffer.assign(kQ * cells_, Real(0));
   for (auto& buffer : fill_) buffer.assign(cells_, 0.0);
@@ -214,8 +217,8 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
   inlet_velocity_.assign(ny_, 0.0);
   for (int y = 0; y < ny_; ++y) {
     const double s = (y + 0.5) / ny_;
-    inlet_velocity_[y] =
-        config.inlet_parabolic ? 4.0 * config.inlet_velocity * s * (1.0 - s) : config.inlet_velocity;
+    inlet_velocity_[y] = config.inlet_parabolic ? 4.0 * config.inlet_velocity * s * (1.0 - s)
+                                                : config.inlet_velocity;
   }
   setup_ghosts();
 }
@@ -323,7 +326,8 @@ void FreeSurfaceLbm<Real>::set_equilibrium(int b, size_t c, double rho, double u
   const double fy = rho * relaxation_.ay;
   for (int q = 0; q < kQ; ++q) {
     const double cu = kCx[q] * ux + kCy[q] * uy;
-    double f = kWeight[q] * ((rho - 1.0) + rho * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)));
+    double f =
+        kWeight[q] * ((rho - 1.0) + rho * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)));
     // Post-collision state of a fluid at rest under Guo forcing: feq + S/2,
     // whose pre-collision partner has momentum -F/2 and so velocity 0.
     if (at_rest_under_force) f += 1.5 * kWeight[q] * (kCx[q] * fx + kCy[q] * fy);
@@ -474,6 +478,8 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
   double inflow = 0;
   bool have_velocity = false;
   double cell_ux = 0, cell_uy = 0;
+  bool have_normal = false;
+  double surface_normal_y = 0;
   auto cell_velocity = [&]() {
     if (!have_velocity) {
       const CellMoments m = moments(b, c);
@@ -512,16 +518,28 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
             exchanged += f_in - f_out;
           } else {
             const double weight = 0.5 * (eps_self + fill_[b][source]);
-            exchanged += weight * refined_exchange(class_self, interface_class(node_[source]),
-                                                   f_in, f_out);
+            exchanged +=
+                weight * refined_exchange(class_self, interface_class(node_[source]), f_in, f_out);
           }
         }
         break;
       }
       case kNodeGas: {
-        // Atmospheric reconstruction (Koerner et al. 2005).
+        // Atmospheric reconstruction (Koerner et al. 2005). The atmospheric
+        // pressure holds at the surface, not at the cell centre: the surface
+        // sits (eps - 1/2) cells from the centre along the normal, so the
+        // centre sees rho_A (1 + 3 g (eps - 1/2) n_y). Without this the
+        // imposed pressure jumps by 3 g each time the surface crosses a cell,
+        // which for small waves is as large as the wave's own pressure signal
+        // and damps it.
         cell_velocity();
-        const double rho_a = config_.atmospheric_density;
+        if (!have_normal) {
+          surface_normal_y = interface_normal_y(c);
+          have_normal = true;
+        }
+        const double rho_a = config_.atmospheric_density *
+                             (1.0 + 3.0 * config_.gravity * (std::clamp(eps_self, 0.0, 1.0) - 0.5) *
+                                        surface_normal_y);
         f[i] = (equilibrium(i, rho_a, cell_ux, cell_uy) - kWeight[i]) +
                (equilibrium(o, rho_a, cell_ux, cell_uy) - kWeight[o]) - f_out;
         break;
@@ -539,8 +557,8 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
         cell_velocity();
         const double cu = kCx[i] * cell_ux + kCy[i] * cell_uy;
         const double uu = cell_ux * cell_ux + cell_uy * cell_uy;
-        f[i] = -f_out + 2.0 * kWeight[i] *
-                            (config_.outlet_density * (1.0 + 4.5 * cu * cu - 1.5 * uu) - 1.0);
+        f[i] = -f_out +
+               2.0 * kWeight[i] * (config_.outlet_density * (1.0 + 4.5 * cu * cu - 1.5 * uu) - 1.0);
         if (interface) exchanged += f[i] - f_out;
         inflow += f[i] - f_out;
         break;
@@ -586,6 +604,7 @@ double FreeSurfaceLbm<Real>::bulk_run(size_t begin, size_t end) {
   const int64_t w = static_cast<int64_t>(width_);
   const RelaxationParameters p = relaxation_;
   double peak2 = 0;
+#pragma omp simd reduction(max : peak2)
   for (size_t c = begin; c < end; ++c) {
     double f[kQ];
     f[0] = static_cast<double>(src[c]);
@@ -599,8 +618,10 @@ double FreeSurfaceLbm<Real>::bulk_run(size_t begin, size_t end) {
     f[8] = static_cast<double>(src[8 * n + c + w - 1]);
     const CellMoments m = collide<Op, Smag>(f, p);
     for (int q = 0; q < kQ; ++q) dst[q * n + c] = static_cast<Real>(f[q]);
+    // NaN compares false and would be dropped by the max: a NaN speed
+    // becomes +inf, which the finite check then reports.
     const double speed2 = m.ux * m.ux + m.uy * m.uy;
-    peak2 = speed2 > peak2 || speed2 != speed2 ? speed2 : peak2;
+    peak2 = std::max(peak2, speed2 == speed2 ? speed2 : HUGE_VAL);
   }
   return peak2;
 }
@@ -609,7 +630,10 @@ template <typename Real>
 template <CollisionKind Op, bool Smag>
 void FreeSurfaceLbm<Real>::run_kernel() {
   const int64_t tile_count = static_cast<int64_t>(active_tiles_.size());
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 2)
+  // Below some 32k cells a step takes less than the fork-join of the team
+  // costs on a shared machine: run those serially.
+  const bool parallel = tile_count * kTileX * kTileY >= 32768;
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 2) if (parallel)
   for (int64_t t = 0; t < tile_count; ++t) {
     const size_t tile = active_tiles_[t];
     TileOutput& out = tile_out_[tile];
@@ -640,6 +664,34 @@ void FreeSurfaceLbm<Real>::run_kernel() {
       }
     }
   }
+}
+
+template <typename Real>
+double FreeSurfaceLbm<Real>::interface_normal_y(size_t c) const {
+  const int b = cur_;
+  const double own = std::clamp(fill_[b][c], 0.0, 1.0);
+  auto fraction = [&](size_t n) {
+    switch (kind(n)) {
+      case kNodeFluid:
+        return 1.0;
+      case kNodeInterface:
+        return std::clamp(fill_[b][n], 0.0, 1.0);
+      case kNodeGas:
+        return 0.0;
+      default:
+        return own;  // walls and solids: no gradient across them
+    }
+  };
+  // Parker & Youngs style 3x3 stencil: smoother than central differences.
+  double gx = 0, gy = 0;
+  for (int i = 1; i < kQ; ++i) {
+    const double e = fraction(c + offset_[i]);
+    const double weight = (kCx[i] != 0 && kCy[i] != 0) ? 1.0 : 2.0;
+    gx += weight * kCx[i] * e;
+    gy += weight * kCy[i] * e;
+  }
+  const double norm = std::sqrt(gx * gx + gy * gy);
+  return norm > 0 ? -gy / norm : 0.0;
 }
 
 template <typename Real>

@@ -43,8 +43,8 @@ struct LbmConfig {
   double trt_magic = 0.25;  // Lambda
   bool smagorinsky = false;
   double smagorinsky_constant = 0.1;
-  double gravity = 0;        // lattice units, points -y
-  double body_force_x = 0;   // lattice acceleration along +x (driven channels)
+  double gravity = 0;       // lattice units, points -y
+  double body_force_x = 0;  // lattice acceleration along +x (driven channels)
   BoundaryKind left = BoundaryKind::kNoSlip;
   BoundaryKind right = BoundaryKind::kNoSlip;
   BoundaryKind bottom = BoundaryKind::kNoSlip;
@@ -76,7 +76,8 @@ class LbmEngine {
   // fluid, 0 < fill < 1 interface. The density is hydrostatic in each column
   // (rho = rho_A exp(3 g d), d the liquid depth above the cell centre) and the
   // distributions are those of a fluid at rest under Guo forcing.
-  virtual void initialise(const std::vector<double>& fill, const std::vector<uint8_t>& obstacle) = 0;
+  virtual void initialise(const std::vector<double>& fill,
+                          const std::vector<uint8_t>& obstacle) = 0;
   // Periodic or pressure-driven flows without a free surface start uniform.
   virtual void initialise_uniform(double density, double ux, double uy) = 0;
 
@@ -103,7 +104,7 @@ class LbmEngine {
   virtual double boundary_inflow() const = 0;
   // Peak lattice speed over liquid and interface cells, from the last step.
   virtual double peak_speed() const = 0;
-  virtual int64_t active_cells() const = 0;  // liquid + interface cells updated last step
+  virtual int64_t active_cells() const = 0;        // liquid + interface cells updated last step
   virtual int64_t total_cell_updates() const = 0;  // summed over all steps
   virtual bool finite() const = 0;
 };

@@ -67,8 +67,9 @@ inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p)
       pxy += kCx[i] * kCy[i] * neq;
     }
     const double pi_norm = std::sqrt(pxx * pxx + pyy * pyy + 2.0 * pxy * pxy);
-    tau = 0.5 * (tau + std::sqrt(tau * tau + 18.0 * std::sqrt(2.0) * p.smagorinsky_c2 * pi_norm *
-                                               inv_rho));
+    tau =
+        0.5 *
+        (tau + std::sqrt(tau * tau + 18.0 * std::sqrt(2.0) * p.smagorinsky_c2 * pi_norm * inv_rho));
   }
 
   if constexpr (Op == CollisionKind::kBgk) {

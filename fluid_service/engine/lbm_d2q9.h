@@ -14,9 +14,8 @@ inline constexpr int kQ = 9;
 inline constexpr std::array<int, kQ> kCx = {0, 1, 0, -1, 0, 1, -1, -1, 1};
 inline constexpr std::array<int, kQ> kCy = {0, 0, 1, 0, -1, 1, 1, -1, -1};
 inline constexpr std::array<int, kQ> kOpposite = {0, 3, 4, 1, 2, 7, 8, 5, 6};
-inline constexpr std::array<double, kQ> kWeight = {4.0 / 9,  1.0 / 9,  1.0 / 9,
-                                                   1.0 / 9,  1.0 / 9,  1.0 / 36,
-                                                   1.0 / 36, 1.0 / 36, 1.0 / 36};
+inline constexpr std::array<double, kQ> kWeight = {4.0 / 9,  1.0 / 9,  1.0 / 9,  1.0 / 9, 1.0 / 9,
+                                                   1.0 / 36, 1.0 / 36, 1.0 / 36, 1.0 / 36};
 inline constexpr double kCs2 = 1.0 / 3.0;
 
 // Direction with the y component mirrored (specular reflection on a wall of

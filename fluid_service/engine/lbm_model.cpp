@@ -48,7 +48,8 @@ class LbmFluidModel final : public FluidModel {
   void step() override {
     const auto start = std::chrono::steady_clock::now();
     engine_->step();
-    wall_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    wall_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   int64_t step_count() const override { return engine_->step_count(); }
   double dt() const override { return units_.dt; }
@@ -90,8 +91,8 @@ class LbmFluidModel final : public FluidModel {
           break;
         }
         case scene::WATER_DEPTH: {
-          const int column = std::clamp(static_cast<int>(std::floor(probe.x() / units_.dx)), 0,
-                                        nx - 1);
+          const int column =
+              std::clamp(static_cast<int>(std::floor(probe.x() / units_.dx)), 0, nx - 1);
           const double h = units_.metres(column_surface_height(fill, types, nx, ny, column));
           out.push_back({probe.name(), h});
           out.push_back({probe.name() + "_H", units_.h0 > 0 ? h / units_.h0 : 0.0});
@@ -116,9 +117,8 @@ class LbmFluidModel final : public FluidModel {
     std::vector<std::pair<double, double>> profile;
     profile.reserve(static_cast<size_t>(units_.nx));
     for (int x = 0; x < units_.nx; ++x)
-      profile.emplace_back(units_.metres(x + 0.5),
-                           units_.metres(column_surface_height(fill, types, units_.nx,
-                                                               units_.ny, x)));
+      profile.emplace_back(units_.metres(x + 0.5), units_.metres(column_surface_height(
+                                                       fill, types, units_.nx, units_.ny, x)));
     return profile;
   }
 
@@ -133,8 +133,7 @@ class LbmFluidModel final : public FluidModel {
     std::vector<double> pressure(n, 0.0);
     const double velocity_scale = units_.dx / units_.dt;
     // p = c_s^2 (rho - rho_A) in lattice units, times rho_ref (dx/dt)^2.
-    const double pressure_scale =
-        units_.rho_reference * velocity_scale * velocity_scale / 3.0;
+    const double pressure_scale = units_.rho_reference * velocity_scale * velocity_scale / 3.0;
     const double rho_a = engine_->config().atmospheric_density;
     for (size_t k = 0; k < n; ++k) {
       type_codes[k] = static_cast<uint8_t>(types[k]);
@@ -201,9 +200,9 @@ class LbmFluidModel final : public FluidModel {
     const double mass = engine_->total_mass();
     const double drift =
         (mass - initial_lattice_mass_ - engine_->boundary_inflow()) / initial_lattice_mass_;
-    const double mlups = wall_seconds_ > 0
-                             ? static_cast<double>(engine_->total_cell_updates()) / wall_seconds_ / 1e6
-                             : 0.0;
+    const double mlups =
+        wall_seconds_ > 0 ? static_cast<double>(engine_->total_cell_updates()) / wall_seconds_ / 1e6
+                          : 0.0;
     std::vector<std::pair<std::string, std::string>> facts = {
         {"model", "lbm"},
         {"nx", std::to_string(c.nx)},
