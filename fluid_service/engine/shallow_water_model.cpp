@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "io/number_format.h"
 #include "io/png_image.h"
 #include "io/vtk.h"
 
@@ -147,8 +148,9 @@ class ShallowWaterModel final : public FluidModel {
   }
 
   bool write_snapshot_png(const std::string& path) const override {
-    // Side view: x across, elevation up, water coloured by speed on viridis
-    // from 0 to the assumed peak speed, with a ruler line at h0.
+    // Side view: x across, elevation up, water coloured by the Froude number
+    // |u|/sqrt(g h0) on viridis from 0 to 1 (saturating above), with a ruler
+    // line at h0.
     const int n = solver_.cells();
     const int width = std::clamp(n, 400, 1600);
     const double max_depth = *std::max_element(solver_.depth().begin(), solver_.depth().end());
@@ -158,12 +160,12 @@ class ShallowWaterModel final : public FluidModel {
     const double pixels_per_metre = height / top;
     io::RgbImage image(width, height, {245, 245, 245});
     const std::vector<double> u = solver_.velocity();
+    const double wave_speed = std::sqrt(solver_.gravity() * h0_);
     for (int px = 0; px < width; ++px) {
       const int cell = std::min(n - 1, static_cast<int>((px + 0.5) * n / width));
       const double h = solver_.depth()[cell];
       const int water_top = height - static_cast<int>(std::lround(h * pixels_per_metre));
-      image.fill_rect(px, water_top, px + 1, height,
-                      io::viridis(std::abs(u[cell]), 0, peak_speed_));
+      image.fill_rect(px, water_top, px + 1, height, io::viridis(std::abs(u[cell]), 0, wave_speed));
     }
     const double ruler = height - h0_ * pixels_per_metre;
     image.draw_line(0, ruler, width, ruler, 1.0, {200, 60, 60});
@@ -174,13 +176,13 @@ class ShallowWaterModel final : public FluidModel {
     return {{"model", "shallow_water"},
             {"scheme", solver_.scheme_name()},
             {"cells", std::to_string(solver_.cells())},
-            {"dx_m", format("%.17g", solver_.dx())},
-            {"dt_s", format("%.17g", dt_)},
-            {"assumed_peak_speed_m_per_s", format("%.17g", peak_speed_)},
-            {"nominal_cfl", format("%.17g", kShallowWaterNominalCfl)},
-            {"max_cfl", format("%.17g", max_cfl_)},
-            {"dry_depth_m", format("%.17g", solver_.dry_depth())},
-            {"front_threshold_of_h0", format("%.17g", kShallowWaterFrontThreshold)}};
+            {"dx_m", io::format_number(solver_.dx())},
+            {"dt_s", io::format_number(dt_)},
+            {"assumed_peak_speed_m_per_s", io::format_number(peak_speed_)},
+            {"nominal_cfl", io::format_number(kShallowWaterNominalCfl)},
+            {"max_cfl", io::format_number(max_cfl_)},
+            {"dry_depth_m", io::format_number(solver_.dry_depth())},
+            {"front_threshold_of_h0", io::format_number(kShallowWaterFrontThreshold)}};
   }
 
  private:

@@ -4,7 +4,8 @@
 // Set-up from the scene:
 //  - fluid.shallow_water_cells cells over domain.length, flat bed at y = 0;
 //  - initial depth per cell: the top (y1) of the highest water box whose
-//    [x0, x1) holds the cell centre, at rest;
+//    [x0, x1) holds the cell centre, at rest (y0 is not used: the water
+//    stands on the bed);
 //  - left/right walls NO_SLIP, FREE_SLIP or unspecified are reflective
 //    (friction is not modelled in 1D), PERIODIC wraps around, PRESSURE_OUTLET
 //    is transmissive; VELOCITY_INLET is refused.

@@ -349,7 +349,10 @@ TEST_P(VtkEncodings, PolyDataOfDiscsReadsBack) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothEncodings, VtkEncodings,
-                         ::testing::Values(VtkEncoding::kRawAppended, VtkEncoding::kAscii));
+                         ::testing::Values(VtkEncoding::kRawAppended, VtkEncoding::kAscii),
+                         [](const ::testing::TestParamInfo<VtkEncoding>& info) {
+                           return info.param == VtkEncoding::kAscii ? "Ascii" : "RawAppended";
+                         });
 
 TEST(Vtk, ThreeDimensionalExtentAndEmptyPolyData) {
   VtkImageData volume({2, 3, 4}, {0, 0, 0}, {1, 1, 1});
