@@ -76,6 +76,14 @@ double minmod(double a, double b) {
   return std::abs(a) < std::abs(b) ? a : b;
 }
 
+// Monotonised central limiter (van Leer 1977): the centred slope, bounded by
+// twice either one-sided slope. Sharper than minmod at the thin dry-front
+// tip, still TVD, and it keeps face depths between 0 and twice the cell's.
+double monotonised_central(double a, double b) {
+  if (a * b <= 0) return 0;
+  return minmod(minmod(2 * a, 2 * b), 0.5 * (a + b));
+}
+
 }  // namespace
 
 ShallowWater1D::ShallowWater1D(int cells, double length, double gravity)
@@ -149,7 +157,7 @@ bool ShallowWater1D::finite() const {
 
 std::string ShallowWater1D::scheme_name() const {
   return scheme_ == Scheme::kMusclSspRk2
-             ? "finite volume, HLL + hydrostatic reconstruction (Audusse 2004), MUSCL minmod, "
+             ? "finite volume, HLL + hydrostatic reconstruction (Audusse 2004), MUSCL MC limiter, "
                "SSP-RK2"
              : "finite volume, HLL + hydrostatic reconstruction (Audusse 2004), first order, "
                "forward Euler";
@@ -190,18 +198,19 @@ void ShallowWater1D::reconstruct(const std::vector<double>& h, const std::vector
     // Next to a dry cell the surface h + z is not the free surface (it is the
     // bed), so slopes there would pull water over a dry bank: first order.
     if (c.h > dry && l.h > dry && r.h > dry) {
-      slope_h = minmod(c.h - l.h, r.h - c.h);
-      slope_eta = minmod((c.h + c.z) - (l.h + l.z), (r.h + r.z) - (c.h + c.z));
-      slope_u = minmod(c.u - l.u, r.u - c.u);
+      slope_h = monotonised_central(c.h - l.h, r.h - c.h);
+      slope_eta = monotonised_central((c.h + c.z) - (l.h + l.z), (r.h + r.z) - (c.h + c.z));
+      slope_u = monotonised_central(c.u - l.u, r.u - c.u);
     } else if (c.h > dry && (l.h > dry || r.h > dry) && l.z == c.z && r.z == c.z) {
       // A wet cell at a front over a flat bed: the depth slope towards the
-      // dry side (minmod keeps the face >= 0); the velocity of a dry cell
+      // dry side (the limiter keeps the face >= 0); the velocity of a dry cell
       // is undefined, so its slope comes from the wet side alone.
-      slope_h = minmod(c.h - l.h, r.h - c.h);
+      slope_h = monotonised_central(c.h - l.h, r.h - c.h);
       slope_eta = slope_h;
-      slope_u = l.h > dry ? minmod(c.u - l.u, 2 * (c.u - l.u)) : minmod(r.u - c.u, 2 * (r.u - c.u));
+      slope_u = l.h > dry ? c.u - l.u : r.u - c.u;
     }
-    // minmod keeps each face depth between neighbouring averages: >= 0.
+    // The limiter bounds each slope by twice the one-sided differences, so
+    // face depths stay >= 0.
     w.h_left[i] = c.h - 0.5 * slope_h;
     w.h_right[i] = c.h + 0.5 * slope_h;
     // z = eta - h at the faces, written so that zero slopes give z exactly.

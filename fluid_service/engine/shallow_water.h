@@ -14,7 +14,8 @@
 //    over any bed at rest to round-off, wet or partly dry, and keeps h >= 0
 //    under the CFL condition;
 //  - second order in space by MUSCL reconstruction of h, u and the surface
-//    h + z with the minmod limiter, plus Audusse's centred bed-slope term;
+//    h + z with the monotonised central (MC) limiter, plus Audusse's centred
+//    bed-slope term;
 //    cells next to a dry cell fall back to first order (zero slopes), which
 //    keeps the shoreline of a lake at rest exact;
 //  - second order in time by SSP-RK2 (Heun: two Euler stages, averaged),

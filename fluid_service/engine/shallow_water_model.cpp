@@ -80,7 +80,7 @@ class ShallowWaterModel final : public FluidModel {
 
   std::string description() const override {
     return solver_.scheme() == ShallowWater1D::Scheme::kMusclSspRk2
-               ? "shallow_water/hll+hydrostatic/muscl-minmod+ssp-rk2/double"
+               ? "shallow_water/hll+hydrostatic/muscl-mc+ssp-rk2/double"
                : "shallow_water/hll+hydrostatic/first-order/double";
   }
 

@@ -105,6 +105,7 @@ TEST(ShallowWaterRitter, DamSiteStateAndFrontSpeed) {
   const double t1 = run.time();
   const double contour1 = run.last_crossing(1e-3 * kHLeft);
   const double tip1 = extrapolated_tip(run.solver, 0.01, 0.25);
+  const double toe1 = run.last_crossing(1e-6 * kHLeft);
   run.run_until(8.0);  // front at 40 + 50 m, rarefaction head at 40 - 25 m: no wall reached
   const double t2 = run.time();
 
@@ -132,14 +133,20 @@ TEST(ShallowWaterRitter, DamSiteStateAndFrontSpeed) {
   std::printf("Ritter h = 1e-3 h_l contour speed / exact = %.6f\n", contour_speed / contour_exact);
   EXPECT_NEAR(contour_speed / contour_exact, 1.0, 0.01);
 
-  // The last wet cells (h < 1e-4 h_l) lag: a resolution effect of
-  // finite-volume schemes at a dry front: the h = 1e-6 h_l toe runs 3.2%
-  // behind 2 c0 here (its speed between 4 s and 8 s is 2% low at this dx and
-  // 0.9% low at dx/4). Bounded so that a regression shows.
-  const double toe_speed = (run.last_crossing(1e-6 * kHLeft) - kDam) / t2;
-  std::printf("Ritter h = 1e-6 h_l toe speed / 2c0 = %.6f\n", toe_speed / (2 * c0));
-  EXPECT_GT(toe_speed / (2 * c0), 0.96);
-  EXPECT_LT(toe_speed / (2 * c0), 1.0);
+  // The front itself, the last wet cells (h = 1e-6 h_l, where the exact
+  // profile is 0.15% of 2 c0 t behind the tip): its speed between t1 and t2
+  // is 2 c0 within 1%. Measured from the dam it is 1.5% short, because the
+  // front takes a few cells to form; bounded so that a regression shows.
+  const double toe2 = run.last_crossing(1e-6 * kHLeft);
+  const double toe_speed = (toe2 - toe1) / (t2 - t1);
+  const double toe_speed_from_dam = (toe2 - kDam) / t2;
+  std::printf(
+      "Ritter h = 1e-6 h_l front speed / 2c0 = %.6f (between t1 and t2), %.6f (from the "
+      "dam)\n",
+      toe_speed / (2 * c0), toe_speed_from_dam / (2 * c0));
+  EXPECT_NEAR(toe_speed / (2 * c0), 1.0, 0.01);
+  EXPECT_GT(toe_speed_from_dam / (2 * c0), 0.97);
+  EXPECT_LT(toe_speed_from_dam / (2 * c0), 1.0);
   EXPECT_LE(run.max_cfl, 0.4 + 1e-12);  // the dry-front speed bounds every wave
   EXPECT_GE(*std::min_element(run.solver.depth().begin(), run.solver.depth().end()), 0.0);
 }
