@@ -111,7 +111,7 @@ JsonObject& JsonObject::set(std::string_view key, double value) {
   return *this;
 }
 
-JsonObject& JsonObject::set(std::string_view key, int64_t value) {
+JsonObject& JsonObject::set_integer(std::string_view key, int64_t value) {
   auto& entry = entry_for(key);
   entry.reset(Entry::Kind::kInteger);
   entry.integer = value;

@@ -7,11 +7,14 @@
 // file stays valid and the missing value is visible.
 #pragma once
 
+#include <concepts>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace cosim::io {
@@ -30,9 +33,17 @@ class JsonObject {
   JsonObject& operator=(JsonObject&&) noexcept;
 
   JsonObject& set(std::string_view key, double value);
-  JsonObject& set(std::string_view key, int64_t value);
-  JsonObject& set(std::string_view key, int value) { return set(key, static_cast<int64_t>(value)); }
   JsonObject& set(std::string_view key, bool value);
+  // Any integer type (int, int64_t, size_t...), written exactly; an unsigned
+  // value above INT64_MAX is written as a double.
+  template <std::integral T>
+  requires(!std::same_as<T, bool>) JsonObject& set(std::string_view key, T value) {
+    if constexpr (std::is_unsigned_v<T>) {
+      if (static_cast<uint64_t>(value) > static_cast<uint64_t>(std::numeric_limits<int64_t>::max()))
+        return set(key, static_cast<double>(value));
+    }
+    return set_integer(key, static_cast<int64_t>(value));
+  }
   JsonObject& set(std::string_view key, std::string_view value);
   JsonObject& set(std::string_view key, const char* value) {
     return set(key, std::string_view(value));
@@ -55,6 +66,7 @@ class JsonObject {
 
  private:
   struct Entry;
+  JsonObject& set_integer(std::string_view key, int64_t value);
   Entry& entry_for(std::string_view key);
   void dump_to(std::string& out, int indent, int depth) const;
   std::vector<Entry> entries_;

@@ -142,8 +142,8 @@ std::vector<double> ShallowWater1D::velocity() const {
 }
 
 double ShallowWater1D::total_volume() const {
-  // Pairwise-free plain sum: deterministic, and its rounding (1e-16
-  // relative) is far below anything the tests resolve.
+  // A plain sum in cell order: deterministic, and its rounding (about 1e-16
+  // relative per cell) is far below anything the tests resolve.
   double sum = 0;
   for (const double h : h_) sum += h;
   return sum * dx_;

@@ -99,7 +99,7 @@ class ShallowWater1D {
   Boundary left_ = Boundary::kWall, right_ = Boundary::kWall;
   std::vector<double> h_, hu_, z_;
   // Scratch, kept between steps to avoid allocation in the loop.
-  mutable Workspace work_;
+  Workspace work_;
   std::vector<double> stage_h_, stage_hu_;
 };
 

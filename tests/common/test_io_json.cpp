@@ -100,6 +100,18 @@ TEST(Json, NestedObjectsArraysAndTypesInInsertionOrder) {
   EXPECT_NE(text.find("\"lattice\":{\"nx\":800,\"tau\":0.5125}"), std::string::npos);
 }
 
+TEST(Json, EveryIntegerTypeIsWrittenExactly) {
+  JsonObject o;
+  o.set("size", size_t{18446744073709551u});
+  o.set("negative", -7);
+  o.set("short", static_cast<unsigned short>(65535));
+  o.set("huge", uint64_t{18446744073709551615u});  // above INT64_MAX: the double 2^64
+  o.set("flag", false);
+  EXPECT_EQ(o.dump(0),
+            "{\"size\":18446744073709551,\"negative\":-7,\"short\":65535,"
+            "\"huge\":18446744073709551616,\"flag\":false}");
+}
+
 TEST(Json, PrettyPrintIndentsNestedObjects) {
   JsonObject o;
   o.set("a", 1);

@@ -350,8 +350,8 @@ TEST_P(VtkEncodings, PolyDataOfDiscsReadsBack) {
 
 INSTANTIATE_TEST_SUITE_P(BothEncodings, VtkEncodings,
                          ::testing::Values(VtkEncoding::kRawAppended, VtkEncoding::kAscii),
-                         [](const ::testing::TestParamInfo<VtkEncoding>& info) {
-                           return info.param == VtkEncoding::kAscii ? "Ascii" : "RawAppended";
+                         [](const ::testing::TestParamInfo<VtkEncoding>& param_info) {
+                           return param_info.param == VtkEncoding::kAscii ? "Ascii" : "RawAppended";
                          });
 
 TEST(Vtk, ThreeDimensionalExtentAndEmptyPolyData) {
