@@ -19,3 +19,7 @@ if(COSIM_FLUID_NATIVE AND TARGET cosim_fluid)
     target_compile_options(cosim_fluid PRIVATE -march=native)
   endif()
 endif()
+
+# The fluid service process: FluidServiceCore served over ZeroMQ.
+add_executable(fluid_service main.cpp)
+target_link_libraries(fluid_service PRIVATE cosim_fluid_service cosim_transport)

@@ -8,3 +8,11 @@ cosim_library(cosim_orchestrator SOURCES ${ORCHESTRATOR_SOURCES}
               LINK cosim_fluid_service cosim_grain cosim_common)
 add_executable(orchestrator main.cpp)
 target_link_libraries(orchestrator PRIVATE cosim_orchestrator)
+
+# The remote half (ZeroMQ): RemoteParticipant, the services' serve loop and
+# their common main. The coupling library reaches services through it.
+file(GLOB TRANSPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/transport/*.cpp)
+cosim_library(cosim_transport SOURCES ${TRANSPORT_SOURCES}
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/transport ${CMAKE_CURRENT_SOURCE_DIR}/coupling
+              LINK cosim_common cosim_proto cppzmq Threads::Threads)
+target_link_libraries(cosim_orchestrator PUBLIC cosim_transport)

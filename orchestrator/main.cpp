@@ -1,6 +1,8 @@
 // orchestrator: validates scenes and runs them, driving the fluid and grain
-// participants in lockstep. scripts/cosim is the user-facing launcher around
-// it (it bootstraps and builds first).
+// participants in lockstep: services in other processes (the default; the
+// launcher starts them and passes their endpoints) or their cores in this
+// process (--in-process). scripts/cosim is the user-facing launcher around it
+// (it bootstraps and builds first).
 //
 // Exit codes: 0 done, 2 bad input (nothing written), 3 failure during a run.
 #include <cmath>
@@ -11,24 +13,35 @@
 
 #include "bad_input.h"
 #include "lockstep.h"
+#include "remote_participant.h"
 #include "run_folder.h"
 #include "scene_loader.h"
 #include "stability_guard.h"
+#include "stop_signal.h"
 #include "units.h"
 
 namespace {
 
 constexpr const char* kUsage = R"(usage:
-  cosim check SCENE [--set path=value]...
-  cosim run   SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d] [--quiet]
+  orchestrator check    SCENE [--set path=value]...
+  orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
+                        [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
+  orchestrator services SCENE [--set path=value]...
 
-check  validates a scene and prints the derived lattice, DEM and memory figures.
-run    runs a scene and writes its outputs into DIR (default runs/<scene name>/).
+check     validates a scene and prints the derived lattice, DEM and memory figures.
+run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
+services  prints the services the scene needs, one a line: fluid, grain.
 
 --set path=value       override any scalar field, e.g. --set fluid.resolution.mach=0.05
                        or --set outputs.probes[0].x=0.2; enum values by name.
 --grain-engine NAME    same as --set grains.engine=NAME
+--fluid-endpoint E     where the fluid service listens (ipc://PATH or tcp://HOST:PORT)
+--grain-endpoint E     where the grain service listens
+--in-process           run the services' cores in this process instead
 --quiet                no progress display
+
+scripts/cosim starts the services a scene needs and passes their endpoints; a
+service that stops answering (no heartbeat for 2 s) ends the run with code 3.
 
 Exit codes: 0 done, 2 bad input (the message names file, line and field), 3 run failure.
 )";
@@ -38,6 +51,9 @@ struct CommandLine {
   std::string scene;
   std::string out;
   std::vector<std::string> overrides;
+  std::string fluid_endpoint;
+  std::string grain_endpoint;
+  bool in_process = false;
   bool quiet = false;
 };
 
@@ -61,6 +77,16 @@ CommandLine parse_command_line(int argc, char** argv) {
       cl.out = value("--out");
     } else if (a == "--grain-engine") {
       cl.overrides.push_back("grains.engine=" + value("--grain-engine"));
+    } else if (a == "--fluid-endpoint") {
+      cl.fluid_endpoint = value("--fluid-endpoint");
+    } else if (a == "--grain-endpoint") {
+      cl.grain_endpoint = value("--grain-endpoint");
+    } else if (a == "--in-process") {
+      cl.in_process = true;
+    } else if (a == "--transport") {
+      throw cosim::BadInput(
+          "--transport is an option of scripts/cosim; give the orchestrator "
+          "--fluid-endpoint and --grain-endpoint");
     } else if (a == "--quiet") {
       cl.quiet = true;
     } else if (a.rfind("--", 0) == 0) {
@@ -74,8 +100,8 @@ CommandLine parse_command_line(int argc, char** argv) {
     }
   }
   if (cl.command.empty()) throw cosim::BadInput("no command given (see --help)");
-  if (cl.command != "check" && cl.command != "run") {
-    throw cosim::BadInput("unknown command '" + cl.command + "' (choose check or run)");
+  if (cl.command != "check" && cl.command != "run" && cl.command != "services") {
+    throw cosim::BadInput("unknown command '" + cl.command + "' (choose check, run or services)");
   }
   if (cl.scene.empty()) throw cosim::BadInput(cl.command + ": no scene file given");
   return cl;
@@ -123,6 +149,23 @@ void print_check(const cosim::LoadedScene& loaded) {
   }
 }
 
+// The services of a scene, each behind its endpoint. Connecting does not wait:
+// the handshake does, so that a scene refused before it costs no time.
+cosim::Participants make_remote_participants(const cosim::LoadedScene& loaded,
+                                             const CommandLine& cl) {
+  cosim::Participants participants;
+  auto remote = [](const std::string& role, const std::string& endpoint) {
+    if (endpoint.empty()) {
+      throw cosim::BadInput("run: the scene needs the " + role + " service: give --" + role +
+                            "-endpoint (scripts/cosim starts the services) or --in-process");
+    }
+    return std::make_unique<cosim::transport::RemoteParticipant>(role, endpoint);
+  };
+  if (loaded.scene.has_fluid()) participants.fluid = remote("fluid", cl.fluid_endpoint);
+  if (loaded.scene.has_grains()) participants.grain = remote("grain", cl.grain_endpoint);
+  return participants;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,12 +183,21 @@ int main(int argc, char** argv) {
       std::printf("scene is valid\n");
       return cosim::kExitDone;
     }
+    if (cl.command == "services") {
+      if (loaded.scene.has_fluid()) std::printf("fluid\n");
+      if (loaded.scene.has_grains()) std::printf("grain\n");
+      return cosim::kExitDone;
+    }
     cosim::RunOptions options;
     options.output_folder =
         cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out;
     options.show_progress = !cl.quiet;
+    // A stop signal ends a remote run as a failure, with summary.json written;
+    // in-process, the default action (exit at once) stands.
+    if (!cl.in_process) cosim::transport::install_stop_signal_handlers();
     cosim::Participants participants =
-        cosim::make_in_process_participants(loaded, options.output_folder);
+        cl.in_process ? cosim::make_in_process_participants(loaded, options.output_folder)
+                      : make_remote_participants(loaded, cl);
     const int code = cosim::run_scene(loaded, participants, options);
     if (code == cosim::kExitDone) {
       std::printf("results: %s/ (summary.json, probes.csv%s)\n", options.output_folder.c_str(),

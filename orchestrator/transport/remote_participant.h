@@ -1,0 +1,62 @@
+// A service in another process, as a coupling::Participant: requests and
+// replies travel as frames over a ZeroMQ REQ socket, and a second socket
+// listens to the service's heartbeat. Construction only connects; the first
+// receive waits (up to Liveness::startup_timeout) for the service to come up,
+// which is how the launcher waits until each service is ready.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include <zmq.hpp>
+
+#include "liveness.h"
+#include "participant.h"
+
+namespace cosim::transport {
+
+class RemoteParticipant : public coupling::Participant {
+ public:
+  // `name` is the role ("fluid" or "grain"); throws BadInput for a malformed
+  // endpoint.
+  RemoteParticipant(std::string name, const std::string& endpoint, Liveness liveness = {});
+  // Asks a service still waiting for work to finish (after another one was
+  // lost, say), so that it exits cleanly; a lost one is left alone.
+  ~RemoteParticipant() override;
+  RemoteParticipant(const RemoteParticipant&) = delete;
+  RemoteParticipant& operator=(const RemoteParticipant&) = delete;
+
+  const std::string& name() const override { return name_; }
+  const std::string& endpoint() const { return endpoint_; }
+  void send(const wire::Request& request) override;
+  // Throws RunFailure naming the service when it falls silent, when it never
+  // came up, when its reply is garbled, or when a stop signal arrives.
+  void receive(wire::Reply& reply) override;
+
+ private:
+  // Waits for the reply to the request in flight; returns false on timeout
+  // (or a stop signal) with `why` set, instead of throwing.
+  bool await_reply(wire::Reply& reply, std::chrono::steady_clock::time_point deadline,
+                   std::string& why);
+  void drain_heartbeats();
+  std::string who() const;
+
+  std::string name_;
+  std::string endpoint_;
+  Liveness liveness_;
+  zmq::context_t context_;
+  zmq::socket_t requests_;
+  zmq::socket_t heartbeats_;
+  zmq::message_t outgoing_;
+  zmq::message_t incoming_;
+  zmq::message_t beat_;
+  std::chrono::steady_clock::time_point connected_at_;
+  std::chrono::steady_clock::time_point last_heartbeat_;
+  bool heard_ = false;      // at least one heartbeat arrived
+  bool in_flight_ = false;  // a request awaits its reply
+  bool finishing_ = false;  // the request in flight is a Finish
+  bool finished_ = false;   // a Finish was answered: the service has gone
+  bool lost_ = false;
+};
+
+}  // namespace cosim::transport

@@ -1,0 +1,171 @@
+#include "serve.h"
+
+#include <condition_variable>
+#include <csignal>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include <zmq.hpp>
+
+#include "bad_input.h"
+#include "endpoint.h"
+#include "frame.h"
+#include "stop_signal.h"
+
+namespace cosim::transport {
+
+namespace {
+
+zmq::socket_t bound_socket(zmq::context_t& context, zmq::socket_type type,
+                           const std::string& endpoint, const std::string& role) {
+  zmq::socket_t socket(context, type);
+  try {
+    socket.bind(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw RunFailure("the " + role + " service cannot listen on " + endpoint + ": " + e.what());
+  }
+  return socket;
+}
+
+// Publishes a sequence number every interval from its own thread, for as long
+// as the process runs, whatever the service's main thread is doing.
+class HeartbeatPublisher {
+ public:
+  HeartbeatPublisher(zmq::context_t& context, const std::string& endpoint,
+                     std::chrono::milliseconds interval, const std::string& role)
+      : socket_(bound_socket(context, zmq::socket_type::pub, endpoint, role)), interval_(interval) {
+    socket_.set(zmq::sockopt::linger, 0);
+    thread_ = std::thread([this] { publish(); });
+  }
+  ~HeartbeatPublisher() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+  HeartbeatPublisher(const HeartbeatPublisher&) = delete;
+  HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
+
+ private:
+  void publish() {
+    // Stop signals belong to the main thread, which polls for them.
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, nullptr);
+    uint64_t sequence = 0;
+    std::unique_lock lock(mutex_);
+    while (!stopping_) {
+      ++sequence;
+      socket_.send(zmq::buffer(&sequence, sizeof sequence), zmq::send_flags::dontwait);
+      wake_.wait_for(lock, interval_, [this] { return stopping_; });
+    }
+  }
+
+  zmq::socket_t socket_;
+  std::chrono::milliseconds interval_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+void reject(wire::Reply& reply, const std::string& role, const std::string& why) {
+  reply.Clear();
+  reply.mutable_error()->set_message(role + " service: request rejected: " + why);
+}
+
+}  // namespace
+
+// ZeroMQ leaves the socket files of ipc endpoints behind; a service removes
+// its own on the way out, however it leaves.
+class IpcFileRemover {
+ public:
+  explicit IpcFileRemover(std::vector<std::string> endpoints) : endpoints_(std::move(endpoints)) {}
+  ~IpcFileRemover() {
+    for (const auto& endpoint : endpoints_) {
+      if (endpoint.rfind("ipc://", 0) == 0) ::unlink(endpoint.c_str() + 6);
+    }
+  }
+  IpcFileRemover(const IpcFileRemover&) = delete;
+  IpcFileRemover& operator=(const IpcFileRemover&) = delete;
+
+ private:
+  std::vector<std::string> endpoints_;
+};
+
+ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
+                    const std::string& beats_endpoint, const ServeOptions& options);
+
+}  // namespace
+
+ServeEnd serve(ServiceCore& core, const std::string& endpoint, const ServeOptions& options) {
+  const std::string requests_endpoint = bind_endpoint(endpoint);
+  const std::string beats_endpoint = heartbeat_endpoint(requests_endpoint);
+  if (options.handle_stop_signals) install_stop_signal_handlers();
+  // Declared before the sockets, so it runs after they are closed.
+  const IpcFileRemover remover({requests_endpoint, beats_endpoint});
+  return serve_loop(core, requests_endpoint, beats_endpoint, options);
+}
+
+namespace {
+
+ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
+                    const std::string& beats_endpoint, const ServeOptions& options) {
+  zmq::context_t context(1);
+  zmq::socket_t socket =
+      bound_socket(context, zmq::socket_type::rep, requests_endpoint, options.role);
+  // Long enough for the last reply (to Finish) to leave before the process
+  // ends; a peer that has gone cannot hold the exit up for longer.
+  socket.set(zmq::sockopt::linger, 1000);
+  socket.set(zmq::sockopt::maxmsgsize, options.max_request_bytes);
+  HeartbeatPublisher heartbeat(context, beats_endpoint, options.liveness.heartbeat_interval,
+                               options.role);
+
+  zmq::message_t incoming;
+  zmq::message_t outgoing;
+  wire::Request request;
+  wire::Reply reply;
+  zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0}};
+  while (!stop_requested()) {
+    try {
+      zmq::poll(items, 1, options.liveness.poll_interval);
+    } catch (const zmq::error_t& e) {
+      if (e.num() == EINTR) continue;
+      throw;
+    }
+    if ((items[0].revents & ZMQ_POLLIN) == 0) continue;
+    if (!socket.recv(incoming, zmq::recv_flags::dontwait)) continue;
+    // A REP socket must answer every request once; extra parts are drained
+    // and the whole message refused.
+    bool multipart = false;
+    while (incoming.more()) {
+      multipart = true;
+      zmq::message_t extra;
+      (void)socket.recv(extra);
+      incoming.swap(extra);
+    }
+    bool finish = false;
+    if (multipart) {
+      reject(reply, options.role, "multipart messages are not part of the protocol");
+    } else if (const std::string why = decode_frame(incoming.data(), incoming.size(), request);
+               !why.empty()) {
+      reject(reply, options.role, why);
+    } else {
+      finish = request.has_finish();
+      core.handle(request, reply);
+    }
+    encode_frame(reply, outgoing);
+    socket.send(outgoing, zmq::send_flags::none);
+    if (finish) return ServeEnd::kFinished;
+  }
+  return ServeEnd::kStopped;
+}
+
+}  // namespace
+
+}  // namespace cosim::transport

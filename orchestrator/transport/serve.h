@@ -1,0 +1,32 @@
+// The service side of the transport: a ServiceCore behind a ZeroMQ socket.
+// A service executable loads its scene, builds its core and calls serve().
+#pragma once
+
+#include <string>
+
+#include "liveness.h"
+#include "service_core.h"
+
+namespace cosim::transport {
+
+struct ServeOptions {
+  std::string role = "service";  // "fluid" or "grain", for messages
+  Liveness liveness;
+  // Largest request accepted, so that garbage announcing a huge size cannot
+  // exhaust memory.
+  int64_t max_request_bytes = int64_t{256} << 20;
+  bool handle_stop_signals = true;  // SIGTERM and SIGINT stop serving
+};
+
+enum class ServeEnd {
+  kFinished,  // a Finish request was answered
+  kStopped,   // SIGTERM or SIGINT
+};
+
+// Binds `endpoint` (and its heartbeat endpoint), then answers requests until
+// a Finish or a stop signal. Frames that are not well-formed Requests get a
+// non-fatal Error reply and the service keeps serving. Throws BadInput for a
+// malformed endpoint and RunFailure when it cannot bind.
+ServeEnd serve(ServiceCore& core, const std::string& endpoint, const ServeOptions& options = {});
+
+}  // namespace cosim::transport

@@ -1,0 +1,104 @@
+#include "service_main.h"
+
+#include <cstdio>
+#include <vector>
+
+#include "bad_input.h"
+#include "endpoint.h"
+#include "serve.h"
+
+namespace cosim::transport {
+
+namespace {
+
+constexpr int kExitDone = 0;
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 3;
+
+struct ServiceCommandLine {
+  bool help = false;
+  std::string scene;
+  std::string endpoint;
+  std::vector<std::string> overrides;
+};
+
+void print_usage(const std::string& program) {
+  std::printf(
+      "usage: %s --scene FILE [--set path=value]... --endpoint ENDPOINT\n"
+      "\n"
+      "Serves one side of a co-simulation to the orchestrator; scripts/cosim starts it.\n"
+      "\n"
+      "--scene FILE          the scene, as the orchestrator runs it\n"
+      "--set path=value      the same overrides as the orchestrator (the scene digests must "
+      "match)\n"
+      "--grain-engine NAME   same as --set grains.engine=NAME\n"
+      "--endpoint ENDPOINT   where to listen: ipc://PATH, or tcp://HOST:PORT (HOST is the bind\n"
+      "                      address; tcp://:PORT binds %s). The heartbeat goes to\n"
+      "                      ipc://PATH.heartbeat or to PORT+1.\n"
+      "\n"
+      "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT.\n"
+      "Exit codes: 0 done, 2 bad input, 3 failure.\n",
+      program.c_str(), kDefaultBindAddress);
+}
+
+ServiceCommandLine parse(int argc, char** argv) {
+  ServiceCommandLine cl;
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* flag) {
+      if (i + 1 >= args.size()) throw BadInput(std::string(flag) + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      cl.help = true;
+      return cl;
+    } else if (a == "--scene") {
+      cl.scene = value("--scene");
+    } else if (a == "--set") {
+      cl.overrides.push_back(value("--set"));
+    } else if (a.rfind("--set=", 0) == 0) {
+      cl.overrides.push_back(a.substr(6));
+    } else if (a == "--grain-engine") {
+      cl.overrides.push_back("grains.engine=" + value("--grain-engine"));
+    } else if (a == "--endpoint") {
+      cl.endpoint = value("--endpoint");
+    } else {
+      throw BadInput("unexpected argument " + a + " (see --help)");
+    }
+  }
+  if (cl.scene.empty()) throw BadInput("no scene given (--scene FILE)");
+  if (cl.endpoint.empty()) throw BadInput("no endpoint given (--endpoint ENDPOINT)");
+  check_endpoint(cl.endpoint);
+  return cl;
+}
+
+}  // namespace
+
+int service_main(int argc, char** argv, const std::string& role, const CoreFactory& make_core) {
+  const std::string program = role + "_service";
+  try {
+    const ServiceCommandLine cl = parse(argc, argv);
+    if (cl.help) {
+      print_usage(program);
+      return kExitDone;
+    }
+    // Warnings are the orchestrator's to print: it loads the same scene.
+    std::vector<std::string> warnings;
+    const LoadedScene loaded = load_scene(cl.scene, cl.overrides, &warnings);
+    // The orchestrator's Hello names the run folder before anything is written.
+    const std::unique_ptr<ServiceCore> core = make_core(loaded, ".");
+    ServeOptions options;
+    options.role = role;
+    serve(*core, cl.endpoint, options);
+    return kExitDone;
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace cosim::transport

@@ -1,0 +1,36 @@
+#include "stop_signal.h"
+
+#include <atomic>
+#include <csignal>
+
+namespace cosim::transport {
+
+namespace {
+
+std::atomic<int> received_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_stop_signal(int signal_number) {
+  received_signal.store(signal_number);
+}
+
+}  // namespace
+
+void install_stop_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+bool stop_requested() {
+  return received_signal.load() != 0;
+}
+
+int stop_signal() {
+  return received_signal.load();
+}
+
+}  // namespace cosim::transport
