@@ -79,8 +79,6 @@ void reject(wire::Reply& reply, const std::string& role, const std::string& why)
   reply.mutable_error()->set_message(role + " service: request rejected: " + why);
 }
 
-}  // namespace
-
 // ZeroMQ leaves the socket files of ipc endpoints behind; a service removes
 // its own on the way out, however it leaves.
 class IpcFileRemover {
@@ -97,22 +95,6 @@ class IpcFileRemover {
  private:
   std::vector<std::string> endpoints_;
 };
-
-ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
-                    const std::string& beats_endpoint, const ServeOptions& options);
-
-}  // namespace
-
-ServeEnd serve(ServiceCore& core, const std::string& endpoint, const ServeOptions& options) {
-  const std::string requests_endpoint = bind_endpoint(endpoint);
-  const std::string beats_endpoint = heartbeat_endpoint(requests_endpoint);
-  if (options.handle_stop_signals) install_stop_signal_handlers();
-  // Declared before the sockets, so it runs after they are closed.
-  const IpcFileRemover remover({requests_endpoint, beats_endpoint});
-  return serve_loop(core, requests_endpoint, beats_endpoint, options);
-}
-
-namespace {
 
 ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
                     const std::string& beats_endpoint, const ServeOptions& options) {
@@ -167,5 +149,14 @@ ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
 }
 
 }  // namespace
+
+ServeEnd serve(ServiceCore& core, const std::string& endpoint, const ServeOptions& options) {
+  const std::string requests_endpoint = bind_endpoint(endpoint);
+  const std::string beats_endpoint = heartbeat_endpoint(requests_endpoint);
+  if (options.handle_stop_signals) install_stop_signal_handlers();
+  // Its destructor runs once serve_loop has closed the sockets.
+  const IpcFileRemover remover({requests_endpoint, beats_endpoint});
+  return serve_loop(core, requests_endpoint, beats_endpoint, options);
+}
 
 }  // namespace cosim::transport
