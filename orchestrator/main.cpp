@@ -177,15 +177,16 @@ int main(int argc, char** argv) {
     }
     std::vector<std::string> warnings;
     const cosim::LoadedScene loaded = cosim::load_scene(cl.scene, cl.overrides, &warnings);
+    if (cl.command == "services") {
+      // For the launcher, which runs the scene next: the warnings come then.
+      if (loaded.scene.has_fluid()) std::printf("fluid\n");
+      if (loaded.scene.has_grains()) std::printf("grain\n");
+      return cosim::kExitDone;
+    }
     for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
     if (cl.command == "check") {
       print_check(loaded);
       std::printf("scene is valid\n");
-      return cosim::kExitDone;
-    }
-    if (cl.command == "services") {
-      if (loaded.scene.has_fluid()) std::printf("fluid\n");
-      if (loaded.scene.has_grains()) std::printf("grain\n");
       return cosim::kExitDone;
     }
     cosim::RunOptions options;
