@@ -100,7 +100,7 @@ int DemEngine::add_disc(const Disc& disc) {
   mass_.push_back(mass);
   inv_mass_.push_back(1.0 / mass);
   inv_inertia_.push_back(config_.lock_rotation ? 0.0 : 1.0 / inertia);
-  for (auto* v : {&fx_, &fy_, &torque_, &ext_fx_, &ext_fy_, &ext_torque_, &force_magnitude_}) {
+  for (auto* v : {&fx_, &fy_, &torque_, &ext_fx_, &ext_fy_, &ext_torque_}) {
     v->push_back(0.0);
   }
   x_at_build_.push_back(disc.x);
@@ -196,13 +196,8 @@ void DemEngine::advance(double dt, int substeps) {
 
 bool DemEngine::needs_rebuild() const {
   if (!neighbours_valid_) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
-  const std::size_t n = x_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = x_[i] - x_at_build_[i];
-    const double dy = y_[i] - y_at_build_[i];
-    if (dx * dx + dy * dy > limit2) return true;
-  }
+  // max_displacement2_ is tracked by the drift in step().
+  if (max_displacement2_ > 0.25 * skin_ * skin_) return true;
   for (const Wall& w : walls_) {
     if (w.active && w.moved_since_build > 0.5 * skin_) return true;
   }
@@ -277,9 +272,16 @@ void DemEngine::rebuild_neighbours() {
   pair_xi_.assign(pair_key_.size(), 0.0);
   pair_i_.resize(pair_key_.size());
   pair_j_.resize(pair_key_.size());
+  pair_dashpot_.resize(pair_key_.size());
+  pair_normal_.assign(pair_key_.size(), 0.0);
+  pair_tangential_.assign(pair_key_.size(), 0.0);
+  const double damping = 2.0 * config_.contact.alpha * std::sqrt(config_.contact.k_n);
   for (std::size_t p = 0, q = 0; p < pair_key_.size(); ++p) {
     pair_i_[p] = static_cast<int32_t>(pair_key_[p] >> 32);
     pair_j_[p] = static_cast<int32_t>(pair_key_[p] & 0xffffffffu);
+    const double mi = mass_[static_cast<std::size_t>(pair_i_[p])];
+    const double mj = mass_[static_cast<std::size_t>(pair_j_[p])];
+    pair_dashpot_[p] = damping * std::sqrt(mi * mj / (mi + mj));
     while (q < old_key.size() && old_key[q] < pair_key_[p]) ++q;
     if (q < old_key.size() && old_key[q] == pair_key_[p]) pair_xi_[p] = old_xi[q];
   }
@@ -310,35 +312,40 @@ void DemEngine::rebuild_neighbours() {
   wall_xi_.assign(wall_key_.size(), 0.0);
   wall_disc_.resize(wall_key_.size());
   wall_index_.resize(wall_key_.size());
+  wall_dashpot_.resize(wall_key_.size());
+  wall_normal_.assign(wall_key_.size(), 0.0);
+  wall_tangential_.assign(wall_key_.size(), 0.0);
   for (std::size_t p = 0, q = 0; p < wall_key_.size(); ++p) {
     wall_disc_[p] = static_cast<int32_t>(wall_key_[p] >> 32);
     wall_index_[p] = static_cast<int32_t>(wall_key_[p] & 0xffffffffu);
+    wall_dashpot_[p] = damping * std::sqrt(mass_[static_cast<std::size_t>(wall_disc_[p])]);
     while (q < old_wall_key.size() && old_wall_key[q] < wall_key_[p]) ++q;
     if (q < old_wall_key.size() && old_wall_key[q] == wall_key_[p]) wall_xi_[p] = old_wall_xi[q];
   }
 
   x_at_build_ = x_;
   y_at_build_ = y_;
+  max_displacement2_ = 0;
   for (Wall& w : walls_) w.moved_since_build = 0;
   neighbours_valid_ = true;
 }
 
-void DemEngine::compute_forces(double h) {
-  if (needs_rebuild()) rebuild_neighbours();
+void DemEngine::reset_forces() {
   const std::size_t n = x_.size();
   const double g = config_.gravity;
   for (std::size_t i = 0; i < n; ++i) {
     fx_[i] = ext_fx_[i];
     fy_[i] = ext_fy_[i] - mass_[i] * g;
     torque_[i] = ext_torque_[i];
-    force_magnitude_[i] = 0.0;
   }
+}
+
+void DemEngine::compute_forces(double h) {
+  if (needs_rebuild()) rebuild_neighbours();
   const ContactParameters& c = config_.contact;
   const double k_n = c.k_n;
   const double k_t = c.k_t;
   const double beta = c.beta;
-  // 2*alpha*sqrt(k_n): times sqrt(reduced mass) gives the dashpot constant.
-  const double damping = 2.0 * c.alpha * std::sqrt(k_n);
   const bool clamp = c.clamp_normal;
   const bool spring = k_t > 0;
   double max_overlap = 0;
@@ -354,17 +361,19 @@ void DemEngine::compute_forces(double h) {
   const double* __restrict pvy = predicted ? vy_pred_.data() : vy_.data();
   const double* __restrict pw = predicted ? omega_pred_.data() : omega_.data();
   const double* __restrict pr = radius_.data();
-  const double* __restrict pm = mass_.data();
   double* __restrict pfx = fx_.data();
   double* __restrict pfy = fy_.data();
   double* __restrict ptq = torque_.data();
-  double* __restrict pmag = force_magnitude_.data();
+  const double* __restrict pdash = pair_dashpot_.data();
+  double* __restrict pnormal = pair_normal_.data();
+  double* __restrict ptangential = pair_tangential_.data();
 
   // Shared by disc-disc and disc-wall contacts: normal and tangential force
   // from the gap, its rate, the tangential velocity and the spring history.
-  auto contact_forces = [&](double gap, double gap_rate, double v_t, double reduced_mass, double mu,
+  // The dashpot constant is 2*alpha*sqrt(m*k_n), precomputed per pair.
+  auto contact_forces = [&](double gap, double gap_rate, double v_t, double dashpot, double mu,
                             double& xi, double& normal, double& tangential) {
-    normal = -k_n * gap - damping * std::sqrt(reduced_mass) * gap_rate;
+    normal = -k_n * gap - dashpot * gap_rate;
     if (clamp && normal < 0) normal = 0;
     const double cap = mu * std::max(normal, 0.0);
     if (spring) {
@@ -390,6 +399,8 @@ void DemEngine::compute_forces(double h) {
     const double d2 = dx * dx + dy * dy;
     if (d2 >= reach * reach) {
       pair_xi_[p] = 0.0;
+      pnormal[p] = 0.0;
+      ptangential[p] = 0.0;
       continue;
     }
     const double d = std::sqrt(d2);
@@ -400,9 +411,10 @@ void DemEngine::compute_forces(double h) {
     const double rvy = pvy[j] - pvy[i] - nx * (pw[j] * pr[j] + pw[i] * pr[i]);
     const double gap_rate = rvx * nx + rvy * ny;
     const double v_t = -rvx * ny + rvy * nx;
-    const double reduced = pm[i] * pm[j] / (pm[i] + pm[j]);
     double normal, tangential;
-    contact_forces(gap, gap_rate, v_t, reduced, c.mu, pair_xi_[p], normal, tangential);
+    contact_forces(gap, gap_rate, v_t, pdash[p], c.mu, pair_xi_[p], normal, tangential);
+    pnormal[p] = normal;
+    ptangential[p] = tangential;
     // Force on j: normal*n + tangential*t; i gets the opposite.
     const double fx = normal * nx - tangential * ny;
     const double fy = normal * ny + tangential * nx;
@@ -412,9 +424,6 @@ void DemEngine::compute_forces(double h) {
     pfy[i] -= fy;
     ptq[i] -= pr[i] * tangential;
     ptq[j] -= pr[j] * tangential;
-    const double magnitude = std::sqrt(normal * normal + tangential * tangential);
-    pmag[i] += magnitude;
-    pmag[j] += magnitude;
     max_overlap = std::max(max_overlap, -gap);
     ++contacts;
   }
@@ -433,6 +442,8 @@ void DemEngine::compute_forces(double h) {
     const double d2 = dx * dx + dy * dy;
     if (d2 >= pr[i] * pr[i] || d2 == 0.0) {
       wall_xi_[p] = 0.0;
+      wall_normal_[p] = 0.0;
+      wall_tangential_[p] = 0.0;
       continue;
     }
     const double d = std::sqrt(d2);
@@ -444,13 +455,14 @@ void DemEngine::compute_forces(double h) {
     const double gap_rate = rvx * nx + rvy * ny;
     const double v_t = -rvx * ny + rvy * nx;
     double normal, tangential;
-    contact_forces(gap, gap_rate, v_t, pm[i], mu_wall_, wall_xi_[p], normal, tangential);
+    contact_forces(gap, gap_rate, v_t, wall_dashpot_[p], mu_wall_, wall_xi_[p], normal, tangential);
+    wall_normal_[p] = normal;
+    wall_tangential_[p] = tangential;
     const double fx = normal * nx - tangential * ny;
     const double fy = normal * ny + tangential * nx;
     pfx[i] += fx;
     pfy[i] += fy;
     ptq[i] -= pr[i] * tangential;
-    pmag[i] += std::sqrt(normal * normal + tangential * tangential);
     wall.force_x -= fx;
     wall.force_y -= fy;
     max_overlap = std::max(max_overlap, -gap);
@@ -464,11 +476,18 @@ void DemEngine::step(double h) {
   const std::size_t n = x_.size();
   // The first step (or one after a wall change) needs the forces at the
   // start; h = 0 so that the tangential springs are not stretched twice.
-  if (!forces_valid_) compute_forces(0.0);
+  if (!forces_valid_) {
+    reset_forces();
+    compute_forces(0.0);
+  }
   const double half = 0.5 * h;
+  const double g = config_.gravity;
   vx_pred_.resize(n);
   vy_pred_.resize(n);
   omega_pred_.resize(n);
+  double max_displacement2 = max_displacement2_;
+  // Kick, drift, predict the end-of-step velocity, and start the next force
+  // sum from the external load and weight, in one pass over the bodies.
   for (std::size_t i = 0; i < n; ++i) {
     const double ax = fx_[i] * inv_mass_[i];
     const double ay = fy_[i] * inv_mass_[i];
@@ -482,7 +501,14 @@ void DemEngine::step(double h) {
     vx_pred_[i] = vx_[i] + half * ax;
     vy_pred_[i] = vy_[i] + half * ay;
     omega_pred_[i] = omega_[i] + half * aw;
+    const double dx = x_[i] - x_at_build_[i];
+    const double dy = y_[i] - y_at_build_[i];
+    max_displacement2 = std::max(max_displacement2, dx * dx + dy * dy);
+    fx_[i] = ext_fx_[i];
+    fy_[i] = ext_fy_[i] - mass_[i] * g;
+    torque_[i] = ext_torque_[i];
   }
+  max_displacement2_ = max_displacement2;
   compute_forces(h);
   for (std::size_t i = 0; i < n; ++i) {
     vx_[i] += half * fx_[i] * inv_mass_[i];
@@ -508,7 +534,17 @@ void DemEngine::read_states(BodyStates& states) const {
 }
 
 std::vector<double> DemEngine::contact_force_magnitudes() const {
-  return force_magnitude_;
+  std::vector<double> magnitude(x_.size(), 0.0);
+  for (std::size_t p = 0; p < pair_i_.size(); ++p) {
+    const double f = std::hypot(pair_normal_[p], pair_tangential_[p]);
+    magnitude[static_cast<std::size_t>(pair_i_[p])] += f;
+    magnitude[static_cast<std::size_t>(pair_j_[p])] += f;
+  }
+  for (std::size_t p = 0; p < wall_disc_.size(); ++p) {
+    magnitude[static_cast<std::size_t>(wall_disc_[p])] +=
+        std::hypot(wall_normal_[p], wall_tangential_[p]);
+  }
+  return magnitude;
 }
 
 double DemEngine::kinetic_energy() const {
@@ -525,9 +561,30 @@ std::string DemEngine::save_state() const {
   ByteWriter out;
   out.put(kCheckpointMagic);
   out.put(step_count_);
-  for (const auto* v : {&x_, &y_, &angle_, &vx_, &vy_, &omega_, &radius_, &inv_mass_, &inv_inertia_,
-                        &mass_, &fx_, &fy_, &torque_, &ext_fx_, &ext_fy_, &ext_torque_,
-                        &force_magnitude_, &x_at_build_, &y_at_build_}) {
+  for (const auto* v : {&x_,
+                        &y_,
+                        &angle_,
+                        &vx_,
+                        &vy_,
+                        &omega_,
+                        &radius_,
+                        &inv_mass_,
+                        &inv_inertia_,
+                        &mass_,
+                        &fx_,
+                        &fy_,
+                        &torque_,
+                        &ext_fx_,
+                        &ext_fy_,
+                        &ext_torque_,
+                        &x_at_build_,
+                        &y_at_build_,
+                        &pair_dashpot_,
+                        &pair_normal_,
+                        &pair_tangential_,
+                        &wall_dashpot_,
+                        &wall_normal_,
+                        &wall_tangential_}) {
     out.put_vector(*v);
   }
   out.put<uint64_t>(walls_.size());
@@ -546,6 +603,7 @@ std::string DemEngine::save_state() const {
   out.put(neighbours_valid_);
   out.put(forces_valid_);
   out.put(max_overlap_);
+  out.put(max_displacement2_);
   out.put<uint64_t>(active_contacts_);
   return out.take();
 }
@@ -556,9 +614,30 @@ void DemEngine::restore_state(const std::string& bytes) {
     throw std::invalid_argument("DEM restore_state: not a DEM checkpoint");
   }
   step_count_ = in.get<int64_t>();
-  for (auto* v : {&x_, &y_, &angle_, &vx_, &vy_, &omega_, &radius_, &inv_mass_, &inv_inertia_,
-                  &mass_, &fx_, &fy_, &torque_, &ext_fx_, &ext_fy_, &ext_torque_, &force_magnitude_,
-                  &x_at_build_, &y_at_build_}) {
+  for (auto* v : {&x_,
+                  &y_,
+                  &angle_,
+                  &vx_,
+                  &vy_,
+                  &omega_,
+                  &radius_,
+                  &inv_mass_,
+                  &inv_inertia_,
+                  &mass_,
+                  &fx_,
+                  &fy_,
+                  &torque_,
+                  &ext_fx_,
+                  &ext_fy_,
+                  &ext_torque_,
+                  &x_at_build_,
+                  &y_at_build_,
+                  &pair_dashpot_,
+                  &pair_normal_,
+                  &pair_tangential_,
+                  &wall_dashpot_,
+                  &wall_normal_,
+                  &wall_tangential_}) {
     in.get_vector(*v);
   }
   walls_.resize(in.get<uint64_t>());
@@ -577,6 +656,7 @@ void DemEngine::restore_state(const std::string& bytes) {
   neighbours_valid_ = in.get<bool>();
   forces_valid_ = in.get<bool>();
   max_overlap_ = in.get<double>();
+  max_displacement2_ = in.get<double>();
   active_contacts_ = static_cast<std::size_t>(in.get<uint64_t>());
   if (!in.done()) throw std::invalid_argument("DEM restore_state: trailing bytes in checkpoint");
 }

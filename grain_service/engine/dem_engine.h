@@ -62,7 +62,8 @@ class DemEngine final : public GrainEngine {
 
  private:
   void step(double h);
-  void compute_forces(double h);
+  void reset_forces();            // external load and weight only
+  void compute_forces(double h);  // adds the contact forces
   void rebuild_neighbours();
   bool needs_rebuild() const;
   void check_step(double h) const;
@@ -76,7 +77,6 @@ class DemEngine final : public GrainEngine {
   std::vector<double> inv_mass_, inv_inertia_, mass_;
   std::vector<double> fx_, fy_, torque_;  // contact + external + gravity
   std::vector<double> ext_fx_, ext_fy_, ext_torque_;
-  std::vector<double> force_magnitude_;                 // sum |F| over contacts
   std::vector<double> x_at_build_, y_at_build_;         // positions at the last rebuild
   std::vector<double> vx_pred_, vy_pred_, omega_pred_;  // end-of-step estimates
 
@@ -93,11 +93,15 @@ class DemEngine final : public GrainEngine {
   // Candidate disc-disc pairs (i < j), sorted by key (i << 32 | j).
   std::vector<uint64_t> pair_key_;
   std::vector<int32_t> pair_i_, pair_j_;
-  std::vector<double> pair_xi_;  // tangential spring elongation, m
+  std::vector<double> pair_xi_;                        // tangential spring elongation, m
+  std::vector<double> pair_dashpot_;                   // 2*alpha*sqrt(m_reduced*k_n)
+  std::vector<double> pair_normal_, pair_tangential_;  // last forces, N/m
   // Candidate disc-wall pairs, sorted by key (disc << 32 | wall).
   std::vector<uint64_t> wall_key_;
   std::vector<int32_t> wall_disc_, wall_index_;
   std::vector<double> wall_xi_;
+  std::vector<double> wall_dashpot_;
+  std::vector<double> wall_normal_, wall_tangential_;
 
   // Cell list scratch (rebuilt with the neighbour list).
   std::vector<int32_t> cell_start_, cell_order_, cell_of_;
@@ -108,6 +112,7 @@ class DemEngine final : public GrainEngine {
   bool forces_valid_ = false;
   int64_t step_count_ = 0;
   double max_overlap_ = 0;
+  double max_displacement2_ = 0;  // largest squared move since the last rebuild, m^2
   std::size_t active_contacts_ = 0;
 };
 
