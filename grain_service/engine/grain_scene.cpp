@@ -155,7 +155,8 @@ GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene
 
   setup.critical_time_step = engine.critical_time_step();
   if (setup.critical_time_step > 0) {
-    setup.step = setup.config.max_dt_fraction * setup.critical_time_step;
+    // Just under the limit, so that dt/substeps rounding never crosses it.
+    setup.step = (1 - 1e-9) * setup.config.max_dt_fraction * setup.critical_time_step;
   } else {
     const double fall_speed =
         std::sqrt(2 * setup.config.gravity * std::max(setup.column_height, setup.mean_radius));
