@@ -96,6 +96,9 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
     }
     drain_heartbeats();
     if (requests_.recv(incoming_, zmq::recv_flags::dontwait)) {
+      // A reply is as good a sign of life as a heartbeat.
+      heard_ = true;
+      last_heartbeat_ = Clock::now();
       in_flight_ = false;
       const std::string garbled = decode_frame(incoming_.data(), incoming_.size(), reply);
       if (!garbled.empty()) {

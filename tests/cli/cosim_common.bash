@@ -1,0 +1,91 @@
+# Shared by the tests/cli/cosim_*.sh tests: the programs, a short dam break,
+# and checks on run folders. Sourced, not run (ctest runs only *.sh).
+root="$1"
+build="$2"
+export COSIM_APP="$build/orchestrator/orchestrator"
+orchestrator="$COSIM_APP"
+fluid_service="$build/fluid_service/fluid_service"
+launcher="$root/scripts/cosim"
+scene="$root/scenes/dam_break.pbtxt"
+work="$(mktemp -d)"
+failures=0
+
+# A coarse dam break whose profiles and snapshots fall inside T = 0.3 (about
+# 200 steps, well under a second).
+short_run=(--set run.end.T=0.3 --set fluid.resolution.cells_per_reference=20
+  --set "outputs.profiles[1].T=0.1" --set "outputs.profiles[2].T=0.2"
+  --set "outputs.snapshots[1].T=0.1" --set "outputs.snapshots[2].T=0.2"
+  --set "outputs.snapshots[3].T=0.3")
+# The same lattice run to T = 3 (about 2000 steps, several seconds): long
+# enough to interrupt.
+long_run=(--set fluid.resolution.cells_per_reference=20)
+
+fail() {
+  echo "FAIL $*"
+  failures=$((failures + 1))
+}
+
+pass() { echo "ok   $*"; }
+
+# Every process this test started is stopped, even when a check fails.
+started_pids=()
+cleanup_started() {
+  local pid
+  for pid in ${started_pids[@]+"${started_pids[@]}"}; do
+    kill -KILL "$pid" 2>/dev/null || true
+    kill -CONT "$pid" 2>/dev/null || true
+    wait "$pid" 2>/dev/null || true
+  done
+  rm -rf "$work"
+}
+trap cleanup_started EXIT
+
+# Waits until FILE has at least N lines; false after 20 s.
+wait_for_lines() {
+  local file="$1" lines="$2" tick
+  for tick in $(seq 1 400); do
+    if [ -f "$file" ] && [ "$(wc -l <"$file")" -ge "$lines" ]; then return 0; fi
+    sleep 0.05
+  done
+  return 1
+}
+
+# probes.csv as the lockstep loop writes it: a header, then rows with as many
+# numeric fields, every line complete.
+valid_probes_csv() {
+  python3 - "$1" <<'PY'
+import csv, math, sys
+path = sys.argv[1]
+text = open(path).read()
+assert text.endswith("\n"), "last line incomplete"
+rows = list(csv.reader(text.splitlines()))
+assert rows[0][:3] == ["step", "t", "T"], rows[0]
+assert len(rows) > 1, "no data rows"
+for row in rows[1:]:
+    assert len(row) == len(rows[0]), row
+    assert all(math.isfinite(float(v)) for v in row), row
+PY
+}
+
+# summary.json parses and has the given status.
+summary_status_is() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+summary = json.load(open(sys.argv[1]))
+assert summary["status"] == sys.argv[2], summary["status"]
+PY
+}
+
+# True while any of the given PIDs runs.
+any_alive() {
+  local pid
+  for pid in "$@"; do
+    if kill -0 "$pid" 2>/dev/null; then return 0; fi
+  done
+  return 1
+}
+
+finish_test() {
+  echo "$failures failed"
+  [ "$failures" -eq 0 ]
+}

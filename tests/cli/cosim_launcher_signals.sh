@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# SIGTERM to the launcher, or SIGINT to its process group (Ctrl-C), mid-run: it stops the
+# orchestrator (which writes summary.json, status "failed") and the service,
+# exits with 3, and leaves no process behind, over ipc and tcp.
+set -u
+source "$(dirname "$0")/cosim_common.bash"
+# Job control: each launcher gets a process group of its own, as in an
+# interactive shell, and does not inherit the SIGINT that background jobs of
+# a script ignore.
+set -m
+
+for case in TERM/ipc TERM/tcp INT/ipc; do
+  signal="${case%/*}"
+  transport="${case#*/}"
+  out="$work/$signal-$transport"
+  "$launcher" run "$scene" "${long_run[@]}" --transport "$transport" --quiet --out "$out" \
+    >/dev/null 2>"$out.err" &
+  launcher_pid=$!
+  started_pids+=("$launcher_pid")
+  if ! wait_for_lines "$out/probes.csv" 6; then
+    fail "$case: the run did not start: $(cat "$out.err")"
+    continue
+  fi
+  children=$(pgrep -P "$launcher_pid" | tr '\n' ' ')
+  [ "$(echo "$children" | wc -w)" -eq 2 ] || fail "$case: expected 2 children, got '$children'"
+  code=0
+  t0=$(date +%s.%N)
+  if [ "$signal" = INT ]; then
+    # Ctrl-C: the terminal signals the whole foreground process group.
+    kill -INT -- "-$launcher_pid"
+  else
+    kill -TERM "$launcher_pid"
+  fi
+  wait "$launcher_pid" || code=$?
+  seconds=$(echo "$(date +%s.%N) - $t0" | bc)
+  [ "$code" -eq 3 ] || fail "$case: exit code $code, expected 3"
+  # shellcheck disable=SC2086
+  any_alive $children && fail "$case: processes left: $children"
+  if [ "$transport" = ipc ] && pgrep -f "cosim-$launcher_pid-" >/dev/null; then
+    fail "$case: a process with the launcher's endpoint is left"
+  fi
+  ls "${TMPDIR:-/tmp}/cosim-$launcher_pid-"* >/dev/null 2>&1 && fail "$case: ipc files left"
+  valid_probes_csv "$out/probes.csv" || fail "$case: probes.csv invalid"
+  summary_status_is "$out/summary.json" failed || fail "$case: summary.json status"
+  grep -q "interrupted by signal" "$out/summary.json" || fail "$case: summary lacks the reason"
+  pass "$case: stopped in $seconds s, none of $children left"
+done
+finish_test
