@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+"""Dry granular column collapse: run-out against aspect ratio, both engines.
+
+Runs grain_dry_collapse (grain_service/tools/dry_collapse.cpp) on
+scenes/dry_collapse.pbtxt for aspect ratios a = H/L from 0.5 to 8 with the
+custom DEM and with Box2D, collects each run's summary.json into
+docs/figures/grain_collapse_sweep.csv and charts the normalised run-out
+(L_f - L_0)/L_0 against a, log-log, in docs/figures/grain_collapse_runout.png,
+with the experimental laws of Lube et al. (2005) and Lajeunesse et al. (2005)
+for comparison: (L_f - L_0)/L_0 = 1.2 a below a ~ 2-3 and about 1.9 a^(2/3)
+above (2D channel experiments; Lajeunesse: 1.2 a and 1.9 a^(2/3)).
+
+usage: scripts/grain_collapse_sweep.py [--build DIR] [--runs DIR] [--chart-only]
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ASPECTS = [0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0]
+ENGINES = ["dem", "box2d"]
+CSV_PATH = os.path.join(ROOT, "docs", "figures", "grain_collapse_sweep.csv")
+PNG_PATH = os.path.join(ROOT, "docs", "figures", "grain_collapse_runout.png")
+FIELDS = ["engine", "aspect_ratio", "grains", "column_width_m", "column_height_m", "runout_m",
+          "runout_over_width", "final_height_over_height", "grains_outside_pile",
+          "front_settling_time_T", "end_T"]
+
+
+def run_sweep(build_dir, runs_dir):
+    driver = os.path.join(build_dir, "grain_service", "grain_dry_collapse")
+    if not os.path.exists(driver):
+        sys.exit(f"grain_collapse_sweep: {driver} not found; build target grain_dry_collapse")
+    scene = os.path.join(ROOT, "scenes", "dry_collapse.pbtxt")
+    rows = []
+    for engine in ENGINES:
+        for aspect in ASPECTS:
+            out = os.path.join(runs_dir, f"{engine}_a{aspect:g}")
+            command = [driver, scene, "--out", out, "--grain-engine", engine,
+                       "--aspect", f"{aspect:g}"]
+            print(" ".join(command), flush=True)
+            subprocess.run(command, check=True)
+            with open(os.path.join(out, "summary.json")) as f:
+                summary = json.load(f)
+            rows.append({key: summary[key] for key in FIELDS})
+    os.makedirs(os.path.dirname(CSV_PATH), exist_ok=True)
+    with open(CSV_PATH, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=FIELDS)
+        writer.writeheader()
+        writer.writerows(rows)
+    return rows
+
+
+def read_rows():
+    with open(CSV_PATH) as f:
+        return list(csv.DictReader(f))
+
+
+def chart(rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import math
+
+    fig, ax = plt.subplots(figsize=(6.0, 4.5))
+    markers = {"dem": ("o", "custom DEM"), "box2d": ("s", "Box2D 2.4")}
+    for engine in ENGINES:
+        points = sorted((float(r["aspect_ratio"]), float(r["runout_over_width"]))
+                        for r in rows if r["engine"] == engine)
+        if not points:
+            continue
+        marker, label = markers[engine]
+        ax.loglog([p[0] for p in points], [p[1] for p in points], marker=marker, linestyle="-",
+                  label=label)
+    a_lo = [0.4 + 0.01 * k for k in range(0, 261)]
+    a_hi = [2.0 + 0.05 * k for k in range(0, 141)]
+    ax.loglog(a_lo, [1.2 * a for a in a_lo], "k--", linewidth=1,
+              label=r"$1.2\,a$ (experiments, small $a$)")
+    ax.loglog(a_hi, [1.9 * a ** (2.0 / 3.0) for a in a_hi], "k:", linewidth=1.2,
+              label=r"$1.9\,a^{2/3}$ (experiments, large $a$)")
+    ax.set_xlabel(r"aspect ratio $a = H_0/L_0$")
+    ax.set_ylabel(r"run-out $(L_f - L_0)/L_0$")
+    ax.set_title("Dry column collapse, discs, t = 10 sqrt(H/g)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(PNG_PATH, dpi=130)
+    print(f"wrote {PNG_PATH}")
+    # Local slopes between the smallest and the largest two aspect ratios,
+    # for the note in docs/grains.md.
+    for engine in ENGINES:
+        points = sorted((float(r["aspect_ratio"]), float(r["runout_over_width"]))
+                        for r in rows if r["engine"] == engine)
+        if len(points) >= 4:
+            low = math.log(points[2][1] / points[0][1]) / math.log(points[2][0] / points[0][0])
+            high = math.log(points[-1][1] / points[-3][1]) / math.log(points[-1][0] / points[-3][0])
+            print(f"engine={engine} slope_small_a={low:.3f} slope_large_a={high:.3f}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default=os.path.join(ROOT, "build-grain"))
+    parser.add_argument("--runs", default=os.path.join(ROOT, "runs", "grain_collapse_sweep"))
+    parser.add_argument("--chart-only", action="store_true",
+                        help="redraw the chart from docs/figures/grain_collapse_sweep.csv")
+    args = parser.parse_args()
+    rows = read_rows() if args.chart_only else run_sweep(args.build, args.runs)
+    chart(rows)
+
+
+if __name__ == "__main__":
+    main()
