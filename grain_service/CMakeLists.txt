@@ -12,3 +12,9 @@ foreach(source ${GRAIN_TOOL_SOURCES})
   add_executable(grain_${name} ${source})
   target_link_libraries(grain_${name} PRIVATE cosim_grain cosim_common)
 endforeach()
+
+# The grain service's logic (no transport): one request in, one reply out.
+file(GLOB GRAIN_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*.cpp)
+cosim_library(cosim_grain_service SOURCES ${GRAIN_SERVICE_SOURCES}
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/service
+              LINK cosim_grain cosim_common)

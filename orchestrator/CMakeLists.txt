@@ -5,7 +5,7 @@ file(GLOB ORCHESTRATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/run
      ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cpp)
 cosim_library(cosim_orchestrator SOURCES ${ORCHESTRATOR_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/runner ${CMAKE_CURRENT_SOURCE_DIR}/coupling
-              LINK cosim_fluid_service cosim_grain cosim_common)
+              LINK cosim_fluid_service cosim_grain_service cosim_common)
 add_executable(orchestrator main.cpp)
 target_link_libraries(orchestrator PRIVATE cosim_orchestrator)
 

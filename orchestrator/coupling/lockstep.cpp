@@ -9,6 +9,7 @@
 
 #include "bad_input.h"
 #include "fluid_service_core.h"
+#include "grain_service_core.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
 #include "io/number_format.h"
@@ -90,6 +91,20 @@ class LockstepRun {
   void check(const wire::Reply& reply, coupling::Participant& participant, int64_t step);
   void do_step(int64_t step);
   wire::OutputRequest outputs_due(int64_t step) const;
+  std::string progress_text() const {
+    std::string text;
+    if (participants_.fluid) {
+      const double mass0 = fluid_diagnostics_.initial_mass();
+      text += "mass drift " +
+              fmt("%.1e", mass0 != 0 ? fluid_diagnostics_.total_mass() / mass0 - 1 : 0.0) + " Ma " +
+              fmt("%.3f", fluid_diagnostics_.peak_mach());
+    }
+    if (participants_.grain) {
+      text += (text.empty() ? "" : " ") +
+              ("grain KE " + fmt("%.3g J/m", grain_diagnostics_.kinetic_energy()));
+    }
+    return text;
+  }
   void write_summary(const std::string& status, const std::string& reason, int64_t steps,
                      double wall);
 
@@ -104,7 +119,7 @@ class LockstepRun {
   wire::Request fluid_request_, grain_request_;
   wire::Reply fluid_reply_, grain_reply_;
   std::vector<wire::ProbeValue> row_;
-  wire::Diagnostics fluid_diagnostics_;
+  wire::Diagnostics fluid_diagnostics_, grain_diagnostics_;
   ParticipantClock fluid_clock_, grain_clock_;
   std::vector<std::pair<std::string, std::string>> fluid_facts_, grain_facts_;
 };
@@ -135,7 +150,8 @@ void LockstepRun::handshake(coupling::Participant& participant, const std::strin
   if (!mismatch.empty()) {
     throw BadInput("orchestrator: the " + participant.name() + " service: " + mismatch);
   }
-  if (participant.name() == "fluid") dt_ = answer.dt();
+  // The fluid sets the coupling step; a dry scene steps in frames of DEM steps.
+  if (participant.name() == "fluid" || participants_.fluid == nullptr) dt_ = answer.dt();
 }
 
 void LockstepRun::check(const wire::Reply& reply, coupling::Participant& participant,
@@ -177,10 +193,20 @@ void LockstepRun::do_step(int64_t step) {
     request->set_step(step);
     *request->mutable_outputs() = outputs;
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  // Only one participant in the scenes that run so far: the serial and the
-  // parallel schemes coincide.
+  // Only one participant in the scenes that run so far (the coupling layer
+  // has not landed): the serial and the parallel schemes coincide.
+  if (grain != nullptr) {
+    const auto t0 = std::chrono::steady_clock::now();
+    grain->exchange(grain_request_, grain_reply_);
+    const auto t1 = std::chrono::steady_clock::now();
+    check(grain_reply_, *grain, step);
+    grain_clock_.total += std::chrono::duration<double>(t1 - t0).count();
+    grain_clock_.compute += grain_reply_.step().compute_seconds();
+    if (grain_reply_.step().has_diagnostics())
+      grain_diagnostics_ = grain_reply_.step().diagnostics();
+  }
   if (fluid != nullptr) {
+    const auto t0 = std::chrono::steady_clock::now();
     fluid->exchange(fluid_request_, fluid_reply_);
     const auto t1 = std::chrono::steady_clock::now();
     check(fluid_reply_, *fluid, step);
@@ -193,6 +219,9 @@ void LockstepRun::do_step(int64_t step) {
     row_.clear();
     if (fluid != nullptr) {
       for (const auto& p : fluid_reply_.step().probes()) row_.push_back(p);
+    }
+    if (grain != nullptr) {
+      for (const auto& p : grain_reply_.step().probes()) row_.push_back(p);
     }
     const double t = static_cast<double>(step) * dt_;
     probes_->write_row(step, t, t / reference_time_, row_);
@@ -239,7 +268,11 @@ void LockstepRun::write_summary(const std::string& status, const std::string& re
     auto& facts = summary.object("fluid");
     for (const auto& [key, value] : fluid_facts_) facts.set(key, value);
   }
-  if (participants_.grain) add_clock("grain", grain_clock_);
+  if (participants_.grain) {
+    add_clock("grain", grain_clock_);
+    auto& facts = summary.object("grains");
+    for (const auto& [key, value] : grain_facts_) facts.set(key, value);
+  }
   std::string error;
   if (!summary.write((fs::path(options_.output_folder) / "summary.json").string(), &error)) {
     std::fprintf(stderr, "error: %s\n", error.c_str());
@@ -249,28 +282,21 @@ void LockstepRun::write_summary(const std::string& status, const std::string& re
 int LockstepRun::run() {
   if (scene_.has_fluid() != (participants_.fluid != nullptr) ||
       scene_.has_grains() != (participants_.grain != nullptr)) {
-    if (scene_.has_grains() && !participants_.grain) {
-      throw BadInput(loaded_.locate("grains") +
-                     ": grains: scenes with grains need the grain service, which has not "
-                     "landed yet; `cosim check` validates such scenes");
-    }
-    throw BadInput("orchestrator: the participants do not match the scene");
+    throw BadInput("orchestrator: the services started do not match the scene (fluid: " +
+                   std::string(scene_.has_fluid() ? "needed" : "not needed") +
+                   ", grains: " + std::string(scene_.has_grains() ? "needed" : "not needed") + ")");
   }
   if (participants_.fluid && participants_.grain) {
     throw BadInput(loaded_.locate("grains") +
                    ": grains: grains in water need the fluid-grain coupling layer, which has "
                    "not landed yet; `cosim check` validates such scenes");
   }
-  if (participants_.grain) {
-    throw BadInput(loaded_.locate("grains") +
-                   ": grains: dry grain scenes need the grain service, which has not landed "
-                   "yet; `cosim check` validates such scenes");
-  }
   reference_time_ = reference_time(scene_);
   if (participants_.fluid) {
     handshake(*participants_.fluid,
               scene_.fluid().model() == scene::SHALLOW_WATER ? "shallow_water" : "lbm");
   }
+  if (participants_.grain) handshake(*participants_.grain, scene_.grains().engine());
   schedule_ = make_output_schedule(scene_, dt_);
 
   prepare_run_folder(options_.output_folder);
@@ -289,23 +315,24 @@ int LockstepRun::run() {
   try {
     for (; step <= schedule_.total_steps; ++step) {
       do_step(step);
-      const double mass0 = fluid_diagnostics_.initial_mass();
-      progress.update(
-          step, static_cast<double>(step) * dt_ / reference_time_,
-          "mass drift " +
-              fmt("%.1e", mass0 != 0 ? fluid_diagnostics_.total_mass() / mass0 - 1 : 0.0) + " Ma " +
-              fmt("%.3f", fluid_diagnostics_.peak_mach()));
+      progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_text());
     }
     step = schedule_.total_steps;
     wire::Request finish;
     finish.mutable_finish()->set_step(step);
     wire::Reply reply;
-    if (participants_.fluid) {
-      participants_.fluid->exchange(finish, reply);
-      for (const auto& fact : reply.finish().facts()) {
-        fluid_facts_.emplace_back(fact.key(), fact.value());
+    auto finish_participant = [&](coupling::Participant* participant,
+                                  std::vector<std::pair<std::string, std::string>>& facts) {
+      if (participant == nullptr) return;
+      participant->exchange(finish, reply);
+      if (reply.has_error()) {
+        throw RunFailure("the " + participant->name() +
+                         " service failed to finish: " + reply.error().message());
       }
-    }
+      for (const auto& fact : reply.finish().facts()) facts.emplace_back(fact.key(), fact.value());
+    };
+    finish_participant(participants_.fluid.get(), fluid_facts_);
+    finish_participant(participants_.grain.get(), grain_facts_);
   } catch (const std::exception& e) {
     status = "failed";
     reason = e.what();
@@ -328,6 +355,10 @@ Participants make_in_process_participants(const LoadedScene& loaded,
   if (loaded.scene.has_fluid()) {
     participants.fluid = std::make_unique<coupling::InProcessParticipant>(
         "fluid", std::make_unique<FluidServiceCore>(loaded, output_folder));
+  }
+  if (loaded.scene.has_grains()) {
+    participants.grain = std::make_unique<coupling::InProcessParticipant>(
+        "grain", std::make_unique<GrainServiceCore>(loaded, output_folder));
   }
   return participants;
 }

@@ -1,0 +1,249 @@
+#include "grain_service_core.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "bad_input.h"
+#include "io/png_image.h"
+#include "units.h"
+
+namespace cosim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two discs touch for the deposit analysis when their gap is below this
+// fraction of the mean radius: the spring-dashpot overlap is ~1% of a
+// diameter, and Box2D keeps a slop of 0.005 of its unit length.
+constexpr double kTouchToleranceRadii = 0.05;
+
+void copy_states(const grain::BodyStates& states, wire::BoundaryMap& map) {
+  map.Clear();
+  map.mutable_id()->Add(states.id.begin(), states.id.end());
+  map.mutable_x()->Add(states.x.begin(), states.x.end());
+  map.mutable_y()->Add(states.y.begin(), states.y.end());
+  map.mutable_angle()->Add(states.angle.begin(), states.angle.end());
+  map.mutable_vx()->Add(states.vx.begin(), states.vx.end());
+  map.mutable_vy()->Add(states.vy.begin(), states.vy.end());
+  map.mutable_omega()->Add(states.omega.begin(), states.omega.end());
+  map.mutable_radius()->Add(states.radius.begin(), states.radius.end());
+}
+
+}  // namespace
+
+GrainServiceCore::GrainServiceCore(const LoadedScene& loaded, std::string run_folder)
+    : scene_(loaded.scene),
+      digest_(scene_digest(loaded.scene)),
+      folder_(std::move(run_folder)),
+      setup_(grain::build_grain_setup(loaded.scene, loaded.directory)),
+      wet_(loaded.scene.has_fluid()) {
+  if (wet_) {
+    dt_ = derive_lattice_units(scene_).dt;
+    substeps_ = setup_.substeps_for(dt_);
+  } else {
+    substeps_ = setup_.fixed_substeps > 0 ? setup_.fixed_substeps : kDryFrameSteps;
+    dt_ = setup_.step * substeps_;
+  }
+  setup_.engine->read_states(states_);
+}
+
+void GrainServiceCore::handle(const wire::Request& request, wire::Reply& reply) {
+  reply.Clear();
+  try {
+    switch (request.body_case()) {
+      case wire::Request::kHello: {
+        const std::string mismatch = hello_mismatch(request.hello(), digest_, setup_.engine_name);
+        if (!mismatch.empty()) {
+          reply.mutable_error()->set_message("grain service: " + mismatch);
+          return;
+        }
+        if (!request.hello().run_folder().empty()) folder_ = request.hello().run_folder();
+        auto* hello = reply.mutable_hello();
+        hello->set_protocol_version(wire::PROTOCOL_CURRENT);
+        hello->set_scene_digest(digest_);
+        hello->set_engine(setup_.engine_name);
+        hello->set_role("grain");
+        hello->set_dt(dt_);
+        hello->set_bodies(static_cast<int32_t>(setup_.engine->body_count()));
+        return;
+      }
+      case wire::Request::kStep:
+        step(request.step(), *reply.mutable_step());
+        return;
+      case wire::Request::kFinish:
+        finish(*reply.mutable_finish());
+        return;
+      case wire::Request::kHeartbeat:
+        reply.mutable_heartbeat()->set_sequence(request.heartbeat().sequence());
+        return;
+      case wire::Request::BODY_NOT_SET:
+        reply.mutable_error()->set_message("grain service: empty request");
+        return;
+    }
+  } catch (const std::exception& e) {
+    failed_ = true;
+    reply.Clear();
+    reply.mutable_error()->set_message(std::string("grain service: ") + e.what());
+    reply.mutable_error()->set_fatal(true);
+  }
+}
+
+void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& reply) {
+  if (failed_) throw RunFailure("the grain engine failed earlier");
+  if (request.step() != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
+    throw RunFailure("step " + std::to_string(request.step()) + " requested after step " +
+                     std::to_string(step_));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (request.step() > 0) {
+    const auto& loads = request.loads();
+    if (loads.id_size() > 0) {
+      const size_t n = setup_.engine->body_count();
+      if (static_cast<size_t>(loads.id_size()) != n || loads.fx_size() != loads.id_size() ||
+          loads.fy_size() != loads.id_size() || loads.torque_size() != loads.id_size()) {
+        throw RunFailure("the loads name " + std::to_string(loads.id_size()) + " bodies, the " +
+                         "engine has " + std::to_string(n));
+      }
+      load_x_.assign(loads.fx().begin(), loads.fx().end());
+      load_y_.assign(loads.fy().begin(), loads.fy().end());
+      load_torque_.assign(loads.torque().begin(), loads.torque().end());
+      setup_.engine->set_external_loads(load_x_, load_y_, load_torque_);
+    }
+    // The gate opens at the start of the first step that begins at or after
+    // the release time (integer steps: no time is accumulated).
+    const double step_start = static_cast<double>(request.step() - 1) * dt_;
+    if (setup_.gate_wall >= 0 && step_start >= setup_.gate_release_time) {
+      grain::release_gate(setup_);
+    }
+    setup_.engine->advance(dt_, substeps_);
+    step_ = request.step();
+    setup_.engine->read_states(states_);
+    for (size_t i = 0; i < states_.size(); ++i) {
+      if (!std::isfinite(states_.x[i]) || !std::isfinite(states_.y[i])) {
+        throw RunFailure("grain " + std::to_string(states_.id[i]) + " became non-finite at step " +
+                         std::to_string(step_));
+      }
+    }
+  }
+  if (wet_) copy_states(states_, *reply.mutable_bodies());
+  write_outputs(request.outputs(), reply);
+  reply.set_step(step_);
+  reply.set_compute_seconds(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+double GrainServiceCore::kinetic_energy() const {
+  const double density = scene_.grains().material().density();
+  double energy = 0;
+  for (size_t i = 0; i < states_.size(); ++i) {
+    const double r = states_.radius[i];
+    const double mass = density * M_PI * r * r;
+    energy += 0.5 * mass * (states_.vx[i] * states_.vx[i] + states_.vy[i] * states_.vy[i]) +
+              0.25 * mass * r * r * states_.omega[i] * states_.omega[i];
+  }
+  return energy;
+}
+
+void GrainServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::StepReply& reply) {
+  const fs::path folder(folder_);
+  const double tolerance = kTouchToleranceRadii * setup_.mean_radius;
+  if (outputs.probes()) {
+    const double front = grain::front_position(states_, tolerance);
+    front_times_.push_back(static_cast<double>(step_) * dt_);
+    fronts_.push_back(front);
+    const double energy = kinetic_energy();
+    auto add = [&](const char* name, double value) {
+      auto* probe = reply.add_probes();
+      probe->set_name(name);
+      probe->set_value(value);
+    };
+    add("grains_front", front);
+    add("grains_kinetic_energy", energy);
+    reply.mutable_diagnostics()->set_kinetic_energy(energy);
+    reply.mutable_diagnostics()->set_finite(true);
+  }
+  if (!outputs.profile_label().empty() && !wet_) {
+    fs::create_directories(folder / "profiles");
+    const auto deposit = grain::analyse_deposit(states_, setup_.column_width, tolerance);
+    std::string error;
+    const auto path = folder / "profiles" / ("deposit_" + outputs.profile_label() + ".csv");
+    if (!grain::write_deposit_profile_csv(path.string(), states_, deposit, setup_.mean_radius,
+                                          &error)) {
+      throw RunFailure(error);
+    }
+  }
+  if (!outputs.snapshot_label().empty() && !wet_) {
+    // Dry scenes: the grains alone, side view, 4 pixels per mean radius.
+    fs::create_directories(folder / "snapshots");
+    const double pixels_per_metre = 4.0 / setup_.mean_radius;
+    const int width = std::max(16, static_cast<int>(scene_.domain().length() * pixels_per_metre));
+    const int height = std::max(16, static_cast<int>(scene_.domain().height() * pixels_per_metre));
+    io::RgbImage image(width, height, {250, 248, 240});
+    for (size_t i = 0; i < states_.size(); ++i) {
+      image.fill_circle(states_.x[i] * pixels_per_metre,
+                        height - 1 - states_.y[i] * pixels_per_metre,
+                        states_.radius[i] * pixels_per_metre, {150, 105, 60});
+    }
+    std::string error;
+    const auto path = folder / "snapshots" / ("snapshot_" + outputs.snapshot_label() + ".png");
+    if (!image.write_png(path.string(), &error)) throw RunFailure(error);
+  }
+  if (outputs.fields()) {
+    fs::create_directories(folder / "fields");
+    if (!series_) series_ = std::make_unique<io::PvdSeries>((folder / "grains.pvd").string());
+    char name[64];
+    std::snprintf(name, sizeof name, "grains_%08lld.vtp", static_cast<long long>(step_));
+    const auto path = folder / "fields" / name;
+    std::string error;
+    if (!grain::write_grain_vtp(path.string(), states_, setup_.engine->contact_force_magnitudes(),
+                                &error) ||
+        !series_->add(static_cast<double>(step_) * dt_, path.string(), &error)) {
+      throw RunFailure(error);
+    }
+  }
+}
+
+void GrainServiceCore::finish(wire::FinishReply& reply) {
+  const fs::path folder(folder_);
+  const double tolerance = kTouchToleranceRadii * setup_.mean_radius;
+  auto fact = [&](const std::string& key, const std::string& value) {
+    auto* f = reply.add_facts();
+    f->set_key(key);
+    f->set_value(value);
+  };
+  auto number = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.10g", v);
+    return std::string(buffer);
+  };
+  std::string error;
+  if (!grain::write_final_state_csv((folder / "final_state.csv").string(), states_, &error)) {
+    throw RunFailure(error);
+  }
+  fact("engine", setup_.engine_name);
+  fact("grains", std::to_string(states_.size()));
+  fact("dem_step_s", number(setup_.step));
+  fact("dem_critical_step_s", number(setup_.critical_time_step));
+  fact("substeps_per_coupling_step", std::to_string(substeps_));
+  fact("packing_fraction", number(setup_.packing_fraction));
+  fact("column_width_m", number(setup_.column_width));
+  fact("column_height_m", number(setup_.column_height));
+  if (!wet_) {
+    const auto deposit = grain::analyse_deposit(states_, setup_.column_width, tolerance);
+    if (!grain::write_deposit_profile_csv((folder / "deposit_profile.csv").string(), states_,
+                                          deposit, setup_.mean_radius, &error)) {
+      throw RunFailure(error);
+    }
+    const double time_scale = std::sqrt(setup_.column_height / scene_gravity(scene_));  // sqrt(H/g)
+    fact("runout_m", number(deposit.runout));
+    fact("deposit_front_m", number(deposit.front));
+    fact("deposit_height_m", number(deposit.final_height));
+    fact("grains_outside_pile", std::to_string(deposit.outside_count));
+    fact("front_settling_time_sqrt_H_over_g",
+         number(grain::front_settling_time(front_times_, fronts_, deposit.runout) / time_scale));
+  }
+}
+
+}  // namespace cosim
