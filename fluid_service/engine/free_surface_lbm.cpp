@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "lbm_collision.h"
 #include "lbm_d2q9.h"
@@ -141,9 +143,26 @@ class FreeSurfaceLbm final : public LbmEngine {
 
   void convert_cells();
   double liquid_fraction(size_t c) const;  // in the new buffer, during conversions
-  // Upward component of the unit outward surface normal -grad(eps)/|grad(eps)|
-  // of an interface cell, from the current fill fractions.
-  double interface_normal_y(size_t c) const;
+  // Atmospheric reconstruction of the shifted distribution i arriving at an
+  // interface cell of fill eps and velocity u: feq_i + feq_opp - f_opp at the
+  // surface pressure (see update_cell).
+  double atmospheric(int i, double ux, double uy, double eps, double normal_y, double f_out) const {
+    // The atmospheric pressure holds at the surface, not at the cell centre:
+    // the surface sits (eps - 1/2) cells from the centre along the normal, so
+    // the centre sees rho_A (1 + 3 g (eps - 1/2) n_y). Without this the
+    // imposed pressure jumps by 3 g each time the surface crosses a cell,
+    // which for small waves is as large as the wave's own pressure signal
+    // and damps it.
+    const double rho_a =
+        config_.atmospheric_density *
+        (1.0 + 3.0 * config_.gravity * (std::clamp(eps, 0.0, 1.0) - 0.5) * normal_y);
+    const int o = kOpposite[i];
+    return (equilibrium(i, rho_a, ux, uy) - kWeight[i]) +
+           (equilibrium(o, rho_a, ux, uy) - kWeight[o]) - f_out;
+  }
+  // Unit outward surface normal -grad(eps)/|grad(eps)| of an interface
+  // cell, from the current fill fractions; (0, 0) where eps is flat.
+  std::pair<double, double> interface_normal(size_t c) const;
   void distribute_excess(size_t c, double excess, bool filled);
 
   LbmConfig config_;
@@ -478,8 +497,9 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
   double inflow = 0;
   bool have_velocity = false;
   double cell_ux = 0, cell_uy = 0;
+  // Only the vertical normal component is needed (surface pressure), once.
   bool have_normal = false;
-  double surface_normal_y = 0;
+  double normal_y = 0;
   auto cell_velocity = [&]() {
     if (!have_velocity) {
       const CellMoments m = moments(b, c);
@@ -525,23 +545,13 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
         break;
       }
       case kNodeGas: {
-        // Atmospheric reconstruction (Koerner et al. 2005). The atmospheric
-        // pressure holds at the surface, not at the cell centre: the surface
-        // sits (eps - 1/2) cells from the centre along the normal, so the
-        // centre sees rho_A (1 + 3 g (eps - 1/2) n_y). Without this the
-        // imposed pressure jumps by 3 g each time the surface crosses a cell,
-        // which for small waves is as large as the wave's own pressure signal
-        // and damps it.
+        // Atmospheric reconstruction (Koerner et al. 2005).
         cell_velocity();
         if (!have_normal) {
-          surface_normal_y = interface_normal_y(c);
+          normal_y = interface_normal(c).second;
           have_normal = true;
         }
-        const double rho_a = config_.atmospheric_density *
-                             (1.0 + 3.0 * config_.gravity * (std::clamp(eps_self, 0.0, 1.0) - 0.5) *
-                                        surface_normal_y);
-        f[i] = (equilibrium(i, rho_a, cell_ux, cell_uy) - kWeight[i]) +
-               (equilibrium(o, rho_a, cell_ux, cell_uy) - kWeight[o]) - f_out;
+        f[i] = atmospheric(i, cell_ux, cell_uy, eps_self, normal_y, f_out);
         break;
       }
       case kNodeInlet: {
@@ -667,7 +677,7 @@ void FreeSurfaceLbm<Real>::run_kernel() {
 }
 
 template <typename Real>
-double FreeSurfaceLbm<Real>::interface_normal_y(size_t c) const {
+std::pair<double, double> FreeSurfaceLbm<Real>::interface_normal(size_t c) const {
   const int b = cur_;
   const double own = std::clamp(fill_[b][c], 0.0, 1.0);
   auto fraction = [&](size_t n) {
@@ -691,7 +701,8 @@ double FreeSurfaceLbm<Real>::interface_normal_y(size_t c) const {
     gy += weight * kCy[i] * e;
   }
   const double norm = std::sqrt(gx * gx + gy * gy);
-  return norm > 0 ? -gy / norm : 0.0;
+  if (!(norm > 0)) return {0.0, 0.0};
+  return {-gx / norm, -gy / norm};
 }
 
 template <typename Real>

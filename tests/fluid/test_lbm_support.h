@@ -22,12 +22,14 @@ inline scene::Scene parse_scene(const std::string& text) {
 // speed 2 sqrt(g h0), water's viscosity (tau = 0.500035, so Smagorinsky is on).
 inline std::string dam_break_scene_text(const std::string& op, double cells_per_h0,
                                         const std::string& precision = "DOUBLE",
-                                        double length = 0.5, double height = 0.15) {
+                                        double length = 0.5, double height = 0.15,
+                                        const std::string& bed = "NO_SLIP") {
   return R"(
 name: "dam_break_test"
 domain { length: )" +
          std::to_string(length) + R"( height: )" + std::to_string(height) + R"(
-  left { kind: NO_SLIP } right { kind: NO_SLIP } bottom { kind: NO_SLIP } top { kind: NO_SLIP } }
+  left { kind: NO_SLIP } right { kind: NO_SLIP } bottom { kind: )" +
+         bed + R"( } top { kind: NO_SLIP } }
 fluid {
   model: LBM density: 1000 kinematic_viscosity: 1.0e-6 h0: 0.1
   water { x0: 0 x1: 0.1 y0: 0 y1: 0.1 }
