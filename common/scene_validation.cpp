@@ -237,20 +237,13 @@ void check_outputs(Problems& problems, const scene::Scene& scene) {
   const auto& outputs = scene.outputs();
   check_time(problems, scene, "outputs.probe_interval", outputs.probe_interval(), false);
   check_time(problems, scene, "outputs.field_interval", outputs.field_interval(), false);
-  const double end = to_seconds(scene.run().end(), scene);
   for (int i = 0; i < outputs.profiles_size(); ++i) {
     const std::string field = "outputs.profiles[" + std::to_string(i) + "]";
     check_time(problems, scene, field, outputs.profiles(i), true);
-    if (to_seconds(outputs.profiles(i), scene) > end * (1 + 1e-12)) {
-      problems.add(field, "lies after the end of the run");
-    }
   }
   for (int i = 0; i < outputs.snapshots_size(); ++i) {
     const std::string field = "outputs.snapshots[" + std::to_string(i) + "]";
     check_time(problems, scene, field, outputs.snapshots(i), true);
-    if (to_seconds(outputs.snapshots(i), scene) > end * (1 + 1e-12)) {
-      problems.add(field, "lies after the end of the run");
-    }
   }
   const std::regex name_pattern("[A-Za-z][A-Za-z0-9_]*");
   std::set<std::string> names;

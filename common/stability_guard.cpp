@@ -100,6 +100,19 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
     report.errors.push_back(loaded.locate(field) + ": " + field + ": " + text);
   };
 
+  // Outputs past the end are skipped, so that a shortened run (--set
+  // run.end.T=...) needs no other edit; say so.
+  auto warn_after_end = [&](const char* list, const auto& times) {
+    for (int i = 0; i < times.size(); ++i) {
+      if (to_seconds(times.Get(i), scene) > d.end_seconds * (1 + 1e-12)) {
+        warn(std::string("outputs.") + list + "[" + std::to_string(i) + "]",
+             "lies after the end of the run and will not be written");
+      }
+    }
+  };
+  warn_after_end("profiles", scene.outputs().profiles());
+  warn_after_end("snapshots", scene.outputs().snapshots());
+
   if (d.lattice) {
     const auto& u = *d.lattice;
     const auto& collision = scene.fluid().collision();

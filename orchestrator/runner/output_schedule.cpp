@@ -29,12 +29,15 @@ OutputSchedule make_output_schedule(const scene::Scene& scene, double dt) {
   if (outputs.field_interval().has_t() || outputs.field_interval().has_seconds()) {
     s.field_every = std::max<int64_t>(1, to_steps(to_seconds(outputs.field_interval(), scene), dt));
   }
-  for (const auto& time : outputs.profiles()) {
-    s.profiles[std::min(s.total_steps, to_steps(to_seconds(time, scene), dt))] = time_label(time);
-  }
-  for (const auto& time : outputs.snapshots()) {
-    s.snapshots[std::min(s.total_steps, to_steps(to_seconds(time, scene), dt))] = time_label(time);
-  }
+  // Outputs past the end are not written (the guard warns about them).
+  auto add_times = [&](const auto& times, std::map<int64_t, std::string>& out) {
+    for (const auto& time : times) {
+      const int64_t step = to_steps(to_seconds(time, scene), dt);
+      if (step <= s.total_steps) out[step] = time_label(time);
+    }
+  };
+  add_times(outputs.profiles(), s.profiles);
+  add_times(outputs.snapshots(), s.snapshots);
   return s;
 }
 
