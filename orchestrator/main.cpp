@@ -41,7 +41,7 @@ services  prints the services the scene needs, one a line: fluid, grain.
 --quiet                no progress display
 
 scripts/cosim starts the services a scene needs and passes their endpoints; a
-service that stops answering (no heartbeat for 2 s) ends the run with code 3.
+service that stops answering (no heartbeat for 1.5 s) ends the run with code 3.
 
 Exit codes: 0 done, 2 bad input (the message names file, line and field), 3 run failure.
 )";

@@ -11,9 +11,11 @@ namespace cosim::transport {
 
 struct Liveness {
   std::chrono::milliseconds heartbeat_interval{200};
-  // Counted from the last heartbeat heard, so a lost service is detected at
-  // most this long after it stopped.
-  std::chrono::milliseconds heartbeat_timeout{2000};
+  // Counted from the last heartbeat heard. A heartbeat queued while the
+  // orchestrator was busy elsewhere may be a few hundred ms old when heard,
+  // so 1.5 s keeps detection within 2 s of the loss; a sleeping heartbeat
+  // thread is not starved for that long even on a loaded machine.
+  std::chrono::milliseconds heartbeat_timeout{1500};
   // How long a client waits for a service that has not come up yet.
   std::chrono::milliseconds startup_timeout{10000};
   // How often wait loops wake to check the clock and the stop flag.

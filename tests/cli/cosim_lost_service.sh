@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A fluid service lost mid-run, killed (kill -9) or hung (SIGSTOP): the
-# orchestrator exits with 3 within 2.5 s of the loss (heartbeat timeout 2 s
-# plus the orchestrator's shutdown), names the service and its endpoint, and
+# orchestrator exits with 3 within 2.5 s of the loss (detection within 2 s:
+# a heartbeat timeout of 1.5 s; then the orchestrator's shutdown), names the service and its endpoint, and
 # leaves a valid probes.csv and a summary.json with status "failed". Through
 # the launcher, no process is left behind.
 set -u
@@ -36,7 +36,7 @@ lose_service() {
   kill -KILL "$service" 2>/dev/null
   wait "$service" 2>/dev/null
   [ "$code" -eq 3 ] || fail "$signal/$transport: exit code $code, expected 3"
-  grep -qF "the fluid service ($endpoint) stopped answering: no heartbeat for 2.0 s" "$out.err" ||
+  grep -qF "the fluid service ($endpoint) stopped answering: no heartbeat for 1.5 s" "$out.err" ||
     fail "$signal/$transport: message does not name the service: $(cat "$out.err")"
   if [ "$(echo "$seconds < 2.5" | bc)" -ne 1 ]; then
     fail "$signal/$transport: detected after $seconds s (limit 2.5 s)"
