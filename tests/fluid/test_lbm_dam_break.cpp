@@ -127,11 +127,9 @@ TEST(LbmDamBreak, BgkFrontConvergesWithResolution) {
 TEST(LbmDamBreak, TrtFrontConvergesWithResolution) {
   expect_front_converges("TRT", "NO_SLIP");
 }
-TEST(LbmDamBreak, BgkFrontConvergesFreeSlip) {
-  expect_front_converges("BGK", "FREE_SLIP");
+expect_front_converges("BGK", "FREE_SLIP");
 }
-TEST(LbmDamBreak, TrtFrontConvergesFreeSlip) {
-  expect_front_converges("TRT", "FREE_SLIP");
+expect_front_converges("TRT", "FREE_SLIP");
 }
 
 }  // namespace
