@@ -91,6 +91,26 @@ class LockstepRun {
   void check(const wire::Reply& reply, coupling::Participant& participant, int64_t step);
   void do_step(int64_t step);
   wire::OutputRequest outputs_due(int64_t step) const;
+  void observe(int64_t step, double wall) {
+    StepObservation o;
+    o.step = step;
+    o.total_steps = schedule_.total_steps;
+    o.t = static_cast<double>(step) * dt_;
+    o.T = o.t / reference_time_;
+    o.wall_seconds = wall;
+    if (participants_.fluid) {
+      o.fluid = &fluid_reply_.step();
+      o.fluid_diagnostics = &fluid_diagnostics_;
+      o.fluid_compute_seconds = fluid_clock_.compute;
+    }
+    if (participants_.grain) {
+      o.grain = &grain_reply_.step();
+      o.grain_diagnostics = &grain_diagnostics_;
+      o.grain_compute_seconds = grain_clock_.compute;
+    }
+    o.probes = &row_;
+    options_.observer->observe(o);
+  }
   std::string progress_text() const {
     std::string text;
     if (participants_.fluid) {
@@ -176,6 +196,9 @@ wire::OutputRequest LockstepRun::outputs_due(int64_t step) const {
     outputs.set_snapshot_label(it->second);
   }
   outputs.set_fields(schedule_.field_due(step));
+  if (options_.observer != nullptr) {
+    outputs.set_monitor_field_stride(options_.observer->monitor_field_stride(step));
+  }
   return outputs;
 }
 
@@ -315,6 +338,7 @@ int LockstepRun::run() {
   try {
     for (; step <= schedule_.total_steps; ++step) {
       do_step(step);
+      if (options_.observer != nullptr) observe(step, progress.elapsed_seconds());
       progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_text());
     }
     step = schedule_.total_steps;
@@ -343,6 +367,7 @@ int LockstepRun::run() {
   progress.finish(exit_code == kExitDone ? "done in " + format_duration(wall)
                                          : "FAILED: " + reason);
   write_summary(status, reason, step, wall);
+  if (options_.observer != nullptr) options_.observer->finished(status, reason);
   if (exit_code != kExitDone) std::fprintf(stderr, "error: %s\n", reason.c_str());
   return exit_code;
 }

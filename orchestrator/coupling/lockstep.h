@@ -9,15 +9,46 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "participant.h"
 #include "scene_loader.h"
 
 namespace cosim {
 
+// What the orchestrator knows after each step, for observers such as the
+// monitoring publisher. Pointers are valid during the call only.
+struct StepObservation {
+  int64_t step = 0;
+  int64_t total_steps = 0;
+  double t = 0;  // s
+  double T = 0;  // t*sqrt(g/h0), or t in dry scenes
+  double wall_seconds = 0;
+  const wire::StepReply* fluid = nullptr;                // null in dry scenes
+  const wire::StepReply* grain = nullptr;                // null in grain-free scenes
+  const wire::Diagnostics* fluid_diagnostics = nullptr;  // latest, may be older than step
+  const wire::Diagnostics* grain_diagnostics = nullptr;
+  double fluid_compute_seconds = 0;  // totals so far
+  double grain_compute_seconds = 0;
+  const std::vector<wire::ProbeValue>* probes = nullptr;  // latest row
+};
+
+// Watches a run without slowing it: observe() is called once per step on the
+// orchestrator's thread and must return quickly (hand work to another thread).
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // Asked before each step: a non-zero stride makes the fluid return its
+  // fill-fraction and cell-type fields down-sampled by it, for that step.
+  virtual int monitor_field_stride(int64_t /*step*/) { return 0; }
+  virtual void observe(const StepObservation& observation) = 0;
+  virtual void finished(const std::string& status, const std::string& reason) = 0;
+};
+
 struct RunOptions {
   std::string output_folder;
   bool show_progress = true;
+  RunObserver* observer = nullptr;  // not owned; may be null
 };
 
 struct Participants {
