@@ -170,7 +170,11 @@ double DemEngine::critical_time_step() const {
   // The lightest pair of discs has the smallest reduced mass (m_min/2); a lone
   // disc against a wall has m_min.
   const double reduced = x_.size() >= 2 ? 0.5 * min_mass_ : min_mass_;
-  const double omega = std::sqrt(config_.contact.k_n / reduced);
+  // A tangential spring acts on a smaller effective mass when the discs can
+  // roll (1/m_t = 1/m + r^2/I = 3/m for a disc), so it is as stiff as 3*k_t.
+  const double tangential = config_.contact.k_t * (config_.lock_rotation ? 1.0 : 3.0);
+  const double stiffness = std::max(config_.contact.k_n, tangential);
+  const double omega = std::sqrt(stiffness / reduced);
   const double alpha = config_.contact.alpha;
   return 2.0 / omega * (std::sqrt(1.0 + alpha * alpha) - alpha);
 }

@@ -11,6 +11,11 @@
 // velocity-dependent forces use the end-of-step velocity predicted from the
 // half-step velocity and the last acceleration.
 //
+// Critical step: 2/omega*(sqrt(1 + alpha^2) - alpha), omega = sqrt(k/m) with m
+// half the lightest disc's mass and k = k_n, or 3*k_t if that is stiffer (a
+// tangential spring on rolling discs); advance() refuses a sub-step above
+// max_dt_fraction of it.
+//
 // Contact detection is a Verlet neighbour list with a skin, built from a cell
 // list (counting sort by cell) whenever some disc has moved more than half the
 // skin. Candidate pairs are kept sorted by (i, j), which makes the force loop

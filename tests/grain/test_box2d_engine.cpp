@@ -81,5 +81,31 @@ TEST(Box2dCheckpoint, RestoresPositionsAndVelocities) {
   }
 }
 
+// Deterministic stepping: two identical worlds fed the same calls end in
+// bit-identical states (reference: each other).
+TEST(Box2dDeterminism, IdenticalRunsGiveIdenticalStates) {
+  auto run = []() {
+    GrainEngineConfig config;
+    config.box2d_reference_radius = kRadius;
+    Box2dEngine engine(config);
+    engine.add_wall({0, 0, 0.02, 0});
+    engine.add_wall({0, 0, 0, 0.05});
+    for (int k = 0; k < 40; ++k) {
+      engine.add_disc({.radius = kRadius * (0.8 + 0.01 * k),
+                       .density = kDensity,
+                       .x = 1.3e-3 * (k % 8) + 1e-3,
+                       .y = 1.3e-3 * (k / 8) + 1e-3});
+    }
+    engine.set_external_load(3, 1e-3, 0, 1e-7);
+    engine.advance(0.05, 100);
+    return engine.states();
+  };
+  const BodyStates a = run();
+  const BodyStates b = run();
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.omega, b.omega);
+}
+
 }  // namespace
 }  // namespace cosim::grain

@@ -68,6 +68,12 @@ TEST(GrainScene, BuildsWallsGateAndStepFromTheScene) {
   EXPECT_GT(front_position(released, tolerance), 0.010 + d_mean);
 }
 
+// The shipped dry-collapse scene passes the scene loader's validation and
+// stability guard.
+TEST(GrainScene, DryCollapseSceneLoads) {
+  EXPECT_NO_THROW(load_scene(std::string(COSIM_SOURCE_DIR) + "/scenes/dry_collapse.pbtxt", {}));
+}
+
 TEST(GrainScene, Box2dSetupHasNoCriticalStep) {
   const LoadedScene loaded = parse_scene_text(scene_text("box2d"), "test.pbtxt");
   const GrainSetup setup = build_grain_setup(loaded.scene, loaded.directory);
