@@ -592,7 +592,15 @@ std::string DemEngine::save_state() const {
     out.put_vector(*v);
   }
   out.put<uint64_t>(walls_.size());
-  for (const Wall& w : walls_) out.put(w);
+  // Field by field: the struct's padding bytes would make equal states
+  // serialise differently.
+  for (const Wall& w : walls_) {
+    for (double value : {w.segment.ax, w.segment.ay, w.segment.bx, w.segment.by, w.vx, w.vy,
+                         w.force_x, w.force_y, w.moved_since_build}) {
+      out.put(value);
+    }
+    out.put(static_cast<uint8_t>(w.active));
+  }
   out.put_vector(pair_key_);
   out.put_vector(pair_i_);
   out.put_vector(pair_j_);
@@ -604,8 +612,8 @@ std::string DemEngine::save_state() const {
   out.put(skin_);
   out.put(max_radius_);
   out.put(min_mass_);
-  out.put(neighbours_valid_);
-  out.put(forces_valid_);
+  out.put(static_cast<uint8_t>(neighbours_valid_));
+  out.put(static_cast<uint8_t>(forces_valid_));
   out.put(max_overlap_);
   out.put(max_displacement2_);
   out.put<uint64_t>(active_contacts_);
@@ -645,7 +653,13 @@ void DemEngine::restore_state(const std::string& bytes) {
     in.get_vector(*v);
   }
   walls_.resize(in.get<uint64_t>());
-  for (Wall& w : walls_) w = in.get<Wall>();
+  for (Wall& w : walls_) {
+    for (double* value : {&w.segment.ax, &w.segment.ay, &w.segment.bx, &w.segment.by, &w.vx, &w.vy,
+                          &w.force_x, &w.force_y, &w.moved_since_build}) {
+      *value = in.get<double>();
+    }
+    w.active = in.get<uint8_t>() != 0;
+  }
   in.get_vector(pair_key_);
   in.get_vector(pair_i_);
   in.get_vector(pair_j_);
@@ -657,8 +671,8 @@ void DemEngine::restore_state(const std::string& bytes) {
   skin_ = in.get<double>();
   max_radius_ = in.get<double>();
   min_mass_ = in.get<double>();
-  neighbours_valid_ = in.get<bool>();
-  forces_valid_ = in.get<bool>();
+  neighbours_valid_ = in.get<uint8_t>() != 0;
+  forces_valid_ = in.get<uint8_t>() != 0;
   max_overlap_ = in.get<double>();
   max_displacement2_ = in.get<double>();
   active_contacts_ = static_cast<std::size_t>(in.get<uint64_t>());
