@@ -16,3 +16,10 @@ cosim_library(cosim_transport SOURCES ${TRANSPORT_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/transport ${CMAKE_CURRENT_SOURCE_DIR}/coupling
               LINK cosim_common cosim_proto cppzmq Threads::Threads)
 target_link_libraries(cosim_orchestrator PUBLIC cosim_transport)
+
+# Live monitoring: the frame publisher, a RunObserver on a ZeroMQ PUB socket.
+file(GLOB MONITOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/monitor/*.cpp)
+cosim_library(cosim_monitor SOURCES ${MONITOR_SOURCES}
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/monitor
+              LINK cosim_orchestrator cppzmq cosim_proto Threads::Threads)
+target_link_libraries(orchestrator PRIVATE cosim_monitor)

@@ -8,11 +8,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "bad_input.h"
 #include "lockstep.h"
+#include "monitor_publisher.h"
 #include "remote_participant.h"
 #include "run_folder.h"
 #include "scene_loader.h"
@@ -26,6 +28,7 @@ constexpr const char* kUsage = R"(usage:
   orchestrator check    SCENE [--set path=value]...
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
+                        [--monitor E] [--monitor-remote]
   orchestrator services SCENE [--set path=value]...
 
 check     validates a scene and prints the derived lattice, DEM and memory figures.
@@ -39,6 +42,10 @@ services  prints the services the scene needs, one a line: fluid, grain.
 --grain-endpoint E     where the grain service listens
 --in-process           run the services' cores in this process instead
 --quiet                no progress display
+--monitor E            publish live frames on ZeroMQ endpoint E (also on when the scene
+                       has a monitoring block; default tcp://127.0.0.1:5570); watch with
+                       client/ programs (docs/monitoring.md)
+--monitor-remote       allow a monitor endpoint that is not loopback or ipc
 
 scripts/cosim starts the services a scene needs and passes their endpoints; a
 service that stops answering (no heartbeat for 1.5 s) ends the run with code 3.
@@ -55,6 +62,8 @@ struct CommandLine {
   std::string grain_endpoint;
   bool in_process = false;
   bool quiet = false;
+  std::string monitor_endpoint;
+  bool monitor_remote = false;
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -89,6 +98,10 @@ CommandLine parse_command_line(int argc, char** argv) {
           "--fluid-endpoint and --grain-endpoint");
     } else if (a == "--quiet") {
       cl.quiet = true;
+    } else if (a == "--monitor") {
+      cl.monitor_endpoint = value("--monitor");
+    } else if (a == "--monitor-remote") {
+      cl.monitor_remote = true;
     } else if (a.rfind("--", 0) == 0) {
       throw cosim::BadInput("unknown option " + a + " (see --help)");
     } else if (cl.command.empty()) {
@@ -199,6 +212,14 @@ int main(int argc, char** argv) {
     cosim::Participants participants =
         cl.in_process ? cosim::make_in_process_participants(loaded, options.output_folder)
                       : make_remote_participants(loaded, cl);
+    std::unique_ptr<cosim::monitor::MonitorPublisher> monitor;
+    if (!cl.monitor_endpoint.empty() || loaded.scene.has_monitoring()) {
+      monitor = std::make_unique<cosim::monitor::MonitorPublisher>(
+          loaded,
+          cosim::monitor::publisher_options(loaded.scene, cl.monitor_endpoint, cl.monitor_remote));
+      std::fprintf(stderr, "monitor: publishing on %s\n", monitor->endpoint().c_str());
+      options.observer = monitor.get();
+    }
     const int code = cosim::run_scene(loaded, participants, options);
     if (code == cosim::kExitDone) {
       std::printf("results: %s/ (summary.json, probes.csv%s)\n", options.output_folder.c_str(),

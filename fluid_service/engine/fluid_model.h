@@ -29,6 +29,23 @@ struct FluidDiagnostics {
   bool finite = true;              // false once any NaN/Inf appears
 };
 
+// A down-sampled view of the fluid for live monitoring: blocks of stride x
+// stride cells, row 0 at the bed, x fastest. Type codes are CellType's
+// (gas 0, interface 1, fluid 2, obstacle 3, grain 4).
+struct MonitorSample {
+  int nx = 0, ny = 0;
+  double dx = 0;              // m between samples
+  std::vector<uint8_t> fill;  // mean fill fraction of the block * 255
+  std::vector<uint8_t> type;
+};
+
+// Block averages of a full field (x fastest, nx*ny cells of size dx metres).
+// A block is grain, else obstacle, if any of its cells is; fluid only if all
+// its cells are; gas only if all are; interface otherwise, so that the free
+// surface stays visible however coarse the stride.
+void downsample_cells(const std::vector<double>& fill, const std::vector<uint8_t>& type_codes,
+                      int nx, int ny, double dx, int stride, MonitorSample& out);
+
 class FluidModel {
  public:
   virtual ~FluidModel() = default;
@@ -53,6 +70,9 @@ class FluidModel {
   // ParaView ImageData (.vti) of the fields; PNG snapshot. Return false on I/O error.
   virtual bool write_fields(const std::string& path) const = 0;
   virtual bool write_snapshot_png(const std::string& path) const = 0;
+
+  // Fill fraction and cell types down-sampled by stride (>= 1), for monitoring.
+  virtual void sample_fields(int stride, MonitorSample& out) const = 0;
 
   // key=value facts for summary.json (lattice size, tau, operator, MLUPS...).
   virtual std::vector<std::pair<std::string, std::string>> summary_facts() const = 0;

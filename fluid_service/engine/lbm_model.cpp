@@ -195,6 +195,13 @@ class LbmFluidModel final : public FluidModel {
     return image.write_png(path);
   }
 
+  void sample_fields(int stride, MonitorSample& out) const override {
+    const std::vector<CellType> types = engine_->type_field();
+    std::vector<uint8_t> codes(types.size());
+    for (size_t k = 0; k < types.size(); ++k) codes[k] = static_cast<uint8_t>(types[k]);
+    downsample_cells(engine_->fill_field(), codes, units_.nx, units_.ny, units_.dx, stride, out);
+  }
+
   std::vector<std::pair<std::string, std::string>> summary_facts() const override {
     const LbmConfig& c = engine_->config();
     const double mass = engine_->total_mass();

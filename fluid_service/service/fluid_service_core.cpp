@@ -139,6 +139,15 @@ void FluidServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
       throw RunFailure(path.string() + ": cannot write the snapshot");
     }
   }
+  if (outputs.monitor_field_stride() > 0) {
+    model_->sample_fields(outputs.monitor_field_stride(), sample_);
+    auto* field = reply.mutable_monitor_field();
+    field->set_nx(sample_.nx);
+    field->set_ny(sample_.ny);
+    field->set_dx(sample_.dx);
+    field->set_fill(sample_.fill.data(), sample_.fill.size());
+    field->set_type(sample_.type.data(), sample_.type.size());
+  }
   if (outputs.fields()) {
     fs::create_directories(folder / "fields");
     if (!series_) series_ = std::make_unique<io::PvdSeries>((folder / "fluid.pvd").string());

@@ -34,6 +34,7 @@ class FluidServiceCore : public ServiceCore {
   std::unique_ptr<fluid::FluidModel> model_;
   std::unique_ptr<io::PvdSeries> series_;
   std::vector<fluid::ProbeColumn> columns_;
+  fluid::MonitorSample sample_;  // reused between monitoring frames
   int64_t step_ = 0;
   double initial_mass_ = 0;
   bool failed_ = false;

@@ -127,7 +127,10 @@ void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
       }
     }
   }
-  if (wet_) copy_states(states_, *reply.mutable_bodies());
+  // Dry scenes send bodies only when a monitoring frame is due (the stride is
+  // the orchestrator's "frame due" signal; grains need no field).
+  if (wet_ || request.outputs().monitor_field_stride() > 0)
+    copy_states(states_, *reply.mutable_bodies());
   write_outputs(request.outputs(), reply);
   reply.set_step(step_);
   reply.set_compute_seconds(

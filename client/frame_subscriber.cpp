@@ -1,0 +1,162 @@
+#include "frame_subscriber.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace cosim::client {
+
+FrameSubscriber::FrameSubscriber(const std::string& endpoint)
+    : socket_(context_, zmq::socket_type::sub) {
+  // Only the newest frame matters to a viewer that fell behind.
+  socket_.set(zmq::sockopt::rcvhwm, 4);
+  socket_.set(zmq::sockopt::linger, 0);
+  socket_.set(zmq::sockopt::subscribe, "");
+  socket_.connect(endpoint);
+}
+
+std::optional<wire::MonitorFrame> FrameSubscriber::receive(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  zmq::message_t message;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    zmq::pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+    try {
+      zmq::poll(items, 1, std::max(left, std::chrono::milliseconds(0)));
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR) throw;
+      return std::nullopt;  // a signal: let the caller decide whether to stop
+    }
+    if ((items[0].revents & ZMQ_POLLIN) == 0) return std::nullopt;
+    if (!socket_.recv(message, zmq::recv_flags::dontwait)) continue;
+    wire::MonitorFrame frame;
+    if (frame.ParseFromArray(message.data(), static_cast<int>(message.size()))) return frame;
+    ++undecodable_;
+  }
+}
+
+std::vector<double> column_depths(const wire::MonitorFrame& frame) {
+  std::vector<double> depths;
+  if (!frame.has_field()) return depths;
+  const auto& field = frame.field();
+  const size_t nx = static_cast<size_t>(std::max(field.nx(), 0));
+  const size_t ny = static_cast<size_t>(std::max(field.ny(), 0));
+  if (field.fill().size() != nx * ny) return depths;
+  depths.assign(nx, 0.0);
+  for (size_t j = 0; j < ny; ++j) {
+    for (size_t i = 0; i < nx; ++i) {
+      depths[i] += static_cast<uint8_t>(field.fill()[j * nx + i]) / 255.0 * field.dx();
+    }
+  }
+  return depths;
+}
+
+namespace {
+
+constexpr io::Rgb kSky{246, 248, 252};
+constexpr io::Rgb kWater{46, 112, 186};
+constexpr io::Rgb kSurface{12, 36, 84};
+constexpr io::Rgb kObstacle{120, 120, 120};
+constexpr io::Rgb kSand{214, 166, 92};
+constexpr io::Rgb kSandOutline{110, 72, 30};
+constexpr io::Rgb kRuler{200, 60, 60};
+
+io::Rgb mix(io::Rgb a, io::Rgb b, double t) {
+  auto channel = [t](uint8_t x, uint8_t y) {
+    return static_cast<uint8_t>(std::lround(x + t * (static_cast<double>(y) - x)));
+  };
+  return {channel(a.r, b.r), channel(a.g, b.g), channel(a.b, b.b)};
+}
+
+int even(int n) {
+  return std::max(16, n + (n % 2));
+}
+
+}  // namespace
+
+io::RgbImage render_frame(const wire::MonitorFrame& frame, int width) {
+  const double length = frame.domain_length() > 0 ? frame.domain_length() : 1.0;
+  const double height_m = frame.domain_height() > 0 ? frame.domain_height() : 0.5 * length;
+  width = even(width);
+  const int height = even(static_cast<int>(std::lround(width * height_m / length)));
+  const double pixels_per_metre = width / length;
+  io::RgbImage image(width, height, kSky);
+  auto to_px_y = [&](double y) { return height - y * pixels_per_metre; };
+
+  if (frame.has_field()) {
+    const auto& field = frame.field();
+    const int nx = field.nx(), ny = field.ny();
+    const size_t samples =
+        static_cast<size_t>(std::max(nx, 0)) * static_cast<size_t>(std::max(ny, 0));
+    if (nx > 0 && ny > 0 && field.fill().size() == samples && field.type().size() == samples) {
+      const double sample_px = field.dx() * pixels_per_metre;
+      for (int py = 0; py < height; ++py) {
+        const int j = static_cast<int>((height - 1 - py + 0.5) / sample_px);
+        if (j < 0 || j >= ny) continue;
+        for (int px = 0; px < width; ++px) {
+          const int i = static_cast<int>((px + 0.5) / sample_px);
+          if (i < 0 || i >= nx) continue;
+          const size_t k =
+              static_cast<size_t>(j) * static_cast<size_t>(nx) + static_cast<size_t>(i);
+          const double fill = static_cast<uint8_t>(field.fill()[k]) / 255.0;
+          switch (static_cast<uint8_t>(field.type()[k])) {
+            case 1:
+              image.set_pixel(px, py, mix(kSky, kWater, fill));
+              break;
+            case 2:
+              image.set_pixel(px, py, kWater);
+              break;
+            case 3:
+              image.set_pixel(px, py, kObstacle);
+              break;
+            case 4:
+              image.set_pixel(px, py, kSand);
+              break;
+            default:
+              break;
+          }
+        }
+      }
+      // The free surface at the water depth of each column, a line of 2 px.
+      const std::vector<double> depths = column_depths(frame);
+      for (size_t i = 1; i < depths.size(); ++i) {
+        if (depths[i - 1] <= 0 && depths[i] <= 0) continue;
+        const double x0 = (static_cast<double>(i) - 0.5) * sample_px;
+        const double x1 = (static_cast<double>(i) + 0.5) * sample_px;
+        image.draw_line(x0, to_px_y(depths[i - 1]), x1, to_px_y(depths[i]), 2.0, kSurface);
+      }
+    }
+  }
+  const int grains =
+      std::min({frame.grain_x_size(), frame.grain_y_size(), frame.grain_radius_size()});
+  for (int g = 0; g < grains; ++g) {
+    const double cx = frame.grain_x(g) * pixels_per_metre;
+    const double cy = to_px_y(frame.grain_y(g));
+    const double r = frame.grain_radius(g) * pixels_per_metre;
+    image.fill_circle(cx, cy, std::max(r, 1.0), kSandOutline);
+    if (r > 2) image.fill_circle(cx, cy, r - 1.0, kSand);
+  }
+  if (frame.h0() > 0) {
+    const double y = to_px_y(frame.h0());
+    for (int x = 0; x < width; x += 12) image.draw_line(x, y, x + 6, y, 1.0, kRuler);
+  }
+  return image;
+}
+
+std::string format_seconds(double seconds) {
+  char text[64];
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  if (seconds < 60) {
+    std::snprintf(text, sizeof text, "%.1f s", seconds);
+  } else if (seconds < 3600) {
+    const int s = static_cast<int>(seconds);
+    std::snprintf(text, sizeof text, "%d min %02d s", s / 60, s % 60);
+  } else {
+    const int m = static_cast<int>(seconds / 60);
+    std::snprintf(text, sizeof text, "%d h %02d min", m / 60, m % 60);
+  }
+  return text;
+}
+
+}  // namespace cosim::client

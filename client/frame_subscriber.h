@@ -1,0 +1,48 @@
+// The receiving end of the monitoring stream, shared by the clients: a SUB
+// socket on the orchestrator's PUB endpoint, and what every client derives
+// from a frame (water depth per column, a side-view picture).
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+#include <zmq.hpp>
+
+#include "cosim.pb.h"
+#include "io/png_image.h"
+
+namespace cosim::client {
+
+inline constexpr const char* kDefaultEndpoint = "tcp://127.0.0.1:5570";
+
+class FrameSubscriber {
+ public:
+  // Connecting never fails for want of a publisher: ZeroMQ reconnects until
+  // one appears, so a client may start before the run or join it mid-way.
+  explicit FrameSubscriber(const std::string& endpoint);
+  // The next frame, or nothing if none arrives within timeout. A message
+  // that does not decode is skipped (counted in undecodable()).
+  std::optional<wire::MonitorFrame> receive(std::chrono::milliseconds timeout);
+  int64_t undecodable() const { return undecodable_; }
+
+ private:
+  zmq::context_t context_{1};
+  zmq::socket_t socket_;
+  int64_t undecodable_ = 0;
+};
+
+// Depth of water in each field column (m): the sum of its samples' fill
+// fractions times the sample size. Empty when the frame has no field.
+std::vector<double> column_depths(const wire::MonitorFrame& frame);
+
+// Side view of a frame, width pixels across (rounded to even sizes, as video
+// encoders want): sky, water shaded by fill fraction, obstacles grey, the
+// free surface as a dark line, grains as sand-coloured discs with outlines,
+// and a dashed red ruler at the initial depth h0.
+io::RgbImage render_frame(const wire::MonitorFrame& frame, int width);
+
+// "12.3 s", "4 min 05 s", "1 h 02 min".
+std::string format_seconds(double seconds);
+
+}  // namespace cosim::client

@@ -1,0 +1,200 @@
+#include "monitor_publisher.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bad_input.h"
+#include "stability_guard.h"
+
+namespace cosim::monitor {
+
+PublisherOptions publisher_options(const scene::Scene& scene, const std::string& endpoint_override,
+                                   bool allow_remote) {
+  PublisherOptions options;
+  if (scene.has_monitoring()) {
+    if (!scene.monitoring().endpoint().empty()) options.endpoint = scene.monitoring().endpoint();
+    if (scene.monitoring().frame_rate_hz() > 0)
+      options.frame_rate_hz = scene.monitoring().frame_rate_hz();
+  }
+  if (!endpoint_override.empty()) options.endpoint = endpoint_override;
+  options.allow_remote = allow_remote;
+  return options;
+}
+
+bool is_local_endpoint(const std::string& endpoint) {
+  if (endpoint.rfind("ipc://", 0) == 0 || endpoint.rfind("inproc://", 0) == 0) return true;
+  if (endpoint.rfind("tcp://", 0) != 0) return false;
+  const std::string address = endpoint.substr(6);
+  std::string host;
+  if (!address.empty() && address.front() == '[') {
+    const size_t close = address.find(']');
+    if (close == std::string::npos) return false;
+    host = address.substr(1, close - 1);
+    return host == "::1";
+  }
+  host = address.substr(0, address.rfind(':'));
+  return host == "localhost" || host.rfind("127.", 0) == 0;
+}
+
+MonitorPublisher::MonitorPublisher(const LoadedScene& loaded, PublisherOptions options)
+    : options_(std::move(options)) {
+  if (!(options_.frame_rate_hz > 0) || !std::isfinite(options_.frame_rate_hz)) {
+    throw BadInput("monitor: the frame rate must be a positive number of frames per second");
+  }
+  if (!options_.allow_remote && !is_local_endpoint(options_.endpoint)) {
+    throw BadInput("monitor: " + options_.endpoint +
+                   " is not a loopback or ipc endpoint; publishing a run to the network needs "
+                   "--monitor-remote");
+  }
+  period_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / options_.frame_rate_hz));
+
+  const scene::Scene& scene = loaded.scene;
+  int columns = 0;
+  if (scene.has_fluid()) {
+    if (scene.fluid().model() == scene::SHALLOW_WATER) {
+      columns = scene.fluid().shallow_water_cells();
+    } else if (const auto derived = derive_parameters(loaded); derived.lattice) {
+      columns = derived.lattice->nx;
+    }
+  }
+  const int across = std::max(1, options_.field_samples_across);
+  stride_ = std::max(1, (columns + across - 1) / across);
+
+  latest_.set_scene(scene.name());
+  latest_.set_domain_length(scene.domain().length());
+  latest_.set_domain_height(scene.domain().height());
+  latest_.set_h0(scene.has_fluid() ? scene.fluid().h0() : 0.0);
+  latest_.set_has_fluid(scene.has_fluid());
+  latest_.set_has_grains(scene.has_grains());
+
+  socket_ = zmq::socket_t(context_, zmq::socket_type::pub);
+  socket_.set(zmq::sockopt::sndhwm, kSendHighWaterMark);
+  socket_.set(zmq::sockopt::sndbuf, options_.socket_send_buffer_bytes);
+  socket_.set(zmq::sockopt::linger, static_cast<int>(options_.linger.count()));
+  try {
+    socket_.bind(options_.endpoint);
+  } catch (const zmq::error_t& e) {
+    throw BadInput("monitor: cannot publish on " + options_.endpoint + ": " + e.what());
+  }
+  bound_endpoint_ = socket_.get(zmq::sockopt::last_endpoint);
+  sender_ = std::thread([this] { send_loop(); });
+}
+
+MonitorPublisher::~MonitorPublisher() {
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  wake_.notify_one();
+  sender_.join();
+}
+
+int MonitorPublisher::monitor_field_stride(int64_t step) {
+  const auto now = std::chrono::steady_clock::now();
+  // The last step is always shown, so that the final frame holds the end state.
+  frame_due_ = step == 0 || now >= next_due_ || step == latest_.total_steps();
+  if (!frame_due_) return 0;
+  next_due_ = now + period_;
+  return stride_;
+}
+
+void MonitorPublisher::observe(const StepObservation& o) {
+  // Cheap scalars always, so that the final frame is current even if the run
+  // fails between two frames.
+  latest_.set_step(o.step);
+  latest_.set_total_steps(o.total_steps);
+  latest_.set_t(o.t);
+  latest_.set_t_nondimensional(o.T);
+  latest_.set_wall_seconds(o.wall_seconds);
+  latest_.set_eta_seconds(o.step > 0 ? o.wall_seconds / static_cast<double>(o.step) *
+                                           static_cast<double>(o.total_steps - o.step)
+                                     : 0.0);
+  latest_.set_fluid_compute_seconds(o.fluid_compute_seconds);
+  latest_.set_grain_compute_seconds(o.grain_compute_seconds);
+  latest_.set_other_seconds(
+      std::max(0.0, o.wall_seconds - o.fluid_compute_seconds - o.grain_compute_seconds));
+  if (o.fluid_diagnostics != nullptr) {
+    const double initial = o.fluid_diagnostics->initial_mass();
+    latest_.set_mass_drift(initial != 0 ? o.fluid_diagnostics->total_mass() / initial - 1 : 0.0);
+    latest_.set_peak_mach(o.fluid_diagnostics->peak_mach());
+  }
+  if (o.grain_diagnostics != nullptr) {
+    latest_.set_grain_kinetic_energy(o.grain_diagnostics->kinetic_energy());
+  }
+  if (!frame_due_) return;
+  frame_due_ = false;
+
+  const double interval = o.wall_seconds - last_frame_wall_;
+  latest_.set_steps_per_second(
+      interval > 0 ? static_cast<double>(o.step - last_frame_step_) / interval : 0.0);
+  last_frame_step_ = o.step;
+  last_frame_wall_ = o.wall_seconds;
+  if (o.fluid != nullptr && o.fluid->has_monitor_field()) {
+    *latest_.mutable_field() = o.fluid->monitor_field();
+  } else {
+    latest_.clear_field();
+  }
+  latest_.clear_grain_x();
+  latest_.clear_grain_y();
+  latest_.clear_grain_radius();
+  if (o.grain != nullptr) {
+    const auto& bodies = o.grain->bodies();
+    latest_.mutable_grain_x()->Add(bodies.x().begin(), bodies.x().end());
+    latest_.mutable_grain_y()->Add(bodies.y().begin(), bodies.y().end());
+    latest_.mutable_grain_radius()->Add(bodies.radius().begin(), bodies.radius().end());
+  }
+  latest_.clear_probes();
+  if (o.probes != nullptr) {
+    for (const auto& probe : *o.probes) *latest_.add_probes() = probe;
+  }
+  hand_over(latest_);
+}
+
+void MonitorPublisher::finished(const std::string& status, const std::string& reason) {
+  latest_.set_final(true);
+  latest_.set_status(status);
+  latest_.set_reason(reason);
+  latest_.set_eta_seconds(0);
+  hand_over(latest_);
+}
+
+void MonitorPublisher::hand_over(const wire::MonitorFrame& frame) {
+  auto copy = std::make_unique<wire::MonitorFrame>(frame);
+  copy->set_sequence(++frames_built_);
+  {
+    std::lock_guard lock(mutex_);
+    // Latest frame wins: a frame the sender has not taken yet is replaced,
+    // except the final one, which nothing may replace.
+    if (mailbox_ && mailbox_->final()) return;
+    mailbox_ = std::move(copy);
+  }
+  wake_.notify_one();
+}
+
+void MonitorPublisher::send_loop() {
+  std::string bytes;
+  for (;;) {
+    std::unique_ptr<wire::MonitorFrame> frame;
+    bool closing = false;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return mailbox_ != nullptr || closing_; });
+      frame = std::move(mailbox_);
+      closing = closing_;
+    }
+    if (frame) {
+      frame->SerializeToString(&bytes);
+      // PUB never blocks: a subscriber at its high-water mark loses the frame.
+      try {
+        if (socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) ++frames_sent_;
+      } catch (const zmq::error_t&) {
+        // A failed send loses one frame; the run goes on regardless.
+      }
+    }
+    if (closing) break;
+  }
+  socket_.close();
+}
+
+}  // namespace cosim::monitor

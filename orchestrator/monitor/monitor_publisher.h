@@ -1,0 +1,102 @@
+// The monitoring publisher: a RunObserver that turns the run's progress into
+// MonitorFrame messages (proto/cosim.proto) and publishes them on a ZeroMQ
+// PUB socket for the clients in client/.
+//
+// Why it cannot slow the run: the orchestrator's thread only decides whether
+// a frame is due (a clock read) and, a few times a second, copies a small
+// down-sampled field into a one-slot mailbox, replacing any frame not yet
+// sent. A background thread serialises and sends without blocking; the PUB
+// socket has a small high-water mark and drops frames for a subscriber that
+// does not read. Nothing is ever received on the socket, so no client can
+// change the run through it.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <zmq.hpp>
+
+#include "cosim.pb.h"
+#include "lockstep.h"
+#include "scene_loader.h"
+
+namespace cosim::monitor {
+
+inline constexpr const char* kDefaultMonitorEndpoint = "tcp://127.0.0.1:5570";
+inline constexpr double kDefaultFrameRateHz = 5;
+// Frames queued per subscriber before ZeroMQ drops newer ones for it.
+inline constexpr int kSendHighWaterMark = 4;
+
+struct PublisherOptions {
+  std::string endpoint = kDefaultMonitorEndpoint;
+  double frame_rate_hz = kDefaultFrameRateHz;
+  // Binding to anything but loopback (or ipc://) publishes the run to the
+  // network: it has to be asked for.
+  bool allow_remote = false;
+  // The field is down-sampled to at most this many samples across.
+  int field_samples_across = 240;
+  // Kernel send buffer of each tcp connection: small, so that a slow viewer
+  // is not handed megabytes of stale frames before ZeroMQ starts dropping.
+  int socket_send_buffer_bytes = 128 * 1024;
+  // How long closing waits for the final frame to leave (a subscriber that
+  // does not read can hold it for this long at most).
+  std::chrono::milliseconds linger{250};
+};
+
+// The scene's monitoring block, then the command line's endpoint if given.
+PublisherOptions publisher_options(const scene::Scene& scene, const std::string& endpoint_override,
+                                   bool allow_remote);
+
+// True for ipc://, inproc:// and tcp:// on 127.0.0.0/8, localhost or [::1].
+bool is_local_endpoint(const std::string& endpoint);
+
+class MonitorPublisher final : public RunObserver {
+ public:
+  // Binds at once; throws BadInput if the endpoint is refused or taken.
+  MonitorPublisher(const LoadedScene& loaded, PublisherOptions options);
+  // Sends the frame still in the mailbox (the final one), then closes.
+  ~MonitorPublisher() override;
+  MonitorPublisher(const MonitorPublisher&) = delete;
+  MonitorPublisher& operator=(const MonitorPublisher&) = delete;
+
+  int monitor_field_stride(int64_t step) override;
+  void observe(const StepObservation& observation) override;
+  void finished(const std::string& status, const std::string& reason) override;
+
+  // The endpoint as bound (a tcp port given as * resolved).
+  const std::string& endpoint() const { return bound_endpoint_; }
+  uint64_t frames_built() const { return frames_built_; }
+  uint64_t frames_sent() const { return frames_sent_.load(); }
+
+ private:
+  void hand_over(const wire::MonitorFrame& frame);
+  void send_loop();
+
+  PublisherOptions options_;
+  std::chrono::steady_clock::duration period_;
+  int stride_ = 1;
+  wire::MonitorFrame latest_;  // the orchestrator thread's copy of the last frame built
+  bool frame_due_ = false;
+  std::chrono::steady_clock::time_point next_due_{};
+  int64_t last_frame_step_ = 0;
+  double last_frame_wall_ = 0;
+  uint64_t frames_built_ = 0;
+
+  zmq::context_t context_{1};
+  zmq::socket_t socket_;
+  std::string bound_endpoint_;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::unique_ptr<wire::MonitorFrame> mailbox_;  // guarded by mutex_
+  bool closing_ = false;                         // guarded by mutex_
+  std::atomic<uint64_t> frames_sent_{0};
+  std::thread sender_;
+};
+
+}  // namespace cosim::monitor

@@ -1,0 +1,281 @@
+// The monitoring stream end to end, in one process: the publisher as the
+// lockstep run's observer, ZeroMQ subscribers joining mid-run, the frames
+// they get, and the proof that a subscriber that never reads costs the run
+// nothing measurable.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+#include <utility>
+#include <zmq.hpp>
+
+#include "bad_input.h"
+#include "lockstep.h"
+#include "monitor_publisher.h"
+#include "scene_loader.h"
+
+namespace fs = std::filesystem;
+using cosim::monitor::MonitorPublisher;
+using cosim::monitor::PublisherOptions;
+using cosim::wire::MonitorFrame;
+
+namespace {
+
+const std::string kDamBreak = std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt";
+const std::string kDryCollapse = std::string(COSIM_SOURCE_DIR) + "/scenes/dry_collapse.pbtxt";
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder = fs::temp_directory_path() / ("cosim_monitor_" + name);
+  fs::remove_all(folder);
+  return folder;
+}
+
+std::string ipc_endpoint(const std::string& name) {
+  return "ipc://" + (fs::temp_directory_path() / ("cosim_monitor_" + name + ".sock")).string();
+}
+
+cosim::LoadedScene dam_break(int cells_per_reference, double end_T) {
+  return cosim::load_scene(
+      kDamBreak, {"fluid.resolution.cells_per_reference=" + std::to_string(cells_per_reference),
+                  "run.end.T=" + std::to_string(end_T)});
+}
+
+double run_seconds(const cosim::LoadedScene& loaded, const std::string& folder,
+                   cosim::RunObserver* observer) {
+  cosim::RunOptions options{folder, false, observer};
+  auto participants = cosim::make_in_process_participants(loaded, folder);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitDone);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+zmq::socket_t subscriber(zmq::context_t& context, const std::string& endpoint) {
+  zmq::socket_t socket(context, zmq::socket_type::sub);
+  socket.set(zmq::sockopt::linger, 0);
+  socket.set(zmq::sockopt::subscribe, "");
+  socket.connect(endpoint);
+  return socket;
+}
+
+// Frames until the final one or until the timeout; asserts they decode.
+std::vector<MonitorFrame> read_until_final(zmq::socket_t& socket, std::chrono::seconds timeout) {
+  std::vector<MonitorFrame> frames;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  socket.set(zmq::sockopt::rcvtimeo, 200);
+  while (std::chrono::steady_clock::now() < deadline) {
+    zmq::message_t message;
+    if (!socket.recv(message)) continue;
+    MonitorFrame frame;
+    EXPECT_TRUE(frame.ParseFromArray(message.data(), static_cast<int>(message.size())));
+    frames.push_back(frame);
+    if (frame.final()) break;
+  }
+  return frames;
+}
+
+void wait_for_frames(const MonitorPublisher& publisher, uint64_t count) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (publisher.frames_sent() < count && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+}  // namespace
+
+TEST(MonitorEndpoint, OnlyLoopbackAndIpcPassWithoutTheRemoteOption) {
+  EXPECT_TRUE(cosim::monitor::is_local_endpoint("tcp://127.0.0.1:5570"));
+  EXPECT_TRUE(cosim::monitor::is_local_endpoint("tcp://localhost:5570"));
+  EXPECT_TRUE(cosim::monitor::is_local_endpoint("tcp://[::1]:5570"));
+  EXPECT_TRUE(cosim::monitor::is_local_endpoint("ipc:///tmp/x.sock"));
+  EXPECT_FALSE(cosim::monitor::is_local_endpoint("tcp://*:5570"));
+  EXPECT_FALSE(cosim::monitor::is_local_endpoint("tcp://0.0.0.0:5570"));
+  EXPECT_FALSE(cosim::monitor::is_local_endpoint("tcp://192.168.1.4:5570"));
+  EXPECT_FALSE(cosim::monitor::is_local_endpoint("tcp://[::]:5570"));
+  const auto loaded = dam_break(20, 0.1);
+  PublisherOptions options;
+  options.endpoint = "tcp://*:5570";
+  EXPECT_THROW(MonitorPublisher(loaded, options), cosim::BadInput);
+  options.endpoint = "tcp://127.0.0.1:*";
+  options.frame_rate_hz = 0;
+  EXPECT_THROW(MonitorPublisher(loaded, options), cosim::BadInput);
+}
+
+TEST(MonitorEndpoint, SceneBlockThenCommandLine) {
+  auto loaded = cosim::load_scene(
+      kDamBreak, {"monitoring.endpoint=ipc:///tmp/scene.sock", "monitoring.frame_rate_hz=12"});
+  auto options = cosim::monitor::publisher_options(loaded.scene, "", false);
+  EXPECT_EQ(options.endpoint, "ipc:///tmp/scene.sock");
+  EXPECT_DOUBLE_EQ(options.frame_rate_hz, 12);
+  options = cosim::monitor::publisher_options(loaded.scene, "tcp://127.0.0.1:6000", true);
+  EXPECT_EQ(options.endpoint, "tcp://127.0.0.1:6000");
+  EXPECT_TRUE(options.allow_remote);
+  options = cosim::monitor::publisher_options(dam_break(20, 0.1).scene, "", false);
+  EXPECT_EQ(options.endpoint, cosim::monitor::kDefaultMonitorEndpoint);
+  EXPECT_DOUBLE_EQ(options.frame_rate_hz, cosim::monitor::kDefaultFrameRateHz);
+}
+
+TEST(MonitorFrameWire, RoundTrip) {
+  MonitorFrame frame;
+  frame.set_sequence(7);
+  frame.set_step(1234);
+  frame.set_t_nondimensional(1.5);
+  frame.mutable_field()->set_nx(2);
+  frame.mutable_field()->set_ny(1);
+  frame.mutable_field()->set_fill(std::string("\xff\x80", 2));
+  frame.add_grain_x(0.25);
+  frame.add_grain_radius(0.001);
+  auto* probe = frame.add_probes();
+  probe->set_name("front");
+  probe->set_value(0.1);
+  frame.set_final(true);
+  frame.set_status("failed");
+  frame.set_reason("the fluid became non-finite");
+  MonitorFrame decoded;
+  ASSERT_TRUE(decoded.ParseFromString(frame.SerializeAsString()));
+  EXPECT_EQ(decoded.SerializeAsString(), frame.SerializeAsString());
+  EXPECT_EQ(decoded.field().fill(), std::string("\xff\x80", 2));
+  EXPECT_EQ(decoded.probes(0).name(), "front");
+  EXPECT_EQ(decoded.reason(), "the fluid became non-finite");
+}
+
+// Two subscribers join once the run is under way: both get frames of
+// increasing sequence and step, fields that match their size, the probes, and
+// the final frame that says the run completed.
+TEST(MonitorStream, LateJoinersGetIncreasingFramesAndTheEnd) {
+  const auto loaded = dam_break(20, 3.0);
+  PublisherOptions options;
+  options.endpoint = ipc_endpoint("late_join");
+  options.frame_rate_hz = 20;
+  MonitorPublisher publisher(loaded, options);
+  std::thread run([&] { run_seconds(loaded, fresh_folder("late_join").string(), &publisher); });
+  wait_for_frames(publisher, 3);
+  zmq::context_t context(1);
+  auto first = subscriber(context, publisher.endpoint());
+  auto second = subscriber(context, publisher.endpoint());
+  std::vector<MonitorFrame> second_frames;
+  std::thread second_reader(
+      [&] { second_frames = read_until_final(second, std::chrono::seconds(60)); });
+  const auto frames = read_until_final(first, std::chrono::seconds(60));
+  second_reader.join();
+  run.join();
+
+  for (const std::vector<MonitorFrame>* received : {&frames, &std::as_const(second_frames)}) {
+    ASSERT_GE(received->size(), 3u) << "the run was too short to see frames mid-run";
+    EXPECT_GT(received->front().step(), 0) << "joined mid-run, so the first frame is not step 0";
+    EXPECT_GT(received->front().sequence(), 1u);
+    for (size_t i = 1; i < received->size(); ++i) {
+      EXPECT_GT((*received)[i].sequence(), (*received)[i - 1].sequence());
+      EXPECT_GE((*received)[i].step(), (*received)[i - 1].step());
+      if (!(*received)[i].final()) {
+        EXPECT_GT((*received)[i].step(), (*received)[i - 1].step());
+      }
+    }
+    const MonitorFrame& last = received->back();
+    ASSERT_TRUE(last.final());
+    EXPECT_EQ(last.status(), "completed");
+    EXPECT_EQ(last.step(), last.total_steps());
+    EXPECT_EQ(last.scene(), "dam_break");
+    EXPECT_TRUE(last.has_fluid());
+    EXPECT_FALSE(last.has_grains());
+    for (const auto& frame : *received) {
+      if (frame.final()) continue;
+      ASSERT_TRUE(frame.has_field());
+      EXPECT_EQ(frame.field().nx(), 140);  // 7 a at 20 cells per a, stride 1
+      EXPECT_EQ(static_cast<int>(frame.field().fill().size()),
+                frame.field().nx() * frame.field().ny());
+      EXPECT_EQ(frame.field().type().size(), frame.field().fill().size());
+      EXPECT_NEAR(frame.mass_drift(), 0.0, 1e-6);
+      EXPECT_GT(frame.steps_per_second(), 0);
+      EXPECT_FALSE(frame.probes().empty());
+    }
+  }
+  // Throttled: about 20 frames a second, never one per step.
+  EXPECT_LT(frames.size(), static_cast<size_t>(frames.back().total_steps() / 4));
+}
+
+// Dry scenes send no fluid field, but the grain service includes its bodies
+// when a frame is due.
+TEST(MonitorStream, DryScenesCarryGrains) {
+  const auto loaded = cosim::load_scene(kDryCollapse, {"run.end.seconds=0.05"});
+  PublisherOptions options;
+  options.endpoint = ipc_endpoint("dry");
+  options.frame_rate_hz = 50;
+  MonitorPublisher publisher(loaded, options);
+  zmq::context_t context(1);
+  auto socket = subscriber(context, publisher.endpoint());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the subscription land
+  std::thread run([&] { run_seconds(loaded, fresh_folder("dry").string(), &publisher); });
+  const auto frames = read_until_final(socket, std::chrono::seconds(60));
+  run.join();
+  ASSERT_FALSE(frames.empty());
+  EXPECT_TRUE(frames.back().final());
+  for (const auto& frame : frames) {
+    EXPECT_FALSE(frame.has_field());
+    EXPECT_TRUE(frame.has_grains());
+    ASSERT_GT(frame.grain_x_size(), 10);
+    EXPECT_EQ(frame.grain_y_size(), frame.grain_x_size());
+    EXPECT_EQ(frame.grain_radius_size(), frame.grain_x_size());
+    for (int g = 0; g < frame.grain_x_size(); ++g) {
+      EXPECT_GT(frame.grain_radius(g), 0);
+      EXPECT_GE(frame.grain_x(g), 0);
+      EXPECT_LE(frame.grain_x(g), frame.domain_length());
+    }
+  }
+}
+
+// The issue's requirement: a subscriber that never reads does not slow the
+// run. Same scene, same process, interleaved: no publisher, a publisher with
+// nobody listening, and a publisher whose only subscriber is connected over
+// tcp with tiny buffers and never reads. The publisher runs at 100 frames a
+// second with the full field (stride 1), far above the default 5 Hz, so that
+// the subscriber's queue certainly fills. Each timing is the best of three to
+// keep the shared machine's noise out of the ratio.
+TEST(MonitorStream, ASubscriberThatNeverReadsDoesNotSlowTheRun) {
+  const auto loaded = dam_break(40, 0.8);
+  double bare = 1e30, idle = 1e30, stuck = 1e30;
+  uint64_t sent_to_stuck = 0;
+  size_t stuck_received = 0;
+  PublisherOptions options;
+  options.endpoint = "tcp://127.0.0.1:*";
+  options.frame_rate_hz = 100;
+  options.field_samples_across = 1 << 20;
+  const std::string folder = fresh_folder("stuck").string();
+  for (int round = 0; round < 3; ++round) {
+    bare = std::min(bare, run_seconds(loaded, folder, nullptr));
+    {
+      MonitorPublisher publisher(loaded, options);
+      idle = std::min(idle, run_seconds(loaded, folder, &publisher));
+    }
+    {
+      zmq::context_t context(1);
+      zmq::socket_t never_reads(context, zmq::socket_type::sub);
+      never_reads.set(zmq::sockopt::rcvhwm, 1);
+      never_reads.set(zmq::sockopt::rcvbuf, 4096);
+      never_reads.set(zmq::sockopt::linger, 0);
+      never_reads.set(zmq::sockopt::subscribe, "");
+      MonitorPublisher publisher(loaded, options);
+      never_reads.connect(publisher.endpoint());
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      stuck = std::min(stuck, run_seconds(loaded, folder, &publisher));
+      sent_to_stuck = publisher.frames_sent();
+      // Only now read what queued up: far fewer than were sent.
+      never_reads.set(zmq::sockopt::rcvtimeo, 100);
+      zmq::message_t message;
+      stuck_received = 0;
+      while (never_reads.recv(message)) ++stuck_received;
+    }
+  }
+  std::printf(
+      "wall time: no publisher %.3f s, nobody listening %.3f s, stuck subscriber %.3f s "
+      "(ratio %.3f, %.3f); %llu frames sent, %zu reached the stuck subscriber\n",
+      bare, idle, stuck, stuck / bare, stuck / idle, static_cast<unsigned long long>(sent_to_stuck),
+      stuck_received);
+  ASSERT_GT(bare, 0.5) << "the run is too short to time";
+  EXPECT_LT(stuck / bare, 1.2);
+  EXPECT_LT(stuck / idle, 1.2);
+  EXPECT_GT(sent_to_stuck, 50u);
+  EXPECT_LT(stuck_received, sent_to_stuck / 2) << "the subscriber did not fall behind";
+}
