@@ -10,11 +10,15 @@ with the experimental laws of Lube et al. (2005) and Lajeunesse et al. (2005)
 for comparison: (L_f - L_0)/L_0 = 1.2 a below a ~ 2-3 and about 1.9 a^(2/3)
 above (2D channel experiments; Lajeunesse: 1.2 a and 1.9 a^(2/3)).
 
-usage: scripts/grain_collapse_sweep.py [--build DIR] [--runs DIR] [--chart-only]
+Each point is the mean of --seeds runs (default 3) with different sample
+seeds; the bars span the smallest and largest run.
+
+usage: scripts/grain_collapse_sweep.py [--build DIR] [--runs DIR] [--seeds K] [--chart-only]
 """
 import argparse
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
@@ -24,12 +28,12 @@ ASPECTS = [0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0]
 ENGINES = ["dem", "box2d"]
 CSV_PATH = os.path.join(ROOT, "docs", "figures", "grain_collapse_sweep.csv")
 PNG_PATH = os.path.join(ROOT, "docs", "figures", "grain_collapse_runout.png")
-FIELDS = ["engine", "aspect_ratio", "grains", "column_width_m", "column_height_m", "runout_m",
+FIELDS = ["engine", "seed", "aspect_ratio", "grains", "column_width_m", "column_height_m", "runout_m",
           "runout_over_width", "final_height_over_height", "grains_outside_pile",
           "front_settling_time_T", "end_T"]
 
 
-def run_sweep(build_dir, runs_dir):
+def run_sweep(build_dir, runs_dir, seeds):
     driver = os.path.join(build_dir, "grain_service", "grain_dry_collapse")
     if not os.path.exists(driver):
         sys.exit(f"grain_collapse_sweep: {driver} not found; build target grain_dry_collapse")
@@ -37,14 +41,16 @@ def run_sweep(build_dir, runs_dir):
     rows = []
     for engine in ENGINES:
         for aspect in ASPECTS:
-            out = os.path.join(runs_dir, f"{engine}_a{aspect:g}")
-            command = [driver, scene, "--out", out, "--grain-engine", engine,
-                       "--aspect", f"{aspect:g}"]
-            print(" ".join(command), flush=True)
-            subprocess.run(command, check=True)
-            with open(os.path.join(out, "summary.json")) as f:
-                summary = json.load(f)
-            rows.append({key: summary[key] for key in FIELDS})
+            for seed in range(11, 11 + seeds):
+                out = os.path.join(runs_dir, f"{engine}_a{aspect:g}_s{seed}")
+                command = [driver, scene, "--out", out, "--grain-engine", engine,
+                           "--aspect", f"{aspect:g}", "--set", f"grains.sample.seed={seed}"]
+                print(" ".join(command), flush=True)
+                subprocess.run(command, check=True)
+                with open(os.path.join(out, "summary.json")) as f:
+                    summary = json.load(f)
+                summary["seed"] = seed
+                rows.append({key: summary[key] for key in FIELDS})
     os.makedirs(os.path.dirname(CSV_PATH), exist_ok=True)
     with open(CSV_PATH, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=FIELDS)
@@ -58,6 +64,26 @@ def read_rows():
         return list(csv.DictReader(f))
 
 
+def mean_points(rows, engine):
+    """(mean aspect ratio, mean, min, max run-out) per requested aspect ratio."""
+    groups = {}
+    for r in rows:
+        if r["engine"] != engine:
+            continue
+        # The requested aspect ratio nearest to the generated column's.
+        actual = float(r["aspect_ratio"])
+        key = min(ASPECTS, key=lambda a: abs(math.log(actual / a)))
+        groups.setdefault(key, []).append((float(r["aspect_ratio"]),
+                                           float(r["runout_over_width"])))
+    points = []
+    for key in sorted(groups):
+        group = groups[key]
+        runouts = [g[1] for g in group]
+        points.append((sum(g[0] for g in group) / len(group), sum(runouts) / len(runouts),
+                       min(runouts), max(runouts)))
+    return points
+
+
 def chart(rows):
     import matplotlib
     matplotlib.use("Agg")
@@ -66,14 +92,21 @@ def chart(rows):
 
     fig, ax = plt.subplots(figsize=(6.0, 4.5))
     markers = {"dem": ("o", "custom DEM"), "box2d": ("s", "Box2D 2.4")}
+    means = {}
     for engine in ENGINES:
-        points = sorted((float(r["aspect_ratio"]), float(r["runout_over_width"]))
-                        for r in rows if r["engine"] == engine)
+        points = mean_points(rows, engine)
+        means[engine] = points
         if not points:
             continue
         marker, label = markers[engine]
-        ax.loglog([p[0] for p in points], [p[1] for p in points], marker=marker, linestyle="-",
-                  label=label)
+        a = [p[0] for p in points]
+        mean = [p[1] for p in points]
+        low = [p[1] - p[2] for p in points]
+        high = [p[3] - p[1] for p in points]
+        ax.errorbar(a, mean, yerr=[low, high], marker=marker, linestyle="-", capsize=3,
+                    label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
     a_lo = [0.4 + 0.01 * k for k in range(0, 261)]
     a_hi = [2.0 + 0.05 * k for k in range(0, 141)]
     ax.loglog(a_lo, [1.2 * a for a in a_lo], "k--", linewidth=1,
@@ -82,7 +115,8 @@ def chart(rows):
               label=r"$1.9\,a^{2/3}$ (experiments, large $a$)")
     ax.set_xlabel(r"aspect ratio $a = H_0/L_0$")
     ax.set_ylabel(r"run-out $(L_f - L_0)/L_0$")
-    ax.set_title("Dry column collapse, discs, t = 10 sqrt(H/g)")
+    seeds = len({r["seed"] for r in rows})
+    ax.set_title(f"Dry column collapse, discs, t = 10 sqrt(H/g), {seeds} seeds")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -91,8 +125,7 @@ def chart(rows):
     # Local slopes between the smallest and the largest two aspect ratios,
     # for the note in docs/grains.md.
     for engine in ENGINES:
-        points = sorted((float(r["aspect_ratio"]), float(r["runout_over_width"]))
-                        for r in rows if r["engine"] == engine)
+        points = means[engine]
         if len(points) >= 4:
             low = math.log(points[2][1] / points[0][1]) / math.log(points[2][0] / points[0][0])
             high = math.log(points[-1][1] / points[-3][1]) / math.log(points[-1][0] / points[-3][0])
@@ -104,10 +137,11 @@ def main():
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default=os.path.join(ROOT, "build-grain"))
     parser.add_argument("--runs", default=os.path.join(ROOT, "runs", "grain_collapse_sweep"))
+    parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--chart-only", action="store_true",
                         help="redraw the chart from docs/figures/grain_collapse_sweep.csv")
     args = parser.parse_args()
-    rows = read_rows() if args.chart_only else run_sweep(args.build, args.runs)
+    rows = read_rows() if args.chart_only else run_sweep(args.build, args.runs, args.seeds)
     chart(rows)
 
 
