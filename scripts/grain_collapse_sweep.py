@@ -6,9 +6,9 @@ scenes/dry_collapse.pbtxt for aspect ratios a = H/L from 0.5 to 8 with the
 custom DEM and with Box2D, collects each run's summary.json into
 docs/figures/grain_collapse_sweep.csv and charts the normalised run-out
 (L_f - L_0)/L_0 against a, log-log, in docs/figures/grain_collapse_runout.png,
-with the experimental laws of Lube et al. (2005) and Lajeunesse et al. (2005)
-for comparison: (L_f - L_0)/L_0 = 1.2 a below a ~ 2-3 and about 1.9 a^(2/3)
-above (2D channel experiments; Lajeunesse: 1.2 a and 1.9 a^(2/3)).
+with the experimental laws for quasi-2D collapses for comparison (Lube et al.
+2005: (L_f - L_0)/L_0 = 1.2 a below a ~ 1.8 and 1.9 a^(2/3) above a ~ 2.8;
+Lajeunesse et al. 2005 find the same two regimes).
 
 Each point is the mean of --seeds runs (default 3) with different sample
 seeds; the bars span the smallest and largest run.
