@@ -40,3 +40,7 @@ foreach(script ${CLI_TESTS})
   add_test(NAME cli_${name} COMMAND bash ${script} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(cli_${name} PROPERTIES LABELS cli TIMEOUT 600)
 endforeach()
+# The browser test exits 77 only when Chromium cannot run on the machine.
+if(TEST cli_monitor_web)
+  set_tests_properties(cli_monitor_web PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -125,11 +125,15 @@ void MonitorPublisher::observe(const StepObservation& o) {
   if (!frame_due_) return;
   frame_due_ = false;
 
+  // The rate over at least half a frame period: the forced frame of the last
+  // step may come a few steps after the previous one.
   const double interval = o.wall_seconds - last_frame_wall_;
-  latest_.set_steps_per_second(
-      interval > 0 ? static_cast<double>(o.step - last_frame_step_) / interval : 0.0);
-  last_frame_step_ = o.step;
-  last_frame_wall_ = o.wall_seconds;
+  if (interval >= 0.5 / options_.frame_rate_hz || o.step == last_frame_step_ + 1) {
+    latest_.set_steps_per_second(
+        interval > 0 ? static_cast<double>(o.step - last_frame_step_) / interval : 0.0);
+    last_frame_step_ = o.step;
+    last_frame_wall_ = o.wall_seconds;
+  }
   if (o.fluid != nullptr && o.fluid->has_monitor_field()) {
     *latest_.mutable_field() = o.fluid->monitor_field();
   } else {
