@@ -10,7 +10,8 @@
 // speed of the column), so the cost per simulated time is reported as well as per step.
 //
 // Prints key=value lines; never fails on timing. One core (the engines are
-// serial).
+// serial). Per-step costs are the fastest of five timed chunks (*_mean: their
+// mean), since other jobs on a shared machine only ever slow a chunk down.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -64,7 +65,8 @@ Column make_column(const std::string& sample_path, int count, int blocks_wide) {
 }
 
 struct Timing {
-  double seconds = 0;
+  double seconds = 0;       // fastest chunk
+  double mean_seconds = 0;  // mean chunk
   int steps = 0;
   double step = 0;
   double max_overlap = 0;
@@ -97,10 +99,23 @@ Timing run(const std::string& name, const Column& column, double warm_time, int 
   }
   const int warm_steps = static_cast<int>(warm_time / timing.step);
   engine->advance(warm_steps * timing.step, warm_steps);
-  const auto start = std::chrono::steady_clock::now();
-  engine->advance(timed_steps * timing.step, timed_steps);
-  timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  timing.steps = timed_steps;
+  // Five timed chunks; the fastest stands for the engine (the machine is
+  // shared, and other jobs only ever slow a chunk down), the mean is printed
+  // beside it.
+  constexpr int kChunks = 5;
+  const int chunk_steps = std::max(1, timed_steps / kChunks);
+  double best = 1e300, total = 0;
+  for (int chunk = 0; chunk < kChunks; ++chunk) {
+    const auto start = std::chrono::steady_clock::now();
+    engine->advance(chunk_steps * timing.step, chunk_steps);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    best = std::min(best, seconds);
+    total += seconds;
+  }
+  timing.seconds = best;
+  timing.mean_seconds = total / kChunks;
+  timing.steps = chunk_steps;
   if (auto* dem = dynamic_cast<cosim::grain::DemEngine*>(engine.get())) {
     timing.max_overlap = dem->max_overlap();
     timing.contacts = static_cast<double>(dem->contact_count());
@@ -141,8 +156,13 @@ int main(int argc, char** argv) {
         "dem_contacts_per_grain=%.3f dem_max_overlap_over_d=%.4f dem_target_us=0.04\n",
         n.c_str(), dem.step, dem_us, dem.seconds / (dem.steps * dem.contacts) * 1e9,
         dem.contacts / c.count, dem.max_overlap / 1e-3);
-    std::printf("n=%s box2d_step_s=%.4g box2d_us_per_grain_step=%.4f\n", n.c_str(), box2d.step,
-                box2d_us);
+    std::printf(
+        "n=%s box2d_step_s=%.4g box2d_us_per_grain_step=%.4f "
+        "box2d_us_per_grain_step_mean=%.4f\n",
+        n.c_str(), box2d.step, box2d_us,
+        box2d.mean_seconds / (box2d.steps * double(c.count)) * 1e6);
+    std::printf("n=%s dem_us_per_grain_step_mean=%.4f\n", n.c_str(),
+                dem.mean_seconds / (dem.steps * double(c.count)) * 1e6);
     std::printf(
         "n=%s ratio_dem_over_box2d_per_step=%.4f ratio_dem_over_box2d_per_simulated_time=%.4f "
         "dem_us_per_grain_simulated_ms=%.3f box2d_us_per_grain_simulated_ms=%.3f\n",
