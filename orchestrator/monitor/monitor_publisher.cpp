@@ -128,7 +128,8 @@ void MonitorPublisher::observe(const StepObservation& o) {
   // The rate over at least half a frame period: the forced frame of the last
   // step may come a few steps after the previous one.
   const double interval = o.wall_seconds - last_frame_wall_;
-  if (interval >= 0.5 / options_.frame_rate_hz || o.step == last_frame_step_ + 1) {
+  if (interval >= 0.5 / options_.frame_rate_hz || o.step == last_frame_step_ + 1 ||
+      latest_.steps_per_second() == 0) {
     latest_.set_steps_per_second(
         interval > 0 ? static_cast<double>(o.step - last_frame_step_) / interval : 0.0);
     last_frame_step_ = o.step;
