@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Dry granular column collapse: run-out against aspect ratio, both engines.
 
-Runs grain_dry_collapse (grain_service/tools/dry_collapse.cpp) on
-scenes/dry_collapse.pbtxt for aspect ratios a = H/L from 0.5 to 8 with the
+Runs scenes/dry_collapse.pbtxt through scripts/cosim run (in-process: the
+same lockstep code as the services, bit-identical, without process start-up)
+for aspect ratios a = H/L from 0.5 to 8 with the
 custom DEM and with Box2D, collects each run's summary.json into
 docs/figures/grain_collapse_sweep.csv and charts the normalised run-out
 (L_f - L_0)/L_0 against a, log-log, in docs/figures/grain_collapse_runout.png,
@@ -34,23 +35,45 @@ FIELDS = ["engine", "seed", "aspect_ratio", "grains", "column_width_m", "column_
 
 
 def run_sweep(build_dir, runs_dir, seeds):
-    driver = os.path.join(build_dir, "grain_service", "grain_dry_collapse")
-    if not os.path.exists(driver):
-        sys.exit(f"grain_collapse_sweep: {driver} not found; build target grain_dry_collapse")
+    orchestrator = os.path.join(build_dir, "orchestrator", "orchestrator")
+    if not os.path.exists(orchestrator):
+        sys.exit(f"grain_collapse_sweep: {orchestrator} not found; run scripts/build")
+    env = dict(os.environ, COSIM_APP=orchestrator)
+    launcher = os.path.join(ROOT, "scripts", "cosim")
     scene = os.path.join(ROOT, "scenes", "dry_collapse.pbtxt")
+    width = 0.010  # grains.sample.column_width of the scene, m
+    gravity = 9.81
     rows = []
     for engine in ENGINES:
         for aspect in ASPECTS:
             for seed in range(11, 11 + seeds):
                 out = os.path.join(runs_dir, f"{engine}_a{aspect:g}_s{seed}")
-                command = [driver, scene, "--out", out, "--grain-engine", engine,
-                           "--aspect", f"{aspect:g}", "--set", f"grains.sample.seed={seed}"]
-                print(" ".join(command), flush=True)
-                subprocess.run(command, check=True)
+                height = aspect * width
+                end = 10.0 * math.sqrt(height / gravity)  # 10 sqrt(H/g)
+                command = [launcher, "run", scene, "--in-process", "--quiet", "--out", out,
+                           "--grain-engine", engine,
+                           "--set", f"grains.sample.seed={seed}",
+                           "--set", f"grains.sample.column_height={height:.6g}",
+                           "--set", f"run.end.seconds={end:.6g}"]
+                print(" ".join(command[1:]), flush=True)
+                subprocess.run(command, check=True, env=env, stdout=subprocess.DEVNULL)
                 with open(os.path.join(out, "summary.json")) as f:
                     summary = json.load(f)
-                summary["seed"] = seed
-                rows.append({key: summary[key] for key in FIELDS})
+                grains = summary["grains"]
+                actual_width = float(grains["column_width_m"])
+                actual_height = float(grains["column_height_m"])
+                rows.append({
+                    "engine": engine, "seed": seed,
+                    "aspect_ratio": actual_height / actual_width,
+                    "grains": int(grains["grains"]),
+                    "column_width_m": actual_width, "column_height_m": actual_height,
+                    "runout_m": float(grains["runout_m"]),
+                    "runout_over_width": float(grains["runout_m"]) / actual_width,
+                    "final_height_over_height": float(grains["deposit_height_m"]) / actual_height,
+                    "grains_outside_pile": int(grains["grains_outside_pile"]),
+                    "front_settling_time_T": float(grains["front_settling_time_sqrt_H_over_g"]),
+                    "end_T": summary["t_end_s"] / math.sqrt(actual_height / gravity),
+                })
     os.makedirs(os.path.dirname(CSV_PATH), exist_ok=True)
     with open(CSV_PATH, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=FIELDS)
@@ -135,7 +158,7 @@ def chart(rows):
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--build", default=os.path.join(ROOT, "build-grain"))
+    parser.add_argument("--build", default=os.path.join(ROOT, "build"))
     parser.add_argument("--runs", default=os.path.join(ROOT, "runs", "grain_collapse_sweep"))
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--chart-only", action="store_true",
