@@ -14,6 +14,7 @@
 #include <zmq.hpp>
 
 #include "bad_input.h"
+#include "fluid_service_core.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
 #include "scene_loader.h"
@@ -194,6 +195,50 @@ TEST(MonitorStream, LateJoinersGetIncreasingFramesAndTheEnd) {
   }
   // Throttled: about 20 frames a second, never one per step.
   EXPECT_LT(frames.size(), static_cast<size_t>(frames.back().total_steps() / 4));
+}
+
+// A fluid service that fails at step 40, as an engine blowing up would.
+class FailingCore : public cosim::ServiceCore {
+ public:
+  explicit FailingCore(std::unique_ptr<cosim::ServiceCore> inner) : inner_(std::move(inner)) {}
+  void handle(const cosim::wire::Request& request, cosim::wire::Reply& reply) override {
+    if (request.has_step() && request.step().step() == 40) {
+      reply.Clear();
+      reply.mutable_error()->set_message("fluid service: the fluid became non-finite");
+      reply.mutable_error()->set_fatal(true);
+      return;
+    }
+    inner_->handle(request, reply);
+  }
+
+ private:
+  std::unique_ptr<cosim::ServiceCore> inner_;
+};
+
+// A run that fails ends its stream with a final frame that says so and why.
+TEST(MonitorStream, TheFinalFrameOfAFailedRunGivesTheReason) {
+  const auto loaded = dam_break(20, 0.5);
+  PublisherOptions options;
+  options.endpoint = ipc_endpoint("failed");
+  MonitorPublisher publisher(loaded, options);
+  zmq::context_t context(1);
+  auto socket = subscriber(context, publisher.endpoint());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the subscription land
+  const std::string folder = fresh_folder("failed").string();
+  auto participants = cosim::make_in_process_participants(loaded, folder);
+  participants.fluid = std::make_unique<cosim::coupling::InProcessParticipant>(
+      "fluid",
+      std::make_unique<FailingCore>(std::make_unique<cosim::FluidServiceCore>(loaded, folder)));
+  cosim::RunOptions run_options{folder, false, &publisher};
+  EXPECT_EQ(cosim::run_scene(loaded, participants, run_options), cosim::kExitRunFailure);
+  const auto frames = read_until_final(socket, std::chrono::seconds(10));
+  ASSERT_FALSE(frames.empty());
+  const MonitorFrame& last = frames.back();
+  ASSERT_TRUE(last.final());
+  EXPECT_EQ(last.status(), "failed");
+  EXPECT_NE(last.reason().find("failed at step 40"), std::string::npos) << last.reason();
+  EXPECT_EQ(last.step(), 39);
+  EXPECT_LT(last.step(), last.total_steps());
 }
 
 // Dry scenes send no fluid field, but the grain service includes its bodies
