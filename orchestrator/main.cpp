@@ -209,9 +209,8 @@ int main(int argc, char** argv) {
     // A stop signal ends a remote run as a failure, with summary.json written;
     // in-process, the default action (exit at once) stands.
     if (!cl.in_process) cosim::transport::install_stop_signal_handlers();
-    cosim::Participants participants =
-        cl.in_process ? cosim::make_in_process_participants(loaded, options.output_folder)
-                      : make_remote_participants(loaded, cl);
+    // Bound before the participants are built (a grain sample can take
+    // seconds), so that waiting viewers are connected when step 0 comes.
     std::unique_ptr<cosim::monitor::MonitorPublisher> monitor;
     if (!cl.monitor_endpoint.empty() || loaded.scene.has_monitoring()) {
       monitor = std::make_unique<cosim::monitor::MonitorPublisher>(
@@ -220,6 +219,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "monitor: publishing on %s\n", monitor->endpoint().c_str());
       options.observer = monitor.get();
     }
+    cosim::Participants participants =
+        cl.in_process ? cosim::make_in_process_participants(loaded, options.output_folder)
+                      : make_remote_participants(loaded, cl);
     const int code = cosim::run_scene(loaded, participants, options);
     if (code == cosim::kExitDone) {
       std::printf("results: %s/ (summary.json, probes.csv%s)\n", options.output_folder.c_str(),
