@@ -36,6 +36,8 @@ constexpr uint8_t kBulkBit = 0x10;
 // Interface classes of Thuerey's refined mass exchange.
 constexpr uint8_t kNoFluidNeighboursBit = 0x20;
 constexpr uint8_t kNoGasNeighboursBit = 0x40;
+// Interface cell with no liquid neighbour at all: a one-cell droplet.
+constexpr uint8_t kIsolatedBit = 0x80;
 constexpr uint8_t kBulkFluid = kNodeFluid | kBulkBit;
 
 // Tiles of the activity map. Wide tiles keep the streams of the pull kernel long.
@@ -147,15 +149,17 @@ class FreeSurfaceLbm final : public LbmEngine {
   // interface cell of fill eps and velocity u: feq_i + feq_opp - f_opp at the
   // surface pressure (see update_cell).
   double atmospheric(int i, double ux, double uy, double eps, double normal_y, double f_out) const {
-    // The atmospheric pressure holds at the surface, not at the cell centre:
-    // the surface sits (eps - 1/2) cells from the centre along the normal, so
-    // the centre sees rho_A (1 + 3 g (eps - 1/2) n_y). Without this the
-    // imposed pressure jumps by 3 g each time the surface crosses a cell,
+    // The atmospheric pressure holds at the surface. The rebuilt distribution
+    // imposes its density half-way along the link, half a cell above the
+    // centre, while the surface sits at eps - 1/2 above the centre along the
+    // normal: the link point lies (1 - eps) n_y above the surface and sees
+    // rho_A (1 - 3 g (1 - eps) n_y) (hydrostatics, c_s^2 = 1/3). Without this
+    // the imposed pressure jumps by 3 g each time the surface crosses a cell,
     // which for small waves is as large as the wave's own pressure signal
-    // and damps it.
+    // and damps it; a full top row (eps = 1) imposes rho_A exactly.
     const double rho_a =
         config_.atmospheric_density *
-        (1.0 + 3.0 * config_.gravity * (std::clamp(eps, 0.0, 1.0) - 0.5) * normal_y);
+        (1.0 - 3.0 * config_.gravity * (1.0 - std::clamp(eps, 0.0, 1.0)) * normal_y);
     const int o = kOpposite[i];
     return (equilibrium(i, rho_a, ux, uy) - kWeight[i]) +
            (equilibrium(o, rho_a, ux, uy) - kWeight[o]) - f_out;
@@ -370,13 +374,14 @@ void FreeSurfaceLbm<Real>::refresh_flags(size_t c) {
     node_[c] = k;
     return;
   }
-  int fluid = 0, gas = 0;
+  int fluid = 0, gas = 0, interface = 0;
   for (int i = 1; i < kQ; ++i) {
     const int64_t n = resolve(c + offset_[i]);
     if (n < 0) continue;
     const uint8_t nk = kind(static_cast<size_t>(n));
     fluid += nk == kNodeFluid;
     gas += nk == kNodeGas;
+    interface += nk == kNodeInterface;
   }
   uint8_t node = k;
   if (k == kNodeFluid) {
@@ -388,6 +393,7 @@ void FreeSurfaceLbm<Real>::refresh_flags(size_t c) {
   } else {
     if (fluid == 0) node |= kNoFluidNeighboursBit;
     if (gas == 0) node |= kNoGasNeighboursBit;
+    if (fluid == 0 && interface == 0) node |= kIsolatedBit;
   }
   node_[c] = node;
 }
@@ -597,9 +603,15 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
     // Thuerey (2007): besides the hysteresis thresholds, lonely interface
     // cells are emptied (no fluid neighbour, under 10%) or filled (no gas
     // neighbour, over 90%) so that no stray interface layer survives.
+    // A one-cell droplet is below the lattice's resolution: every incoming
+    // distribution is rebuilt from the atmosphere, nothing damps it, and at
+    // tau near 1/2 its density oscillation grows until it blows up. It turns
+    // to gas, and its mass goes to the ledger (it has no interface neighbour
+    // to receive it) to be placed with the next conversion.
+    const bool isolated = (node & kIsolatedBit) != 0;
     if (mass > (1.0 + h) * m.rho || (no_gas && !no_fluid && mass > 0.9 * m.rho))
       out.to_fluid.push_back(static_cast<int64_t>(c));
-    else if (mass < -h * m.rho || (no_fluid && !no_gas && mass < 0.1 * m.rho))
+    else if (isolated || mass < -h * m.rho || (no_fluid && !no_gas && mass < 0.1 * m.rho))
       out.to_gas.push_back(static_cast<int64_t>(c));
   }
 }
@@ -680,22 +692,38 @@ template <typename Real>
 std::pair<double, double> FreeSurfaceLbm<Real>::interface_normal(size_t c) const {
   const int b = cur_;
   const double own = std::clamp(fill_[b][c], 0.0, 1.0);
-  auto fraction = [&](size_t n) {
+  auto liquid = [&](size_t n, double& value) {
     switch (kind(n)) {
       case kNodeFluid:
-        return 1.0;
+        value = 1.0;
+        return true;
       case kNodeInterface:
-        return std::clamp(fill_[b][n], 0.0, 1.0);
+        value = std::clamp(fill_[b][n], 0.0, 1.0);
+        return true;
       case kNodeGas:
-        return 0.0;
+        value = 0.0;
+        return true;
       default:
-        return own;  // walls and solids: no gradient across them
+        return false;
     }
+  };
+  const int64_t w = static_cast<int64_t>(width_);
+  // Behind a wall or solid the fraction is mirrored from the cell beside it
+  // along the wall, so the surface meets walls at a right angle and a flat
+  // surface has a vertical normal right up to the wall.
+  auto fraction = [&](int i) {
+    double value = own;
+    if (liquid(c + offset_[i], value)) return value;
+    if (kCx[i] != 0 && kCy[i] != 0) {
+      if (liquid(c + kCy[i] * w, value)) return value;
+      if (liquid(c + kCx[i], value)) return value;
+    }
+    return own;
   };
   // Parker & Youngs style 3x3 stencil: smoother than central differences.
   double gx = 0, gy = 0;
   for (int i = 1; i < kQ; ++i) {
-    const double e = fraction(c + offset_[i]);
+    const double e = fraction(i);
     const double weight = (kCx[i] != 0 && kCy[i] != 0) ? 1.0 : 2.0;
     gx += weight * kCx[i] * e;
     gy += weight * kCy[i] * e;

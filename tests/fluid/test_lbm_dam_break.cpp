@@ -127,10 +127,6 @@ TEST(LbmDamBreak, BgkFrontConvergesWithResolution) {
 TEST(LbmDamBreak, TrtFrontConvergesWithResolution) {
   expect_front_converges("TRT", "NO_SLIP");
 }
-expect_front_converges("BGK", "FREE_SLIP");
-}
-expect_front_converges("TRT", "FREE_SLIP");
-}
 
 }  // namespace
 }  // namespace cosim::fluid
