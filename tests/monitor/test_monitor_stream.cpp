@@ -3,6 +3,7 @@
 // they get, and the proof that a subscriber that never reads costs the run
 // nothing measurable.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -29,14 +30,40 @@ namespace {
 const std::string kDamBreak = std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt";
 const std::string kDryCollapse = std::string(COSIM_SOURCE_DIR) + "/scenes/dry_collapse.pbtxt";
 
+// Named per process: other build folders may run these tests at the same time.
+std::string unique_name(const std::string& name) {
+  return "cosim_monitor_" + std::to_string(getpid()) + "_" + name;
+}
+
+// Run folders and sockets made here, removed when the tests end.
+class TemporaryPaths : public ::testing::Environment {
+ public:
+  static fs::path add(const fs::path& path) {
+    paths().push_back(path);
+    return path;
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    for (const auto& path : paths()) fs::remove_all(path, ignored);
+  }
+
+ private:
+  static std::vector<fs::path>& paths() {
+    static std::vector<fs::path> all;
+    return all;
+  }
+};
+const auto* const kTemporaryPaths = ::testing::AddGlobalTestEnvironment(new TemporaryPaths);
+
 fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = fs::temp_directory_path() / ("cosim_monitor_" + name);
+  const fs::path folder = TemporaryPaths::add(fs::temp_directory_path() / unique_name(name));
   fs::remove_all(folder);
   return folder;
 }
 
 std::string ipc_endpoint(const std::string& name) {
-  return "ipc://" + (fs::temp_directory_path() / ("cosim_monitor_" + name + ".sock")).string();
+  return "ipc://" +
+         TemporaryPaths::add(fs::temp_directory_path() / (unique_name(name) + ".sock")).string();
 }
 
 cosim::LoadedScene dam_break(int cells_per_reference, double end_T) {
