@@ -1,0 +1,79 @@
+// Walls and periodic edges without a free surface, in lattice units: a
+// body-force-driven periodic channel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "free_surface_lbm.h"
+
+namespace cosim::fluid {
+namespace {
+
+LbmConfig channel(CollisionKind op, BoundaryKind walls, double tau, double magic) {
+  LbmConfig c;
+  c.nx = 4;
+  c.ny = 16;
+  c.tau = tau;
+  c.collision = op;
+  c.trt_magic = magic;
+  c.left = c.right = BoundaryKind::kPeriodic;
+  c.bottom = c.top = walls;
+  c.body_force_x = 1e-6;
+  c.threads = 1;
+  return c;
+}
+
+// Largest relative error against the plane Poiseuille profile with the
+// walls half-way between the last cell and the ghost layer:
+// u(y) = a/(2 nu) y (H - y), y = j + 1/2, H = ny.
+double poiseuille_error(CollisionKind op, double tau, double magic) {
+  const LbmConfig c = channel(op, BoundaryKind::kNoSlip, tau, magic);
+  auto engine = make_lbm_engine(c, StoragePrecision::kDouble);
+  engine->initialise_uniform(1.0, 0.0, 0.0);
+  const double nu = (tau - 0.5) / 3.0;
+  // Diffusion time H^2/nu is 2,560 steps at tau = 0.8: 40,000 steps is steady to 1e-10.
+  for (int s = 0; s < 40000; ++s) engine->step();
+  const double u_max = c.body_force_x / (2 * nu) * (c.ny / 2.0) * (c.ny / 2.0);
+  double worst = 0;
+  for (int y = 0; y < c.ny; ++y) {
+    const double yy = y + 0.5;
+    const double exact = c.body_force_x / (2 * nu) * yy * (c.ny - yy);
+    worst = std::max(worst, std::fabs(engine->cell(1, y).ux - exact) / u_max);
+  }
+  return worst;
+}
+
+TEST(LbmChannel, TrtWithMagicThreeSixteenthsIsExactForPoiseuille) {
+  // Ginzburg (2008): Lambda = 3/16 puts the bounce-back wall exactly half-way
+  // for any tau, so the parabola is reproduced to round-off.
+  const double error = poiseuille_error(CollisionKind::kTrt, 0.8, 3.0 / 16.0);
+  std::printf("TRT Lambda=3/16 tau=0.8: max relative error %.2e\n", error);
+  EXPECT_LT(error, 1e-8);
+}
+
+TEST(LbmChannel, BgkPoiseuilleHasTheKnownWallSlip) {
+  // BGK with bounce-back (He, Zou, Luo & Dembo 1997): the wall sits exactly
+  // half-way only at tau = 1/2 + sqrt(3/16) = 0.933; elsewhere a tau-dependent
+  // slip of order (tau - 1/2)^2/H^2 remains (2.0e-3 of the peak measured at
+  // tau = 0.8, H = 16). Within 2%, and not exact.
+  const double error = poiseuille_error(CollisionKind::kBgk, 0.8, 0.25);
+  std::printf("BGK tau=0.8: max relative error %.2e\n", error);
+  EXPECT_LT(error, 0.02);
+  EXPECT_GT(error, 1e-6);  // and it is not exact, unlike TRT 3/16
+}
+
+TEST(LbmChannel, FreeSlipWallsDoNotBrakeTheFlow) {
+  // Specular walls exert no shear: the body force accelerates the whole
+  // channel uniformly, u = a t (Guo forcing gives the half-step velocity exactly).
+  const LbmConfig c = channel(CollisionKind::kTrt, BoundaryKind::kFreeSlip, 0.7, 0.25);
+  auto engine = make_lbm_engine(c, StoragePrecision::kDouble);
+  engine->initialise_uniform(1.0, 0.0, 0.0);
+  const int steps = 500;
+  for (int s = 0; s < steps; ++s) engine->step();
+  for (int y = 0; y < c.ny; ++y)
+    EXPECT_NEAR(engine->cell(2, y).ux, c.body_force_x * (steps - 0.5), 1e-13) << "y = " << y;
+}
+
+}  // namespace
+}  // namespace cosim::fluid
