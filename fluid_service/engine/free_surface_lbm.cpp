@@ -301,10 +301,16 @@ void FreeSurfaceLbm<Real>::setup_ghosts() {
       if (outside_x && outside_y) {
         // A corner: behind a periodic edge it is the other edge's wall;
         // between two walls, bounce-back (also the double reflection of two free-slip walls).
+        const BoundaryKind side_x = x < 0 ? config_.left : config_.right;
+        const BoundaryKind side_y = y < 0 ? config_.bottom : config_.top;
+        const bool open_x =
+            side_x == BoundaryKind::kVelocityInlet || side_x == BoundaryKind::kPressureOutlet;
         if (periodic_x_)
-          kind = ghost_kind(y < 0 ? config_.bottom : config_.top, false);
+          kind = ghost_kind(side_y, false);
         else if (periodic_y_)
-          kind = ghost_kind(x < 0 ? config_.left : config_.right, true);
+          kind = ghost_kind(side_x, true);
+        else if (open_x && side_y == BoundaryKind::kFreeSlip)
+          kind = ghost_kind(side_x, true);  // the open side, reflected by the free-slip wall
         else
           kind = kNodeWallNoSlip;
       } else if (outside_x) {
@@ -531,7 +537,9 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
         direction = kMirrorX[i];
       }
       source_kind = kind(source);
-      if (!(source_kind == kNodeFluid || source_kind == kNodeInterface || source_kind == kNodeGas))
+      // Beside an open boundary the mirrored particle comes from it.
+      if (!(source_kind == kNodeFluid || source_kind == kNodeInterface || source_kind == kNodeGas ||
+            source_kind == kNodeInlet || source_kind == kNodeOutlet))
         source_kind = kNodeWallNoSlip;
     }
     switch (source_kind) {

@@ -75,5 +75,34 @@ TEST(LbmChannel, FreeSlipWallsDoNotBrakeTheFlow) {
     EXPECT_NEAR(engine->cell(2, y).ux, c.body_force_x * (steps - 0.5), 1e-13) << "y = " << y;
 }
 
+TEST(LbmChannel, InletAndOutletCarryAUniformStream) {
+  // Free-slip walls, velocity inlet U on the left, outlet at the reference
+  // density on the right: the steady state is the uniform stream u = U,
+  // rho = 1 (exact solution of the Navier-Stokes equations for these walls).
+  LbmConfig c = channel(CollisionKind::kTrt, BoundaryKind::kFreeSlip, 0.8, 0.25);
+  c.nx = 64;
+  c.ny = 8;
+  c.body_force_x = 0;
+  c.left = BoundaryKind::kVelocityInlet;
+  c.right = BoundaryKind::kPressureOutlet;
+  c.inlet_velocity = 0.02;
+  auto engine = make_lbm_engine(c, StoragePrecision::kDouble);
+  engine->initialise_uniform(1.0, 0.0, 0.0);
+  const double mass0 = engine->total_mass();
+  for (int s = 0; s < 40000; ++s) engine->step();
+  ASSERT_TRUE(engine->finite());
+  for (const int x : {0, 32, 63}) {
+    const CellState cell = engine->cell(x, 4);
+    // The start-up leaves a slow oscillation of the whole stream (period about
+    // 4,000 steps, amplitude halving every 2,000); after 40,000 steps the
+    // stream is uniform to 1% of U and the density to 1e-3.
+    EXPECT_NEAR(cell.ux / c.inlet_velocity, 1.0, 0.01) << "x = " << x;
+    EXPECT_NEAR(cell.uy, 0.0, 1e-4 * c.inlet_velocity) << "x = " << x;
+    EXPECT_NEAR(cell.density, 1.0, 1e-3) << "x = " << x;
+  }
+  // Mass accounting: the change of mass is what crossed the open boundaries.
+  EXPECT_NEAR((engine->total_mass() - mass0 - engine->boundary_inflow()) / mass0, 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace cosim::fluid
