@@ -1,13 +1,27 @@
 #include "frame_subscriber.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <stdexcept>
 
 namespace cosim::client {
 
-FrameSubscriber::FrameSubscriber(const std::string& endpoint)
+FrameSubscriber::FrameSubscriber(const std::string& endpoint, const std::string& server_public_key)
     : socket_(context_, zmq::socket_type::sub) {
+  if (!server_public_key.empty()) {
+    char public_key[41], secret_key[41];
+    if (zmq_curve_keypair(public_key, secret_key) != 0) {
+      throw std::runtime_error("this libzmq has no CURVE support");
+    }
+    socket_.set(zmq::sockopt::curve_serverkey, server_public_key);
+    socket_.set(zmq::sockopt::curve_publickey, std::string(public_key, 40));
+    socket_.set(zmq::sockopt::curve_secretkey, std::string(secret_key, 40));
+  }
   // Only the newest frame matters to a viewer that fell behind.
   socket_.set(zmq::sockopt::rcvhwm, 4);
   socket_.set(zmq::sockopt::linger, 0);
@@ -34,6 +48,48 @@ std::optional<wire::MonitorFrame> FrameSubscriber::receive(std::chrono::millisec
     if (frame.ParseFromArray(message.data(), static_cast<int>(message.size()))) return frame;
     ++undecodable_;
   }
+}
+
+namespace {
+
+bool is_z85_key(const std::string& text) {
+  uint8_t decoded[32];
+  return text.size() == 40 && zmq_z85_decode(decoded, text.c_str()) != nullptr;
+}
+
+}  // namespace
+
+std::string read_server_key(const std::string& key_or_file) {
+  if (is_z85_key(key_or_file)) return key_or_file;
+  std::ifstream in(key_or_file);
+  std::string key;
+  if (!in || !std::getline(in, key)) {
+    throw std::runtime_error("--server-key: " + key_or_file +
+                             " is neither a Z85 key nor a readable file");
+  }
+  key = key.substr(0, key.find_last_not_of(" \t\r") + 1);
+  if (!is_z85_key(key)) {
+    throw std::runtime_error("--server-key: " + key_or_file + " does not hold a Z85 public key");
+  }
+  return key;
+}
+
+void write_key_pair(const std::string& prefix) {
+  char public_key[41], secret_key[41];
+  if (zmq_curve_keypair(public_key, secret_key) != 0) {
+    throw std::runtime_error("this libzmq has no CURVE support");
+  }
+  const std::string secret_path = prefix + ".key", public_path = prefix + ".pub";
+  // Created owner-only from the start: the secret never sits in a readable file.
+  const int fd = ::open(secret_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  const std::string line = std::string(secret_key, 40) + "\n";
+  const bool written =
+      fd >= 0 && ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  if (fd >= 0) ::close(fd);
+  if (!written) throw std::runtime_error("cannot write " + secret_path);
+  std::ofstream pub(public_path, std::ios::trunc);
+  pub << public_key << '\n';
+  if (!pub) throw std::runtime_error("cannot write " + public_path);
 }
 
 std::vector<double> column_depths(const wire::MonitorFrame& frame) {

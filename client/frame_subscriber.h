@@ -20,7 +20,9 @@ class FrameSubscriber {
  public:
   // Connecting never fails for want of a publisher: ZeroMQ reconnects until
   // one appears, so a client may start before the run or join it mid-way.
-  explicit FrameSubscriber(const std::string& endpoint);
+  // A non-empty server_public_key (Z85) makes the connection CURVE-encrypted,
+  // with a fresh key pair for this viewer: for runs published with a key.
+  explicit FrameSubscriber(const std::string& endpoint, const std::string& server_public_key = "");
   // The next frame, or nothing if none arrives within timeout. A message
   // that does not decode is skipped (counted in undecodable()).
   std::optional<wire::MonitorFrame> receive(std::chrono::milliseconds timeout);
@@ -31,6 +33,16 @@ class FrameSubscriber {
   zmq::socket_t socket_;
   int64_t undecodable_ = 0;
 };
+
+// The publisher's public key from --server-key: the key itself (40 Z85
+// characters) or a file holding it on its first line. Throws
+// std::runtime_error if neither.
+std::string read_server_key(const std::string& key_or_file);
+
+// Writes a new CURVE key pair: PREFIX.key (secret, for the orchestrator's
+// --monitor-key, readable by the owner only) and PREFIX.pub (public, for
+// viewers' --server-key). Throws std::runtime_error on failure.
+void write_key_pair(const std::string& prefix);
 
 // Depth of water in each field column (m): the sum of its samples' fill
 // fractions times the sample size. Empty when the frame has no field.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "frame_subscriber.h"
@@ -14,7 +15,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    R"(usage: cosim_monitor [ENDPOINT] [--silence SECONDS] [--give-up SECONDS]
+    R"(usage: cosim_monitor [ENDPOINT] [--silence SECONDS] [--give-up SECONDS] [--server-key K]
+       cosim_monitor --keygen PREFIX
 
 Watches a run that publishes monitoring frames (orchestrator run --monitor E, or a scene
 with a monitoring block) and shows progress, ETA, steps per second and diagnostics.
@@ -22,6 +24,10 @@ with a monitoring block) and shows progress, ETA, steps per second and diagnosti
 ENDPOINT            where the run publishes (default tcp://127.0.0.1:5570)
 --silence SECONDS   say the stream went silent after this long without a frame (default 5)
 --give-up SECONDS   stop after this long without a frame (default: wait until Ctrl-C)
+--server-key K      the run's CURVE public key (Z85, or a file holding it): for runs
+                    published with orchestrator --monitor-key
+--keygen PREFIX     write a new key pair: PREFIX.key (secret, for --monitor-key) and
+                    PREFIX.pub (public, for viewers' --server-key), then exit
 
 Exit codes: 0 the run completed, 3 the run failed, 4 gave up waiting, 2 bad arguments.
 )";
@@ -30,6 +36,7 @@ struct Options {
   std::string endpoint = cosim::client::kDefaultEndpoint;
   double silence_seconds = 5;
   double give_up_seconds = 0;
+  std::string server_key;
 };
 
 double parse_seconds(const std::string& flag, const std::string& text) {
@@ -62,6 +69,21 @@ Options parse(int argc, char** argv) {
       options.silence_seconds = parse_seconds(arg, value());
     } else if (arg == "--give-up") {
       options.give_up_seconds = parse_seconds(arg, value());
+    } else if (arg == "--server-key") {
+      options.server_key = value();
+    } else if (arg == "--keygen") {
+      const std::string prefix = value();
+      try {
+        cosim::client::write_key_pair(prefix);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "cosim_monitor: %s\n", e.what());
+        std::exit(1);
+      }
+      std::printf(
+          "wrote %s.key (secret: orchestrator --monitor-key) and %s.pub (public: "
+          "viewers' --server-key)\n",
+          prefix.c_str(), prefix.c_str());
+      std::exit(0);
     } else if (arg.rfind("--", 0) == 0 || endpoint_given) {
       std::fprintf(stderr, "cosim_monitor: unexpected argument %s (see --help)\n", arg.c_str());
       std::exit(2);
@@ -114,7 +136,17 @@ std::string status_line(const cosim::wire::MonitorFrame& f) {
 int main(int argc, char** argv) {
   const Options options = parse(argc, argv);
   const bool terminal = isatty(STDOUT_FILENO) != 0;
-  cosim::client::FrameSubscriber subscriber(options.endpoint);
+  std::unique_ptr<cosim::client::FrameSubscriber> connection;
+  try {
+    connection = std::make_unique<cosim::client::FrameSubscriber>(
+        options.endpoint, options.server_key.empty()
+                              ? std::string()
+                              : cosim::client::read_server_key(options.server_key));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cosim_monitor: %s\n", e.what());
+    return 2;
+  }
+  cosim::client::FrameSubscriber& subscriber = *connection;
   std::printf("cosim_monitor: waiting for frames on %s\n", options.endpoint.c_str());
   std::fflush(stdout);
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -18,7 +19,7 @@ namespace {
 
 constexpr const char* kUsage =
     R"(usage: cosim_record ENDPOINT OUTDIR [--width PX] [--fps F] [--max-frames N]
-                    [--silence SECONDS]
+                    [--silence SECONDS] [--server-key K]
 
 Writes every monitoring frame it receives as OUTDIR/frame_NNNNNN.png (water shaded by fill
 fraction, the free surface as a dark line, grains as sand-coloured discs, the initial depth
@@ -30,6 +31,7 @@ PATH, encodes OUTDIR/run.mp4.
 --fps F             video frame rate (default 10)
 --max-frames N      stop after N frames
 --silence SECONDS   stop after this long without a frame, once frames have come (default 10)
+--server-key K      the run's CURVE public key (Z85, or a file holding it)
 
 Exit codes: 0 recorded to the end of the run, 4 stopped early (silence, limit, Ctrl-C),
 2 bad arguments, 1 cannot write.
@@ -47,6 +49,7 @@ struct Options {
   double fps = 10;
   long max_frames = 0;
   double silence_seconds = 10;
+  std::string server_key;
 };
 
 [[noreturn]] void bad(const std::string& message) {
@@ -81,6 +84,8 @@ Options parse(int argc, char** argv) {
       options.max_frames = static_cast<long>(positive(arg, value()));
     } else if (arg == "--silence") {
       options.silence_seconds = positive(arg, value());
+    } else if (arg == "--server-key") {
+      options.server_key = value();
     } else if (arg.rfind("--", 0) == 0) {
       bad("unknown option " + arg);
     } else if (positional == 0) {
@@ -142,7 +147,16 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  cosim::client::FrameSubscriber subscriber(options.endpoint);
+  std::unique_ptr<cosim::client::FrameSubscriber> connection;
+  try {
+    connection = std::make_unique<cosim::client::FrameSubscriber>(
+        options.endpoint, options.server_key.empty()
+                              ? std::string()
+                              : cosim::client::read_server_key(options.server_key));
+  } catch (const std::exception& e) {
+    bad(e.what());
+  }
+  cosim::client::FrameSubscriber& subscriber = *connection;
   std::printf("cosim_record: recording %s into %s\n", options.endpoint.c_str(),
               options.folder.c_str());
   std::fflush(stdout);

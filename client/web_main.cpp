@@ -21,7 +21,8 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: cosim_web [ENDPOINT] [--port N] [--bind ADDRESS]
+constexpr const char* kUsage =
+    R"(usage: cosim_web [ENDPOINT] [--port N] [--bind ADDRESS] [--server-key K]
 
 Serves a page that draws the run live (water surface, grains, wave-gauge time series)
 from the monitoring stream at ENDPOINT (default tcp://127.0.0.1:5570).
@@ -29,6 +30,7 @@ from the monitoring stream at ENDPOINT (default tcp://127.0.0.1:5570).
 --port N          HTTP port (default 8080; 0 picks a free one, printed at start)
 --bind ADDRESS    where to listen (default 127.0.0.1; anything else exposes the page
                   to the network)
+--server-key K    the run's CURVE public key (Z85, or a file holding it)
 
 Pages: /  the live view, /frame.json  the latest frame, /events  the event stream.
 Stops on Ctrl-C or SIGTERM.
@@ -38,6 +40,7 @@ struct Options {
   std::string endpoint = cosim::client::kDefaultEndpoint;
   int port = 8080;
   std::string bind = "127.0.0.1";
+  std::string server_key;
 };
 
 [[noreturn]] void bad(const std::string& message) {
@@ -66,6 +69,12 @@ Options parse(int argc, char** argv) {
       options.port = static_cast<int>(port);
     } else if (arg == "--bind") {
       options.bind = value();
+    } else if (arg == "--server-key") {
+      try {
+        options.server_key = cosim::client::read_server_key(value());
+      } catch (const std::exception& e) {
+        bad(e.what());
+      }
     } else if (arg.rfind("--", 0) == 0 || endpoint_given) {
       bad("unexpected argument " + arg);
     } else {
@@ -283,7 +292,7 @@ int main(int argc, char** argv) {
   RunState state;
   std::atomic<bool> stop{false};
   std::thread subscriber_thread([&] {
-    cosim::client::FrameSubscriber subscriber(options.endpoint);
+    cosim::client::FrameSubscriber subscriber(options.endpoint, options.server_key);
     while (!stop.load()) {
       if (auto frame = subscriber.receive(std::chrono::milliseconds(200))) state.update(*frame);
     }

@@ -28,7 +28,7 @@ constexpr const char* kUsage = R"(usage:
   orchestrator check    SCENE [--set path=value]...
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
-                        [--monitor E] [--monitor-remote]
+                        [--monitor E] [--monitor-remote] [--monitor-key FILE]
   orchestrator services SCENE [--set path=value]...
 
 check     validates a scene and prints the derived lattice, DEM and memory figures.
@@ -46,6 +46,8 @@ services  prints the services the scene needs, one a line: fluid, grain.
                        has a monitoring block; default tcp://127.0.0.1:5570); watch with
                        client/ programs (docs/monitoring.md)
 --monitor-remote       allow a monitor endpoint that is not loopback or ipc
+--monitor-key FILE     encrypt the monitor stream with CURVE, the secret key in FILE
+                       (cosim_monitor --keygen makes a pair; viewers give --server-key)
 
 scripts/cosim starts the services a scene needs and passes their endpoints; a
 service that stops answering (no heartbeat for 1.5 s) ends the run with code 3.
@@ -64,6 +66,7 @@ struct CommandLine {
   bool quiet = false;
   std::string monitor_endpoint;
   bool monitor_remote = false;
+  std::string monitor_key_file;
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -102,6 +105,8 @@ CommandLine parse_command_line(int argc, char** argv) {
       cl.monitor_endpoint = value("--monitor");
     } else if (a == "--monitor-remote") {
       cl.monitor_remote = true;
+    } else if (a == "--monitor-key") {
+      cl.monitor_key_file = value("--monitor-key");
     } else if (a.rfind("--", 0) == 0) {
       throw cosim::BadInput("unknown option " + a + " (see --help)");
     } else if (cl.command.empty()) {
@@ -213,9 +218,13 @@ int main(int argc, char** argv) {
     // seconds), so that waiting viewers are connected when step 0 comes.
     std::unique_ptr<cosim::monitor::MonitorPublisher> monitor;
     if (!cl.monitor_endpoint.empty() || loaded.scene.has_monitoring()) {
-      monitor = std::make_unique<cosim::monitor::MonitorPublisher>(
-          loaded,
-          cosim::monitor::publisher_options(loaded.scene, cl.monitor_endpoint, cl.monitor_remote));
+      auto monitor_options =
+          cosim::monitor::publisher_options(loaded.scene, cl.monitor_endpoint, cl.monitor_remote);
+      if (!cl.monitor_key_file.empty()) {
+        monitor_options.curve_secret_key =
+            cosim::monitor::read_curve_secret_key(cl.monitor_key_file);
+      }
+      monitor = std::make_unique<cosim::monitor::MonitorPublisher>(loaded, monitor_options);
       std::fprintf(stderr, "monitor: publishing on %s\n", monitor->endpoint().c_str());
       options.observer = monitor.get();
     }

@@ -58,6 +58,9 @@ def main():
     parser.add_argument("--timeout", type=float, default=0,
                         help="stop after S seconds without a frame (exit code 4)")
     parser.add_argument("--proto-dir", help="folder holding the generated cosim_pb2.py")
+    parser.add_argument("--server-key",
+                        help="the run's CURVE public key (Z85, or a file holding it), for runs "
+                             "published with orchestrator --monitor-key")
     args = parser.parse_args()
 
     wire = import_wire_module(args.proto_dir)
@@ -68,6 +71,14 @@ def main():
     socket.setsockopt(zmq.RCVHWM, 4)
     socket.setsockopt(zmq.LINGER, 0)
     socket.setsockopt(zmq.SUBSCRIBE, b"")
+    if args.server_key:
+        key = args.server_key
+        if len(key) != 40 and os.path.isfile(key):
+            key = open(key).readline().strip()
+        public, secret = zmq.curve_keypair()  # this viewer's own, fresh each time
+        socket.curve_serverkey = key.encode()
+        socket.curve_publickey = public
+        socket.curve_secretkey = secret
     socket.connect(args.endpoint)
     poller = zmq.Poller()
     poller.register(socket, zmq.POLLIN)

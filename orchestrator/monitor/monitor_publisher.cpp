@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "bad_input.h"
 #include "stability_guard.h"
@@ -19,6 +20,18 @@ PublisherOptions publisher_options(const scene::Scene& scene, const std::string&
   if (!endpoint_override.empty()) options.endpoint = endpoint_override;
   options.allow_remote = allow_remote;
   return options;
+}
+
+std::string read_curve_secret_key(const std::string& file) {
+  std::ifstream in(file);
+  std::string key;
+  if (!in || !std::getline(in, key)) throw BadInput("monitor: cannot read the key file " + file);
+  key = key.substr(0, key.find_last_not_of(" \t\r") + 1);
+  char public_key[41];
+  if (key.size() != 40 || zmq_curve_public(public_key, key.c_str()) != 0) {
+    throw BadInput("monitor: " + file + " does not hold a Z85 CURVE secret key (40 characters)");
+  }
+  return key;
 }
 
 bool is_local_endpoint(const std::string& endpoint) {
@@ -72,6 +85,10 @@ MonitorPublisher::MonitorPublisher(const LoadedScene& loaded, PublisherOptions o
   socket_.set(zmq::sockopt::sndhwm, kSendHighWaterMark);
   socket_.set(zmq::sockopt::sndbuf, options_.socket_send_buffer_bytes);
   socket_.set(zmq::sockopt::linger, static_cast<int>(options_.linger.count()));
+  if (!options_.curve_secret_key.empty()) {
+    socket_.set(zmq::sockopt::curve_server, true);
+    socket_.set(zmq::sockopt::curve_secretkey, options_.curve_secret_key);
+  }
   try {
     socket_.bind(options_.endpoint);
   } catch (const zmq::error_t& e) {

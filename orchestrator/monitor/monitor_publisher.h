@@ -43,6 +43,9 @@ struct PublisherOptions {
   // Kernel send buffer of each tcp connection: small, so that a slow viewer
   // is not handed megabytes of stale frames before ZeroMQ starts dropping.
   int socket_send_buffer_bytes = 128 * 1024;
+  // Non-empty: the Z85 CURVE secret key of the publisher. Frames are then
+  // encrypted, and only viewers that know the matching public key connect.
+  std::string curve_secret_key;
   // How long closing waits for the final frame to leave (a subscriber that
   // does not read can hold it for this long at most).
   std::chrono::milliseconds linger{250};
@@ -51,6 +54,10 @@ struct PublisherOptions {
 // The scene's monitoring block, then the command line's endpoint if given.
 PublisherOptions publisher_options(const scene::Scene& scene, const std::string& endpoint_override,
                                    bool allow_remote);
+
+// The Z85 secret key in FILE (the first 40 characters of its first line, as
+// `cosim_monitor --keygen` writes it); throws BadInput if it is not one.
+std::string read_curve_secret_key(const std::string& file);
 
 // True for ipc://, inproc:// and tcp:// on 127.0.0.0/8, localhost or [::1].
 bool is_local_endpoint(const std::string& endpoint);

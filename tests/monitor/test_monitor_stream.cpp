@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 #include <utility>
 #include <zmq.hpp>
@@ -350,4 +351,49 @@ TEST(MonitorStream, ASubscriberThatNeverReadsDoesNotSlowTheRun) {
   EXPECT_LT(stuck / idle, 1.2);
   EXPECT_GT(sent_to_stuck, 50u);
   EXPECT_LT(stuck_received, sent_to_stuck / 2) << "the subscriber did not fall behind";
+}
+
+// With a CURVE key the stream is encrypted: a viewer that knows the run's
+// public key gets the frames, one that does not gets none.
+TEST(MonitorStream, ACurveKeyedStreamReachesOnlyViewersWithTheKey) {
+  char public_key[41], secret_key[41];
+  ASSERT_EQ(zmq_curve_keypair(public_key, secret_key), 0) << "libzmq without CURVE";
+  const auto loaded = dam_break(20, 1.0);
+  PublisherOptions options;
+  options.endpoint = "tcp://127.0.0.1:*";
+  options.curve_secret_key = secret_key;
+  MonitorPublisher publisher(loaded, options);
+  zmq::context_t context(1);
+  auto plain = subscriber(context, publisher.endpoint());
+  zmq::socket_t keyed(context, zmq::socket_type::sub);
+  char viewer_public[41], viewer_secret[41];
+  ASSERT_EQ(zmq_curve_keypair(viewer_public, viewer_secret), 0);
+  keyed.set(zmq::sockopt::curve_serverkey, std::string(public_key, 40));
+  keyed.set(zmq::sockopt::curve_publickey, std::string(viewer_public, 40));
+  keyed.set(zmq::sockopt::curve_secretkey, std::string(viewer_secret, 40));
+  keyed.set(zmq::sockopt::linger, 0);
+  keyed.set(zmq::sockopt::subscribe, "");
+  keyed.connect(publisher.endpoint());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::thread run([&] { run_seconds(loaded, fresh_folder("curve").string(), &publisher); });
+  const auto frames = read_until_final(keyed, std::chrono::seconds(30));
+  run.join();
+  ASSERT_FALSE(frames.empty());
+  EXPECT_TRUE(frames.back().final());
+  EXPECT_EQ(frames.back().status(), "completed");
+  plain.set(zmq::sockopt::rcvtimeo, 500);
+  zmq::message_t message;
+  EXPECT_FALSE(plain.recv(message)) << "a viewer without the key read the stream";
+}
+
+TEST(MonitorEndpoint, KeyFilesMustHoldAZ85SecretKey) {
+  char public_key[41], secret_key[41];
+  ASSERT_EQ(zmq_curve_keypair(public_key, secret_key), 0);
+  const fs::path good = TemporaryPaths::add(fs::temp_directory_path() / unique_name("good.key"));
+  const fs::path bad = TemporaryPaths::add(fs::temp_directory_path() / unique_name("bad.key"));
+  std::ofstream(good) << secret_key << "\n";
+  std::ofstream(bad) << "not a key\n";
+  EXPECT_EQ(cosim::monitor::read_curve_secret_key(good.string()), std::string(secret_key));
+  EXPECT_THROW(cosim::monitor::read_curve_secret_key(bad.string()), cosim::BadInput);
+  EXPECT_THROW(cosim::monitor::read_curve_secret_key("/nonexistent/monitor.key"), cosim::BadInput);
 }
