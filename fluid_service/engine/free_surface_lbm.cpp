@@ -789,8 +789,13 @@ void FreeSurfaceLbm<Real>::distribute_excess(size_t c, double excess, bool fille
     ledger_ += excess;
     return;
   }
-  excess += ledger_;
-  ledger_ = 0;
+  // Each placement takes at most a tenth of a cell's mass per receiver from
+  // the ledger, so a removed droplet returns spread over many conversions
+  // instead of flooding one neighbourhood (and triggering conversions there).
+  const double limit = 0.1 * config_.atmospheric_density * count;
+  const double taken = std::clamp(ledger_, -limit, limit);
+  excess += taken;
+  ledger_ -= taken;
   if (weight_sum <= 0) {
     for (int k = 0; k < count; ++k) weights[k] = 1.0;
     weight_sum = count;
