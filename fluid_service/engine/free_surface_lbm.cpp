@@ -819,9 +819,7 @@ void FreeSurfaceLbm<Real>::convert_cells() {
     for (const int64_t c : tile_out_[tile].to_fluid) to_fluid.push_back(static_cast<size_t>(c));
     for (const int64_t c : tile_out_[tile].to_gas) to_gas.push_back(static_cast<size_t>(c));
   }
-  if (to_fluid.empty() && to_gas.empty()) {
-    if (ledger_ == 0) return;
-  }
+  if (to_fluid.empty() && to_gas.empty()) return;
   constexpr uint8_t kMarkFluid = 1, kMarkGas = 2, kMarkNew = 4;
   for (const size_t c : to_fluid) scratch_[c] = kMarkFluid;
   for (const size_t c : to_gas) scratch_[c] = kMarkGas;
