@@ -1,3 +1,19 @@
+// One step: (1) copy periodic ghosts; (2) the fused pull stream-collide over
+// the tiles holding liquid, which for interface cells also exchanges mass
+// and rebuilds the distributions arriving from gas, and lists the cells to
+// convert; (3) conversions, serially in tile order (deterministic): filled
+// cells turn their gas neighbours into interface cells, emptied cells turn
+// their fluid neighbours into interface cells, and the excess or missing
+// mass goes to interface neighbours along the surface normal or into the
+// ledger; (4) swap the two lattices.
+//
+// Choices beyond Koerner et al. (2005) and Thuerey (2007), each explained
+// where it is made: the atmospheric density is corrected hydrostatically to
+// the link point (atmospheric()); one-cell droplets turn to gas with their
+// mass in the ledger; the ledger is placed at most 0.1 cell mass per receiver
+// per conversion; the normal-based extra reconstruction of Thuerey is not
+// used (with the 3x3 normal it rebuilt horizontal links under slightly tilted
+// surfaces and detuned the standing wave by 20%).
 #include "free_surface_lbm.h"
 
 #include <omp.h>
@@ -5,7 +21,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <tuple>
 #include <utility>
 
 #include "lbm_collision.h"
