@@ -18,3 +18,7 @@ file(GLOB GRAIN_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/se
 cosim_library(cosim_grain_service SOURCES ${GRAIN_SERVICE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/service
               LINK cosim_grain cosim_common)
+
+# The grain service process: GrainServiceCore served over ZeroMQ.
+add_executable(grain_service main.cpp)
+target_link_libraries(grain_service PRIVATE cosim_grain_service cosim_transport)

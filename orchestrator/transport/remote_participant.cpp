@@ -42,7 +42,9 @@ RemoteParticipant::RemoteParticipant(std::string name, const std::string& endpoi
 }
 
 RemoteParticipant::~RemoteParticipant() {
-  if (lost_ || finished_ || in_flight_ || !heard_) return;
+  // Finish makes a service write its final outputs: only into a run folder
+  // that an accepted handshake named.
+  if (lost_ || finished_ || in_flight_ || !accepted_) return;
   try {
     wire::Request finish;
     finish.mutable_finish();
@@ -107,6 +109,7 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
         return false;
       }
       if (finishing_) finished_ = true;
+      if (reply.has_hello()) accepted_ = true;
       return true;
     }
     const auto now = Clock::now();

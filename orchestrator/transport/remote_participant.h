@@ -20,8 +20,9 @@ class RemoteParticipant : public coupling::Participant {
   // `name` is the role ("fluid" or "grain"); throws BadInput for a malformed
   // endpoint.
   RemoteParticipant(std::string name, const std::string& endpoint, Liveness liveness = {});
-  // Asks a service still waiting for work to finish (after another one was
-  // lost, say), so that it exits cleanly; a lost one is left alone.
+  // Asks a service that accepted the handshake and waits for work to finish
+  // (after another one was lost, say), so that it exits cleanly; a lost one,
+  // or one that refused the handshake, is left to the launcher.
   ~RemoteParticipant() override;
   RemoteParticipant(const RemoteParticipant&) = delete;
   RemoteParticipant& operator=(const RemoteParticipant&) = delete;
@@ -56,6 +57,7 @@ class RemoteParticipant : public coupling::Participant {
   bool in_flight_ = false;  // a request awaits its reply
   bool finishing_ = false;  // the request in flight is a Finish
   bool finished_ = false;   // a Finish was answered: the service has gone
+  bool accepted_ = false;   // a HelloReply arrived
   bool lost_ = false;
 };
 

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # A fluid service started on another scene (a different --set) is refused at
 # the handshake: exit 2, a message naming the scene digest mismatch, no run
-# folder; the service is told to finish and exits by itself. The protocol
+# folder. The protocol
 # version mismatch is tested on the wire in tests/cosim/test_service_process.
 set -u
 source "$(dirname "$0")/cosim_common.bash"
 
 endpoint="ipc://$work/fluid"
-"$fluid_service" --scene "$scene" "${short_run[@]}" --set fluid.resolution.mach=0.09 \
-  --endpoint "$endpoint" 2>"$work/service.err" &
+mkdir "$work/service_cwd"
+(cd "$work/service_cwd" && exec "$fluid_service" --scene "$scene" "${short_run[@]}" \
+  --set fluid.resolution.mach=0.09 --endpoint "$endpoint" 2>"$work/service.err") &
 service=$!
 started_pids+=("$service")
 code=0
@@ -18,14 +19,17 @@ code=0
 grep -q "the fluid service refused the handshake: fluid service: scene digest mismatch" \
   "$work/run.err" || fail "digest: message: $(cat "$work/run.err")"
 [ -e "$work/out" ] && fail "digest: the run folder was created"
-for tick in $(seq 1 60); do any_alive "$service" || break; sleep 0.05; done
+# The refusing service stays up (the launcher stops what it started) and
+# stops cleanly on SIGTERM, having written nothing.
 if any_alive "$service"; then
-  fail "digest: the service is still running after the refusal"
-else
+  kill -TERM "$service"
   service_code=0
   wait "$service" || service_code=$?
-  [ "$service_code" -eq 0 ] || fail "digest: the service exited with $service_code"
+  [ "$service_code" -eq 0 ] || fail "digest: the service exited with $service_code on SIGTERM"
+else
+  fail "digest: the service died after refusing the handshake"
 fi
+[ -z "$(ls -A "$work/service_cwd")" ] || fail "digest: the service wrote $(ls "$work/service_cwd")"
 pass "digest: $(grep -o 'scene digest mismatch.*' "$work/run.err" | head -c 120)"
 
 # No service at all on the endpoint: the orchestrator gives up after the

@@ -38,7 +38,6 @@ using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
 const std::string kScene = std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt";
-const std::string kFluidService = std::string(COSIM_BINARY_DIR) + "/fluid_service/fluid_service";
 const std::vector<std::string> kOverrides = {"run.end.T=0.3",
                                              "fluid.resolution.cells_per_reference=20",
                                              "outputs.profiles[1].T=0.1",
@@ -46,6 +45,38 @@ const std::vector<std::string> kOverrides = {"run.end.T=0.3",
                                              "outputs.snapshots[1].T=0.1",
                                              "outputs.snapshots[2].T=0.2",
                                              "outputs.snapshots[3].T=0.3"};
+
+// One service under test: its executable, a small scene it serves, and the
+// engine the orchestrator would ask it for.
+struct ServiceCase {
+  std::string role;
+  std::string transport;
+  std::string scene;
+  std::vector<std::string> overrides;
+  std::string engine;
+  std::string executable() const {
+    return std::string(COSIM_BINARY_DIR) + "/" + role + "_service/" + role + "_service";
+  }
+};
+
+// For gtest's messages.
+void PrintTo(const ServiceCase& service, std::ostream* out) {
+  *out << service.role << " service over " << service.transport;
+}
+
+ServiceCase fluid_case(const std::string& transport) {
+  return {"fluid", transport, kScene, kOverrides, "lbm"};
+}
+
+// A column of a few dozen discs: the sample is built in a fraction of a second.
+ServiceCase grain_case(const std::string& transport) {
+  return {"grain",
+          transport,
+          std::string(COSIM_SOURCE_DIR) + "/scenes/dry_collapse.pbtxt",
+          {"run.end.seconds=0.01", "grains.sample.column_height=0.005",
+           "grains.sample.column_width=0.005", "grains.gate_x=0.005"},
+          "dem"};
+}
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -161,27 +192,44 @@ class RawClient {
   zmq::socket_t socket_;
 };
 
-cosim::wire::Request hello_request(uint32_t version, const std::string& digest) {
+cosim::wire::Request hello_request(uint32_t version, const std::string& digest,
+                                   const std::string& engine = "lbm") {
   cosim::wire::Request request;
   auto* hello = request.mutable_hello();
   hello->set_protocol_version(version);
   hello->set_scene_digest(digest);
-  hello->set_engine("lbm");
+  hello->set_engine(engine);
   hello->set_run_folder(
       (fs::temp_directory_path() / ("cosim-test-run-" + std::to_string(getpid()))).string());
+  // (ServiceProcess creates and removes that folder.)
   return request;
 }
 
-class FluidServiceProcess : public testing::TestWithParam<std::string> {
+class ServiceProcess : public testing::TestWithParam<ServiceCase> {
  protected:
-  FluidServiceProcess()
-      : loaded_(cosim::load_scene(kScene, kOverrides)),
+  ServiceProcess()
+      : case_(GetParam()),
+        loaded_(cosim::load_scene(case_.scene, case_.overrides)),
         digest_(cosim::scene_digest(loaded_.scene)),
-        endpoint_(make_endpoint(GetParam(), "fluid")) {}
+        endpoint_(make_endpoint(case_.transport, case_.role)) {
+    fs::create_directories(run_folder());
+  }
+  ~ServiceProcess() override { fs::remove_all(run_folder()); }
+
+  // Where the Hello tells the service to write (the grain service writes its
+  // final state at Finish).
+  static fs::path run_folder() {
+    return fs::temp_directory_path() / ("cosim-test-run-" + std::to_string(getpid()));
+  }
+
+  cosim::wire::Request hello(uint32_t version, const std::string& digest) const {
+    return hello_request(version, digest, case_.engine);
+  }
 
   std::unique_ptr<ChildProcess> start_service() {
-    std::vector<std::string> args = {kFluidService, "--scene", kScene, "--endpoint", endpoint_};
-    for (const auto& o : kOverrides) {
+    std::vector<std::string> args = {case_.executable(), "--scene", case_.scene, "--endpoint",
+                                     endpoint_};
+    for (const auto& o : case_.overrides) {
       args.push_back("--set");
       args.push_back(o);
     }
@@ -191,29 +239,31 @@ class FluidServiceProcess : public testing::TestWithParam<std::string> {
   void expect_rejected(const cosim::wire::Reply& reply, const std::string& what) {
     ASSERT_TRUE(reply.has_error()) << what;
     EXPECT_FALSE(reply.error().fatal()) << what;
-    EXPECT_NE(reply.error().message().find("fluid service: request rejected"), std::string::npos)
+    EXPECT_NE(reply.error().message().find(case_.role + " service: request rejected"),
+              std::string::npos)
         << what << ": " << reply.error().message();
   }
 
   void expect_hello_accepted(RawClient& client) {
-    const cosim::wire::Reply reply = client.exchange(hello_request(1, digest_));
+    const cosim::wire::Reply reply = client.exchange(hello(1, digest_));
     ASSERT_TRUE(reply.has_hello()) << reply.ShortDebugString();
-    EXPECT_EQ(reply.hello().role(), "fluid");
+    EXPECT_EQ(reply.hello().role(), case_.role);
     EXPECT_EQ(reply.hello().scene_digest(), digest_);
   }
 
+  ServiceCase case_;
   cosim::LoadedScene loaded_;
   std::string digest_;
   std::string endpoint_;
 };
 
-TEST_P(FluidServiceProcess, RejectsRandomBytesAndKeepsServing) {
+TEST_P(ServiceProcess, RejectsRandomBytesAndKeepsServing) {
   auto service = start_service();
   RawClient client(endpoint_);
   std::mt19937 random(20261214);
   std::uniform_int_distribution<int> byte(0, 255);
   std::uniform_int_distribution<size_t> length(0, 3000);
-  const std::string magic = RawClient::framed(hello_request(1, digest_)).substr(0, 4);
+  const std::string magic = RawClient::framed(hello(1, digest_)).substr(0, 4);
   for (int i = 0; i < 150; ++i) {
     std::string bytes(length(random), '\0');
     for (auto& b : bytes) b = static_cast<char>(byte(random));
@@ -234,14 +284,14 @@ TEST_P(FluidServiceProcess, RejectsRandomBytesAndKeepsServing) {
   expect_hello_accepted(client);
 }
 
-TEST_P(FluidServiceProcess, RejectsTruncatedMessagesAndKeepsServing) {
+TEST_P(ServiceProcess, RejectsTruncatedMessagesAndKeepsServing) {
   auto service = start_service();
   RawClient client(endpoint_);
   cosim::wire::Request step;
   step.mutable_step()->set_step(1);
   step.mutable_step()->mutable_outputs()->set_probes(true);
   step.mutable_step()->mutable_outputs()->set_profile_label("T0.1");
-  for (const auto& request : {hello_request(1, digest_), step}) {
+  for (const auto& request : {hello(1, digest_), step}) {
     const std::string whole = RawClient::framed(request);
     for (size_t cut = 0; cut < whole.size(); ++cut) {
       expect_rejected(client.exchange_bytes(whole.substr(0, cut)),
@@ -252,57 +302,63 @@ TEST_P(FluidServiceProcess, RejectsTruncatedMessagesAndKeepsServing) {
   expect_hello_accepted(client);
 }
 
-TEST_P(FluidServiceProcess, RefusesAnotherProtocolVersionClearly) {
+TEST_P(ServiceProcess, RefusesAnotherProtocolVersionClearly) {
   auto service = start_service();
   RawClient client(endpoint_);
-  const cosim::wire::Reply reply = client.exchange(hello_request(2, digest_));
+  const cosim::wire::Reply reply = client.exchange(hello(2, digest_));
   ASSERT_TRUE(reply.has_error());
   EXPECT_EQ(reply.error().message(),
-            "fluid service: protocol version mismatch: peer speaks 2, this side speaks 1");
+            case_.role + " service: protocol version mismatch: peer speaks 2, this side speaks 1");
   EXPECT_TRUE(service->running());
   expect_hello_accepted(client);
 }
 
-TEST_P(FluidServiceProcess, RefusesAnotherSceneDigestClearly) {
+TEST_P(ServiceProcess, RefusesAnotherSceneDigestClearly) {
   auto service = start_service();
   RawClient client(endpoint_);
-  const cosim::wire::Reply reply = client.exchange(hello_request(1, "0123456789abcdef"));
+  const cosim::wire::Reply reply = client.exchange(hello(1, "0123456789abcdef"));
   ASSERT_TRUE(reply.has_error());
   EXPECT_NE(reply.error().message().find("scene digest mismatch: peer runs scene 0123456789abcdef"),
             std::string::npos)
       << reply.error().message();
 }
 
-TEST_P(FluidServiceProcess, FinishEndsTheServiceWithExitCodeZero) {
+TEST_P(ServiceProcess, FinishEndsTheServiceWithExitCodeZero) {
   auto service = start_service();
   RawClient client(endpoint_);
   expect_hello_accepted(client);
+  // Step 0 (the initial outputs) first, as the orchestrator does.
+  cosim::wire::Request step;
+  step.mutable_step()->set_step(0);
+  step.mutable_step()->mutable_outputs()->set_probes(true);
+  EXPECT_TRUE(client.exchange(step).has_step());
   cosim::wire::Request finish;
   finish.mutable_finish()->set_step(0);
-  EXPECT_TRUE(client.exchange(finish).has_finish());
+  const cosim::wire::Reply reply = client.exchange(finish);
+  EXPECT_TRUE(reply.has_finish()) << reply.ShortDebugString();
   EXPECT_EQ(service->wait_exit(std::chrono::milliseconds(3000)), 0);
-  if (GetParam() == "ipc") {
+  if (case_.transport == "ipc") {
     EXPECT_FALSE(fs::exists(endpoint_.substr(6)));
   }
 }
 
-TEST_P(FluidServiceProcess, SigtermStopsTheServiceCleanly) {
+TEST_P(ServiceProcess, SigtermStopsTheServiceCleanly) {
   auto service = start_service();
   RawClient client(endpoint_);
   expect_hello_accepted(client);
   kill(service->pid(), SIGTERM);
   EXPECT_EQ(service->wait_exit(std::chrono::milliseconds(2000)), 0);
-  if (GetParam() == "ipc") {
+  if (case_.transport == "ipc") {
     EXPECT_FALSE(fs::exists(endpoint_.substr(6)));
     EXPECT_FALSE(fs::exists(endpoint_.substr(6) + ".heartbeat"));
   }
 }
 
-TEST_P(FluidServiceProcess, RemoteParticipantDetectsAStoppedServiceWithinTwoSeconds) {
+TEST_P(ServiceProcess, RemoteParticipantDetectsAStoppedServiceWithinTwoSeconds) {
   auto service = start_service();
-  cosim::transport::RemoteParticipant fluid("fluid", endpoint_);
+  cosim::transport::RemoteParticipant service_participant(case_.role, endpoint_);
   cosim::wire::Reply reply;
-  fluid.exchange(hello_request(1, digest_), reply);
+  service_participant.exchange(hello(1, digest_), reply);
   ASSERT_TRUE(reply.has_hello());
   // Long enough for heartbeats to flow before the service freezes.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -311,7 +367,7 @@ TEST_P(FluidServiceProcess, RemoteParticipantDetectsAStoppedServiceWithinTwoSeco
   cosim::wire::Request step;
   step.mutable_step()->set_step(1);
   try {
-    fluid.exchange(step, reply);
+    service_participant.exchange(step, reply);
     FAIL() << "a stopped service went unnoticed";
   } catch (const cosim::RunFailure& e) {
     const double detection = seconds_since(stopped);
@@ -320,23 +376,23 @@ TEST_P(FluidServiceProcess, RemoteParticipantDetectsAStoppedServiceWithinTwoSeco
     // sleep later): within the 2 s the issue asks for.
     EXPECT_LE(detection, 2.0);
     EXPECT_GE(detection, 1.2);
-    EXPECT_EQ(std::string(e.what()),
-              "the fluid service (" + endpoint_ + ") stopped answering: no heartbeat for 1.5 s");
+    EXPECT_EQ(std::string(e.what()), "the " + case_.role + " service (" + endpoint_ +
+                                         ") stopped answering: no heartbeat for 1.5 s");
     std::printf("detected a stopped service after %.3f s\n", detection);
   }
 }
 
-TEST_P(FluidServiceProcess, RemoteParticipantReportsAServiceThatNeverCameUp) {
+TEST_P(ServiceProcess, RemoteParticipantReportsAServiceThatNeverCameUp) {
   cosim::transport::Liveness liveness;
   liveness.startup_timeout = std::chrono::milliseconds(300);
-  cosim::transport::RemoteParticipant fluid("fluid", endpoint_, liveness);
+  cosim::transport::RemoteParticipant absent(case_.role, endpoint_, liveness);
   cosim::wire::Reply reply;
   const auto start = Clock::now();
   try {
-    fluid.exchange(hello_request(1, digest_), reply);
+    absent.exchange(hello(1, digest_), reply);
     FAIL() << "no service, yet an answer";
   } catch (const cosim::RunFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("the fluid service (" + endpoint_ +
+    EXPECT_NE(std::string(e.what()).find("the " + case_.role + " service (" + endpoint_ +
                                          ") did not come up within 0.3 s"),
               std::string::npos)
         << e.what();
@@ -344,12 +400,14 @@ TEST_P(FluidServiceProcess, RemoteParticipantReportsAServiceThatNeverCameUp) {
   }
 }
 
-std::string transport_name(const testing::TestParamInfo<std::string>& param) {
-  return param.param;
+std::string case_name(const testing::TestParamInfo<ServiceCase>& param) {
+  return param.param.role + "_" + param.param.transport;
 }
 
-INSTANTIATE_TEST_SUITE_P(Transports, FluidServiceProcess, testing::Values("ipc", "tcp"),
-                         transport_name);
+INSTANTIATE_TEST_SUITE_P(Services, ServiceProcess,
+                         testing::Values(fluid_case("ipc"), fluid_case("tcp"), grain_case("ipc"),
+                                         grain_case("tcp")),
+                         case_name);
 
 // A core that takes its time, or that speaks another protocol version: for
 // what the real fluid core cannot be made to do on demand.
@@ -403,14 +461,16 @@ TEST(RemoteParticipant, AStepLongerThanTheHeartbeatTimeoutIsNotAHang) {
   ServedInThread served(core, endpoint);
   {
     cosim::transport::RemoteParticipant fluid("fluid", endpoint);
+    cosim::wire::Reply reply;
+    fluid.exchange(hello_request(1, "x"), reply);
+    ASSERT_TRUE(reply.has_hello());
     cosim::wire::Request step;
     step.mutable_step()->set_step(1);
-    cosim::wire::Reply reply;
     const auto start = Clock::now();
     ASSERT_NO_THROW(fluid.exchange(step, reply));
     EXPECT_GE(seconds_since(start), 3.0);
     EXPECT_EQ(reply.step().step(), 1);
-  }  // the participant's destructor sends Finish, which ends serve()
+  }  // after a handshake, the participant's destructor sends Finish: serve() ends
 }
 
 TEST(RemoteParticipant, TheOrchestratorRefusesAServiceOfAnotherProtocolVersion) {
@@ -434,6 +494,13 @@ TEST(RemoteParticipant, TheOrchestratorRefusesAServiceOfAnotherProtocolVersion) 
               "side speaks 1");
   }
   EXPECT_FALSE(fs::exists(out)) << "a refused handshake must write nothing";
+  // A refused service is left running (the launcher stops it); this one is
+  // told to finish so that its thread ends.
+  cosim::wire::Request finish;
+  finish.mutable_finish();
+  cosim::wire::Reply reply;
+  participants.fluid->exchange(finish, reply);
+  EXPECT_TRUE(reply.has_finish());
 }
 
 }  // namespace
