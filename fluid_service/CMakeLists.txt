@@ -19,6 +19,15 @@ if(COSIM_FLUID_NATIVE AND TARGET cosim_fluid)
     target_compile_options(cosim_fluid PRIVATE -march=native)
   endif()
 endif()
+# sqrt without errno: the Smagorinsky model takes two per cell, and errno
+# handling keeps them out of the vector loop. The kernel never takes the
+# root of a negative number (sums of squares).
+if(TARGET cosim_fluid)
+  get_target_property(cosim_fluid_type cosim_fluid TYPE)
+  if(NOT cosim_fluid_type STREQUAL "INTERFACE_LIBRARY")
+    target_compile_options(cosim_fluid PRIVATE -fno-math-errno)
+  endif()
+endif()
 
 # The fluid service process: FluidServiceCore served over ZeroMQ.
 add_executable(fluid_service main.cpp)
