@@ -675,9 +675,7 @@ template <typename Real>
 template <CollisionKind Op, bool Smag>
 void FreeSurfaceLbm<Real>::run_kernel() {
   const int64_t tile_count = static_cast<int64_t>(active_tiles_.size());
-  // Below some 32k cells a step takes less than the fork-join of the team
-  // costs on a shared machine: run those serially.
-  const bool parallel = tile_count * kTileX * kTileY >= 32768;
+  const bool parallel = tile_count * kTileX * kTileY >= config_.parallel_min_cells;
 #pragma omp parallel for num_threads(threads_) schedule(dynamic, 2) if (parallel)
   for (int64_t t = 0; t < tile_count; ++t) {
     const size_t tile = active_tiles_[t];

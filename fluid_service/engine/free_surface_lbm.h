@@ -57,6 +57,9 @@ struct LbmConfig {
   // Atmospheric density at the free surface; the hydrostatic initialisation uses it too.
   double atmospheric_density = 1.0;
   int threads = 0;  // OpenMP threads; 0 keeps the runtime default
+  // Steps with fewer active-tile cells than this run serially: below it the
+  // fork-join of the team costs more than it saves on a shared machine.
+  int64_t parallel_min_cells = 32768;
 };
 
 struct CellState {

@@ -31,12 +31,13 @@ const std::vector<double> kSampleT = [] {
 
 // Column a = h0 = 0.1 m in a tank 0.5 m long (Z up to 5).
 DamBreakRun run_dam_break(const std::string& op, double cells_per_h0, int threads,
-                          const std::string& bed = "NO_SLIP") {
+                          const std::string& bed = "NO_SLIP", bool force_team = false) {
   const scene::Scene scene = lbm_test::parse_scene(
       lbm_test::dam_break_scene_text(op, cells_per_h0, "DOUBLE", 0.5, 0.15, bed));
   const LatticeUnits units = derive_lattice_units(scene);
   LbmConfig config = lbm_config_from_scene(scene, units);
   config.threads = threads;
+  if (force_team) config.parallel_min_cells = 0;
   auto engine = make_lbm_engine(config, StoragePrecision::kDouble);
   engine->initialise(initial_fill_from_scene(scene, units), {});
   const double mass0 = engine->total_mass();
@@ -78,9 +79,9 @@ TEST(LbmDamBreak, TrtConservesMass) {
 }
 
 TEST(LbmDamBreak, ResultsDoNotDependOnThreadCount) {
-  // 80 cells per h0, so that the kernel runs with the team (>= 32k cells).
-  const DamBreakRun one = run_dam_break("TRT", 80, 1);
-  const DamBreakRun two = run_dam_break("TRT", 80, 2);
+  // The team runs every step (no serial fallback for small lattices).
+  const DamBreakRun one = run_dam_break("TRT", 40, 1, "NO_SLIP", true);
+  const DamBreakRun two = run_dam_break("TRT", 40, 2, "NO_SLIP", true);
   // Bit-identical: every cell update and every reduction has a fixed order.
   EXPECT_EQ(one.mass_drift, two.mass_drift);
   EXPECT_EQ(one.front_Z, two.front_Z);
