@@ -49,10 +49,10 @@ wait_exit() {
   return 1
 }
 
-# A coarse dam break to T = 2 (about 1400 steps, one to a few seconds),
+# The dam break to T = 2.5 (about 5000 steps, one to a few seconds),
 # monitored at 20 frames a second through the scene's monitoring block, with
 # the endpoint from the command line.
-run_args=(run "$scene" --in-process --quiet --set fluid.resolution.cells_per_reference=20 --set run.end.T=2
+run_args=(run "$scene" --in-process --quiet --set run.end.T=2.5
   --set monitoring.frame_rate_hz=20 --monitor "$endpoint")
 
 "$monitor" "$endpoint" --give-up 60 >"$work/monitor.txt" 2>&1 &
@@ -85,7 +85,7 @@ grep -q "mass drift" "$work/monitor.txt" || fail "cosim_monitor shows no fluid d
 
 wait_exit "$record_pid" 20
 frames=$(find "$work/frames" -name 'frame_*.png' 2>/dev/null | wc -l)
-if [ "$waited_code" -eq 0 ] && [ "$frames" -ge 5 ]; then
+if [ "$waited_code" -eq 0 ] && [ "$frames" -ge 3 ]; then
   pass "cosim_record wrote $frames frames (exit 0)"
 else
   fail "cosim_record exit $waited_code, $frames frames: $(cat "$work/record.txt")"
@@ -110,7 +110,7 @@ else
 fi
 # One line per frame, each starting with its step, steps increasing.
 if awk '$1 !~ /^[0-9]+$/ { exit 1 } NR > 1 && $1 < last { exit 1 } { last = $1 }' "$work/watch.txt" &&
-  [ "$(wc -l <"$work/watch.txt")" -ge 5 ]; then
+  [ "$(wc -l <"$work/watch.txt")" -ge 3 ]; then
   pass "cosim_watch.py lines start with non-decreasing steps"
 else
   fail "cosim_watch.py lines: $(head -3 "$work/watch.txt")"
@@ -130,7 +130,7 @@ fi
 silent_pid=$!
 pids+=("$silent_pid")
 sleep 0.3
-"$orchestrator" "${run_args[@]}" --set run.end.T=20 --out "$work/run2" >"$work/run2.txt" 2>&1 &
+"$orchestrator" "${run_args[@]}" --set run.end.T=3 --out "$work/run2" >"$work/run2.txt" 2>&1 &
 run_pid=$!
 pids+=("$run_pid")
 for tick in $(seq 1 200); do

@@ -6,6 +6,7 @@
 #
 # Exit 77 (ctest SKIP) only when Chromium cannot run at all here: not
 # installed (scripts/bootstrap installs it), or unable to render about:blank.
+# MONITOR_KEEP=DIR keeps the two screenshots there, to look at.
 set -u
 root="$1"
 build="$2"
@@ -23,6 +24,7 @@ cleanup() {
     kill -TERM "$pid" 2>/dev/null || true
     wait "$pid" 2>/dev/null || true
   done
+  if [ -n "${MONITOR_KEEP:-}" ]; then cp "$work"/*.png "$MONITOR_KEEP"/ 2>/dev/null || true; fi
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -63,9 +65,11 @@ done
 [ -n "$port" ] || { echo "FAIL cosim_web did not start: $(cat "$work/web.txt")"; exit 1; }
 url="http://127.0.0.1:$port"
 
-# The default dam break at 40 cells per h0 (several seconds), 10 frames a second.
-"$orchestrator" run "$root/scenes/dam_break.pbtxt" --in-process --quiet \
-  --set fluid.resolution.cells_per_reference=40 --set monitoring.frame_rate_hz=10 \
+# The wet-bed dam break at 30 cells per h_l: stable to its end (T = 15) and
+# long (tens of seconds), so that the bore is still moving when both
+# screenshots are taken however fast the machine; stopped once they are.
+"$orchestrator" run "$root/scenes/wet_dam_break.pbtxt" --in-process --quiet \
+  --set fluid.resolution.cells_per_reference=30 --set monitoring.frame_rate_hz=10 \
   --monitor "$endpoint" --out "$work/run" >"$work/run.txt" 2>&1 &
 run_pid=$!
 pids+=("$run_pid")
@@ -76,7 +80,7 @@ done
 
 # Server-sent events: at least two frames, with increasing sequence numbers.
 curl -sN --max-time 1.5 "$url/events" >"$work/events.txt" 2>/dev/null
-sequences=$(sed -n 's/^data: {"scene":"dam_break","sequence":\([0-9]*\),.*/\1/p' "$work/events.txt")
+sequences=$(sed -n 's/^data: {"scene":"wet_dam_break","sequence":\([0-9]*\),.*/\1/p' "$work/events.txt")
 if [ "$(echo "$sequences" | grep -c .)" -ge 2 ] &&
   [ "$(echo "$sequences" | sort -n | uniq | tr '\n' ' ')" = "$(echo "$sequences" | tr '\n' ' ')" ]; then
   pass "/events streamed $(echo "$sequences" | grep -c .) frames in increasing order"
@@ -94,8 +98,10 @@ wait "$first_pid"
 running="the run was still going"
 kill -0 "$run_pid" 2>/dev/null || running="the run had ended: $(tail -1 "$work/run.txt")"
 
-# The view canvas sits at the top of the page (8 px margins, 962 x 210 px).
-canvas=12,8,974,216
+# The view canvas sits at the top of the page: 8 px from the top, 12 px from
+# the left, 960 x 60 px inside a 1 px border (the page's minimum height; the
+# 4 m x 0.15 m domain would give 36 px).
+canvas=12,8,974,70
 for shot in first second; do
   if [ ! -s "$work/$shot.png" ]; then
     fail "no $shot screenshot: $(tail -3 "$work/$shot.err")"

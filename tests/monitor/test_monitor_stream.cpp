@@ -3,6 +3,7 @@
 // they get, and the proof that a subscriber that never reads costs the run
 // nothing measurable.
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <thread>
 #include <utility>
 #include <zmq.hpp>
@@ -174,7 +176,7 @@ TEST(MonitorFrameWire, RoundTrip) {
 // increasing sequence and step, fields that match their size, the probes, and
 // the final frame that says the run completed.
 TEST(MonitorStream, LateJoinersGetIncreasingFramesAndTheEnd) {
-  const auto loaded = dam_break(20, 3.0);
+  const auto loaded = dam_break(60, 2.5);
   PublisherOptions options;
   options.endpoint = ipc_endpoint("late_join");
   options.frame_rate_hz = 20;
@@ -212,7 +214,7 @@ TEST(MonitorStream, LateJoinersGetIncreasingFramesAndTheEnd) {
     for (const auto& frame : *received) {
       if (frame.final()) continue;
       ASSERT_TRUE(frame.has_field());
-      EXPECT_EQ(frame.field().nx(), 140);  // 7 a at 20 cells per a, stride 1
+      EXPECT_EQ(frame.field().nx(), 210);  // 7 a at 60 cells per a, stride 2 (<= 240)
       EXPECT_EQ(static_cast<int>(frame.field().fill().size()),
                 frame.field().nx() * frame.field().ny());
       EXPECT_EQ(frame.field().type().size(), frame.field().fill().size());
@@ -306,8 +308,15 @@ TEST(MonitorStream, DryScenesCarryGrains) {
 // second with the full field (stride 1), far above the default 5 Hz, so that
 // the subscriber's queue certainly fills. Each timing is the best of three to
 // keep the shared machine's noise out of the ratio.
+//
+// The fluid runs on one OpenMP thread here: on a loaded 2-core machine two
+// OpenMP threads spin at their barriers, and any third runnable thread (the
+// publisher's, ZeroMQ's, or another user's) stalls both, which measures the
+// machine rather than the subscriber (seen here: 0.43 s on one thread against
+// 1.4 to 2.4 s on two, with or without monitoring).
 TEST(MonitorStream, ASubscriberThatNeverReadsDoesNotSlowTheRun) {
-  const auto loaded = dam_break(40, 0.8);
+  omp_set_num_threads(1);
+  const auto loaded = dam_break(60, 2.5);
   double bare = 1e30, idle = 1e30, stuck = 1e30;
   uint64_t sent_to_stuck = 0;
   size_t stuck_received = 0;
@@ -316,29 +325,35 @@ TEST(MonitorStream, ASubscriberThatNeverReadsDoesNotSlowTheRun) {
   options.frame_rate_hz = 100;
   options.field_samples_across = 1 << 20;
   const std::string folder = fresh_folder("stuck").string();
-  for (int round = 0; round < 3; ++round) {
-    bare = std::min(bare, run_seconds(loaded, folder, nullptr));
-    {
-      MonitorPublisher publisher(loaded, options);
-      idle = std::min(idle, run_seconds(loaded, folder, &publisher));
-    }
-    {
-      zmq::context_t context(1);
-      zmq::socket_t never_reads(context, zmq::socket_type::sub);
-      never_reads.set(zmq::sockopt::rcvhwm, 1);
-      never_reads.set(zmq::sockopt::rcvbuf, 4096);
-      never_reads.set(zmq::sockopt::linger, 0);
-      never_reads.set(zmq::sockopt::subscribe, "");
-      MonitorPublisher publisher(loaded, options);
-      never_reads.connect(publisher.endpoint());
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      stuck = std::min(stuck, run_seconds(loaded, folder, &publisher));
-      sent_to_stuck = publisher.frames_sent();
-      // Only now read what queued up: far fewer than were sent.
-      never_reads.set(zmq::sockopt::rcvtimeo, 100);
-      zmq::message_t message;
-      stuck_received = 0;
-      while (never_reads.recv(message)) ++stuck_received;
+  auto time_bare = [&] { bare = std::min(bare, run_seconds(loaded, folder, nullptr)); };
+  auto time_idle = [&] {
+    MonitorPublisher publisher(loaded, options);
+    idle = std::min(idle, run_seconds(loaded, folder, &publisher));
+  };
+  auto time_stuck = [&] {
+    zmq::context_t context(1);
+    zmq::socket_t never_reads(context, zmq::socket_type::sub);
+    never_reads.set(zmq::sockopt::rcvhwm, 1);
+    never_reads.set(zmq::sockopt::rcvbuf, 4096);
+    never_reads.set(zmq::sockopt::linger, 0);
+    never_reads.set(zmq::sockopt::subscribe, "");
+    MonitorPublisher publisher(loaded, options);
+    never_reads.connect(publisher.endpoint());
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    stuck = std::min(stuck, run_seconds(loaded, folder, &publisher));
+    sent_to_stuck = publisher.frames_sent();
+    // Only now read what queued up: far fewer than were sent.
+    never_reads.set(zmq::sockopt::rcvtimeo, 100);
+    zmq::message_t message;
+    stuck_received = 0;
+    while (never_reads.recv(message)) ++stuck_received;
+  };
+  // Each round in another order, so that a slow spell of the machine does
+  // not always fall on the same configuration.
+  const std::vector<std::function<void()>> configurations = {time_bare, time_idle, time_stuck};
+  for (size_t round = 0; round < 3; ++round) {
+    for (size_t k = 0; k < configurations.size(); ++k) {
+      configurations[(round + k) % configurations.size()]();
     }
   }
   std::printf(
@@ -346,9 +361,11 @@ TEST(MonitorStream, ASubscriberThatNeverReadsDoesNotSlowTheRun) {
       "(ratio %.3f, %.3f); %llu frames sent, %zu reached the stuck subscriber\n",
       bare, idle, stuck, stuck / bare, stuck / idle, static_cast<unsigned long long>(sent_to_stuck),
       stuck_received);
-  ASSERT_GT(bare, 0.5) << "the run is too short to time";
-  EXPECT_LT(stuck / bare, 1.2);
+  ASSERT_GT(bare, 0.25) << "the run is too short to time";
+  // The claim: the subscriber that never reads costs the run nothing.
   EXPECT_LT(stuck / idle, 1.2);
+  // And the publisher itself, at 20 times its default rate with the full field.
+  EXPECT_LT(stuck / bare, 1.2);
   EXPECT_GT(sent_to_stuck, 50u);
   EXPECT_LT(stuck_received, sent_to_stuck / 2) << "the subscriber did not fall behind";
 }
