@@ -5,8 +5,10 @@ build="$2"
 export COSIM_APP="$build/orchestrator/orchestrator"
 orchestrator="$COSIM_APP"
 fluid_service="$build/fluid_service/fluid_service"
+grain_service="$build/grain_service/grain_service"
 launcher="$root/scripts/cosim"
 scene="$root/scenes/dam_break.pbtxt"
+dry_scene="$root/scenes/dry_collapse.pbtxt"
 work="$(mktemp -d)"
 failures=0
 
@@ -19,6 +21,13 @@ short_run=(--set run.end.T=0.3 --set fluid.resolution.cells_per_reference=20
 # The same lattice run to T = 3 (about 2000 steps, several seconds): long
 # enough to interrupt.
 long_run=(--set fluid.resolution.cells_per_reference=20)
+
+# A dry collapse of a small column (a few dozen discs, built in a fraction of
+# a second), 0.02 s of it; and the full column to its 0.45 s end, for about
+# a minute of DEM: long enough to interrupt.
+short_dry=(--set run.end.seconds=0.02 --set grains.sample.column_height=0.005
+  --set grains.sample.column_width=0.005 --set grains.gate_x=0.005)
+long_dry=()
 
 fail() {
   echo "FAIL $*"

@@ -51,29 +51,39 @@ lose_service KILL ipc
 lose_service KILL tcp
 lose_service STOP ipc
 
-# Through the launcher: kill -9 its fluid service; the launcher exits with 3
-# and nothing it started survives.
-for transport in ipc tcp; do
-  out="$work/launcher_$transport"
-  "$launcher" run "$scene" "${long_run[@]}" --transport "$transport" --quiet --out "$out" \
-    >/dev/null 2>"$out.err" &
+# Through the launcher: kill -9 its service (fluid, then grain); the launcher
+# exits with 3 and nothing it started survives.
+for case in fluid/ipc fluid/tcp grain/ipc; do
+  role="${case%/*}"
+  transport="${case#*/}"
+  if [ "$role" = fluid ]; then
+    run_scene="$scene"
+    run_args=("${long_run[@]}")
+  else
+    run_scene="$dry_scene"
+    run_args=(${long_dry[@]+"${long_dry[@]}"})
+  fi
+  out="$work/launcher_${role}_$transport"
+  "$launcher" run "$run_scene" ${run_args[@]+"${run_args[@]}"} --transport "$transport" \
+    --quiet --out "$out" >/dev/null 2>"$out.err" &
   launcher_pid=$!
   started_pids+=("$launcher_pid")
   if ! wait_for_lines "$out/probes.csv" 6; then
-    fail "launcher/$transport: the run did not start: $(cat "$out.err")"
+    fail "launcher/$case: the run did not start: $(cat "$out.err")"
     continue
   fi
   children=$(pgrep -P "$launcher_pid" | tr '\n' ' ')
-  service=$(pgrep -P "$launcher_pid" -f fluid_service)
+  service=$(pgrep -P "$launcher_pid" -f "${role}_service")
   code=0
   kill -KILL "$service"
   wait "$launcher_pid" || code=$?
-  [ "$code" -eq 3 ] || fail "launcher/$transport: exit code $code, expected 3"
-  grep -q "the fluid service (.*) stopped answering" "$out.err" ||
-    fail "launcher/$transport: message: $(cat "$out.err")"
+  [ "$code" -eq 3 ] || fail "launcher/$case: exit code $code, expected 3"
+  grep -q "the $role service (.*) stopped answering" "$out.err" ||
+    fail "launcher/$case: message: $(cat "$out.err")"
   # shellcheck disable=SC2086
-  any_alive $children && fail "launcher/$transport: processes left: $children"
-  summary_status_is "$out/summary.json" failed || fail "launcher/$transport: summary.json"
-  pass "launcher/$transport: exit 3, none of $children left"
+  any_alive $children && fail "launcher/$case: processes left: $children"
+  valid_probes_csv "$out/probes.csv" || fail "launcher/$case: probes.csv invalid"
+  summary_status_is "$out/summary.json" failed || fail "launcher/$case: summary.json"
+  pass "launcher/$case: exit 3, none of $children left"
 done
 finish_test
