@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include "fluid_model.h"
 #include "free_surface_lbm.h"
@@ -76,6 +78,35 @@ TEST(LbmDamBreak, BgkConservesMass) {
 }
 TEST(LbmDamBreak, TrtConservesMass) {
   expect_mass_conserved("TRT");
+}
+
+// The project's scene (scenes/dam_break.pbtxt: a = h0 = 0.057 m, 60 cells
+// per h0, free-slip walls, TRT + Smagorinsky) run to its end, T = 3, with each operator.
+void expect_scene_conserves_mass(scene::CollisionOperator op) {
+  std::ifstream file(std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt");
+  ASSERT_TRUE(file.good()) << "scenes/dam_break.pbtxt not found";
+  std::stringstream text;
+  text << file.rdbuf();
+  scene::Scene scene = lbm_test::parse_scene(text.str());
+  scene.mutable_fluid()->mutable_collision()->set_op(op);
+  const LatticeUnits units = derive_lattice_units(scene);
+  auto model = make_fluid_model(scene, units);
+  const int64_t steps = to_steps(to_seconds(scene.run().end(), scene), units.dt);
+  for (int64_t s = 0; s < steps; ++s) model->step();
+  const FluidDiagnostics d = model->diagnostics();
+  const double drift = (d.total_mass - d.initial_mass) / d.initial_mass;
+  std::printf("%s scenes/dam_break.pbtxt, %lld steps: mass drift %.3e\n",
+              model->description().c_str(), static_cast<long long>(steps), drift);
+  ASSERT_TRUE(d.finite);
+  // Issue 3 validation 5: at most 1e-12 relative, in double.
+  EXPECT_LE(std::fabs(drift), 1e-12);
+}
+
+TEST(LbmDamBreak, BgkSceneConservesMass) {
+  expect_scene_conserves_mass(scene::BGK);
+}
+TEST(LbmDamBreak, TrtSceneConservesMass) {
+  expect_scene_conserves_mass(scene::TRT);
 }
 
 TEST(LbmDamBreak, ResultsDoNotDependOnThreadCount) {

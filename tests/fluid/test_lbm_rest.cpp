@@ -1,9 +1,15 @@
 // A tank at rest, initialised hydrostatically, stays at rest (issue 3,
 // validation 5): after 10,000 steps the peak speed is at most 1e-3 sqrt(g h),
-// at the lattice gravity, depth and tau of the dam-break test scene.
+// at the lattice gravity, depth and tau of the dam-break scene. The tank is
+// scenes/tank_at_rest.pbtxt (h0 = 0.057 m at 60 cells, Mach 0.1 on
+// 2 sqrt(g h0), water: the lattice of scenes/dam_break.pbtxt), run with each
+// operator.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include "fluid_model.h"
 #include "test_lbm_support.h"
@@ -11,32 +17,31 @@
 namespace cosim::fluid {
 namespace {
 
-void expect_tank_stays_at_rest(const std::string& op) {
-  // Same lattice as the dam break (40 cells per h0 = 0.1 m, Mach 0.1), in a
-  // tank 0.1 m wide, water h0 deep over the whole width.
-  std::string text = lbm_test::dam_break_scene_text(op, 40, "DOUBLE", 0.1, 0.15);
-  scene::Scene scene = lbm_test::parse_scene(text);
-  scene.mutable_fluid()->mutable_water(0)->set_x1(0.1);
+void expect_tank_stays_at_rest(scene::CollisionOperator op) {
+  std::ifstream file(std::string(COSIM_SOURCE_DIR) + "/scenes/tank_at_rest.pbtxt");
+  ASSERT_TRUE(file.good()) << "scenes/tank_at_rest.pbtxt not found";
+  std::stringstream text;
+  text << file.rdbuf();
+  scene::Scene scene = lbm_test::parse_scene(text.str());
+  scene.mutable_fluid()->mutable_collision()->set_op(op);
   const LatticeUnits units = derive_lattice_units(scene);
   auto model = make_fluid_model(scene, units);
   for (int s = 0; s < 10000; ++s) model->step();
   const FluidDiagnostics d = model->diagnostics();
   const double sqrt_gh = std::sqrt(units.gravity * units.h0);
-  ::testing::Test::RecordProperty("peak_velocity_over_sqrt_gh",
-                                  std::to_string(d.peak_velocity / sqrt_gh));
-  std::printf("%s: tau=%.6f g_lattice=%.4g peak u/sqrt(gh)=%.3e drift=%.3e\n", op.c_str(),
-              units.tau, units.g_lattice, d.peak_velocity / sqrt_gh,
-              (d.total_mass - d.initial_mass) / d.initial_mass);
+  std::printf("%s: %dx%d, tau=%.6f g_lattice=%.4g, peak u/sqrt(gh)=%.3e, mass drift=%.3e\n",
+              model->description().c_str(), units.nx, units.ny, units.tau, units.g_lattice,
+              d.peak_velocity / sqrt_gh, (d.total_mass - d.initial_mass) / d.initial_mass);
   ASSERT_TRUE(d.finite);
   // Issue 3 validation 5: at most 1e-3 sqrt(g h) after 10,000 steps.
   EXPECT_LE(d.peak_velocity, 1e-3 * sqrt_gh);
 }
 
 TEST(LbmRest, BgkTankStaysAtRest) {
-  expect_tank_stays_at_rest("BGK");
+  expect_tank_stays_at_rest(scene::BGK);
 }
 TEST(LbmRest, TrtTankStaysAtRest) {
-  expect_tank_stays_at_rest("TRT");
+  expect_tank_stays_at_rest(scene::TRT);
 }
 
 }  // namespace
