@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SIGTERM to the launcher, or SIGINT to its process group (Ctrl-C), mid-run: it stops the
 # orchestrator (which writes summary.json, status "failed") and the service,
-# exits with 3, and leaves no process behind, over ipc and tcp.
+# exits with 3, and leaves no process behind: fluid over ipc and tcp, grain
+# over ipc.
 set -u
 source "$(dirname "$0")/cosim_common.bash"
 # Job control: each launcher gets a process group of its own, as in an
@@ -9,12 +10,16 @@ source "$(dirname "$0")/cosim_common.bash"
 # a script ignore.
 set -m
 
-for case in TERM/ipc TERM/tcp INT/ipc; do
-  signal="${case%/*}"
-  transport="${case#*/}"
-  out="$work/$signal-$transport"
-  "$launcher" run "$scene" "${long_run[@]}" --transport "$transport" --quiet --out "$out" \
-    >/dev/null 2>"$out.err" &
+for case in TERM/ipc/fluid TERM/tcp/fluid INT/ipc/fluid TERM/ipc/grain; do
+  IFS=/ read -r signal transport role <<<"$case"
+  out="$work/$signal-$transport-$role"
+  if [ "$role" = fluid ]; then
+    "$launcher" run "$scene" "${long_run[@]}" --transport "$transport" --quiet --out "$out" \
+      >/dev/null 2>"$out.err" &
+  else
+    "$launcher" run "$dry_scene" ${long_dry[@]+"${long_dry[@]}"} --transport "$transport" \
+      --quiet --out "$out" >/dev/null 2>"$out.err" &
+  fi
   launcher_pid=$!
   started_pids+=("$launcher_pid")
   if ! wait_for_lines "$out/probes.csv" 6; then
