@@ -1,6 +1,7 @@
 # One GoogleTest executable per tests/<area>/test_*.cpp file.
 # Files named test_*_long.cpp carry the ctest label "long" and are left out of
-# the README's test command (scripts/test runs ctest -LE long).
+# the README's test command (scripts/test runs ctest -LE long); test_*_timing.cpp
+# files run alone (RUN_SERIAL).
 include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
@@ -28,6 +29,9 @@ foreach(source ${TEST_SOURCES})
                              COSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(name MATCHES "_long$")
     gtest_discover_tests(${target} PROPERTIES LABELS long DISCOVERY_TIMEOUT 60)
+  elseif(name MATCHES "_timing$")
+    # Wall-time comparisons run alone: beside another test they time it.
+    gtest_discover_tests(${target} PROPERTIES LABELS ${area} RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${target} PROPERTIES LABELS ${area} DISCOVERY_TIMEOUT 60)
   endif()

@@ -1,10 +1,8 @@
 // The monitoring stream end to end, in one process: the publisher as the
 // lockstep run's observer, ZeroMQ subscribers joining mid-run, the frames
-// they get, and the proof that a subscriber that never reads costs the run
-// nothing measurable.
+// they get, failed runs, dry scenes and CURVE. The timing proof is in
+// test_monitor_timing.cpp.
 #include <gtest/gtest.h>
-#include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -12,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <thread>
 #include <utility>
 #include <zmq.hpp>
@@ -21,100 +18,10 @@
 #include "fluid_service_core.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
+#include "monitor_test_support.h"
 #include "scene_loader.h"
 
-namespace fs = std::filesystem;
-using cosim::monitor::MonitorPublisher;
-using cosim::monitor::PublisherOptions;
-using cosim::wire::MonitorFrame;
-
-namespace {
-
-const std::string kDamBreak = std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt";
-const std::string kDryCollapse = std::string(COSIM_SOURCE_DIR) + "/scenes/dry_collapse.pbtxt";
-
-// Named per process: other build folders may run these tests at the same time.
-std::string unique_name(const std::string& name) {
-  return "cosim_monitor_" + std::to_string(getpid()) + "_" + name;
-}
-
-// Run folders and sockets made here, removed when the tests end.
-class TemporaryPaths : public ::testing::Environment {
- public:
-  static fs::path add(const fs::path& path) {
-    paths().push_back(path);
-    return path;
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    for (const auto& path : paths()) fs::remove_all(path, ignored);
-  }
-
- private:
-  static std::vector<fs::path>& paths() {
-    static std::vector<fs::path> all;
-    return all;
-  }
-};
-const auto* const kTemporaryPaths = ::testing::AddGlobalTestEnvironment(new TemporaryPaths);
-
-fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = TemporaryPaths::add(fs::temp_directory_path() / unique_name(name));
-  fs::remove_all(folder);
-  return folder;
-}
-
-std::string ipc_endpoint(const std::string& name) {
-  return "ipc://" +
-         TemporaryPaths::add(fs::temp_directory_path() / (unique_name(name) + ".sock")).string();
-}
-
-cosim::LoadedScene dam_break(int cells_per_reference, double end_T) {
-  return cosim::load_scene(
-      kDamBreak, {"fluid.resolution.cells_per_reference=" + std::to_string(cells_per_reference),
-                  "run.end.T=" + std::to_string(end_T)});
-}
-
-double run_seconds(const cosim::LoadedScene& loaded, const std::string& folder,
-                   cosim::RunObserver* observer) {
-  cosim::RunOptions options{folder, false, observer};
-  auto participants = cosim::make_in_process_participants(loaded, folder);
-  const auto start = std::chrono::steady_clock::now();
-  EXPECT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitDone);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-zmq::socket_t subscriber(zmq::context_t& context, const std::string& endpoint) {
-  zmq::socket_t socket(context, zmq::socket_type::sub);
-  socket.set(zmq::sockopt::linger, 0);
-  socket.set(zmq::sockopt::subscribe, "");
-  socket.connect(endpoint);
-  return socket;
-}
-
-// Frames until the final one or until the timeout; asserts they decode.
-std::vector<MonitorFrame> read_until_final(zmq::socket_t& socket, std::chrono::seconds timeout) {
-  std::vector<MonitorFrame> frames;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  socket.set(zmq::sockopt::rcvtimeo, 200);
-  while (std::chrono::steady_clock::now() < deadline) {
-    zmq::message_t message;
-    if (!socket.recv(message)) continue;
-    MonitorFrame frame;
-    EXPECT_TRUE(frame.ParseFromArray(message.data(), static_cast<int>(message.size())));
-    frames.push_back(frame);
-    if (frame.final()) break;
-  }
-  return frames;
-}
-
-void wait_for_frames(const MonitorPublisher& publisher, uint64_t count) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (publisher.frames_sent() < count && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-}
-
-}  // namespace
+using namespace cosim::monitor_test;
 
 TEST(MonitorEndpoint, OnlyLoopbackAndIpcPassWithoutTheRemoteOption) {
   EXPECT_TRUE(cosim::monitor::is_local_endpoint("tcp://127.0.0.1:5570"));
@@ -299,75 +206,6 @@ TEST(MonitorStream, DryScenesCarryGrains) {
       EXPECT_LE(frame.grain_x(g), frame.domain_length());
     }
   }
-}
-
-// The requirement: a subscriber that never reads does not slow the
-// run. Same scene, same process, interleaved: no publisher, a publisher with
-// nobody listening, and a publisher whose only subscriber is connected over
-// tcp with tiny buffers and never reads. The publisher runs at 100 frames a
-// second with the full field (stride 1), far above the default 5 Hz, so that
-// the subscriber's queue certainly fills. Each timing is the best of three to
-// keep the shared machine's noise out of the ratio.
-//
-// The fluid runs on one OpenMP thread here: on a loaded 2-core machine two
-// OpenMP threads spin at their barriers, and any third runnable thread (the
-// publisher's, ZeroMQ's, or another user's) stalls both, which measures the
-// machine rather than the subscriber (seen here: 0.43 s on one thread against
-// 1.4 to 2.4 s on two, with or without monitoring).
-TEST(MonitorStream, ASubscriberThatNeverReadsDoesNotSlowTheRun) {
-  omp_set_num_threads(1);
-  const auto loaded = dam_break(60, 2.5);
-  double bare = 1e30, idle = 1e30, stuck = 1e30;
-  uint64_t sent_to_stuck = 0;
-  size_t stuck_received = 0;
-  PublisherOptions options;
-  options.endpoint = "tcp://127.0.0.1:*";
-  options.frame_rate_hz = 100;
-  options.field_samples_across = 1 << 20;
-  const std::string folder = fresh_folder("stuck").string();
-  auto time_bare = [&] { bare = std::min(bare, run_seconds(loaded, folder, nullptr)); };
-  auto time_idle = [&] {
-    MonitorPublisher publisher(loaded, options);
-    idle = std::min(idle, run_seconds(loaded, folder, &publisher));
-  };
-  auto time_stuck = [&] {
-    zmq::context_t context(1);
-    zmq::socket_t never_reads(context, zmq::socket_type::sub);
-    never_reads.set(zmq::sockopt::rcvhwm, 1);
-    never_reads.set(zmq::sockopt::rcvbuf, 4096);
-    never_reads.set(zmq::sockopt::linger, 0);
-    never_reads.set(zmq::sockopt::subscribe, "");
-    MonitorPublisher publisher(loaded, options);
-    never_reads.connect(publisher.endpoint());
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    stuck = std::min(stuck, run_seconds(loaded, folder, &publisher));
-    sent_to_stuck = publisher.frames_sent();
-    // Only now read what queued up: far fewer than were sent.
-    never_reads.set(zmq::sockopt::rcvtimeo, 100);
-    zmq::message_t message;
-    stuck_received = 0;
-    while (never_reads.recv(message)) ++stuck_received;
-  };
-  // Each round in another order, so that a slow spell of the machine does
-  // not always fall on the same configuration.
-  const std::vector<std::function<void()>> configurations = {time_bare, time_idle, time_stuck};
-  for (size_t round = 0; round < 3; ++round) {
-    for (size_t k = 0; k < configurations.size(); ++k) {
-      configurations[(round + k) % configurations.size()]();
-    }
-  }
-  std::printf(
-      "wall time: no publisher %.3f s, nobody listening %.3f s, stuck subscriber %.3f s "
-      "(ratio %.3f, %.3f); %llu frames sent, %zu reached the stuck subscriber\n",
-      bare, idle, stuck, stuck / bare, stuck / idle, static_cast<unsigned long long>(sent_to_stuck),
-      stuck_received);
-  ASSERT_GT(bare, 0.25) << "the run is too short to time";
-  // The claim: the subscriber that never reads costs the run nothing.
-  EXPECT_LT(stuck / idle, 1.2);
-  // And the publisher itself, at 20 times its default rate with the full field.
-  EXPECT_LT(stuck / bare, 1.2);
-  EXPECT_GT(sent_to_stuck, 50u);
-  EXPECT_LT(stuck_received, sent_to_stuck / 2) << "the subscriber did not fall behind";
 }
 
 // With a CURVE key the stream is encrypted: a viewer that knows the run's
