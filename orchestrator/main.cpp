@@ -42,6 +42,7 @@ services  prints the services the scene needs, one a line: fluid, grain.
 --grain-endpoint E     where the grain service listens
 --in-process           run the services' cores in this process instead
 --quiet                no progress display
+--stop-with-parent     end the run (as on SIGTERM) when the parent process ends
 --monitor E            publish live frames on ZeroMQ endpoint E (also on when the scene
                        has a monitoring block; default tcp://127.0.0.1:5570); watch with
                        client/ programs (docs/monitoring.md)
@@ -66,6 +67,7 @@ struct CommandLine {
   bool quiet = false;
   std::string monitor_endpoint;
   bool monitor_remote = false;
+  bool stop_with_parent = false;
   std::string monitor_key_file;
 };
 
@@ -103,6 +105,8 @@ CommandLine parse_command_line(int argc, char** argv) {
       cl.quiet = true;
     } else if (a == "--monitor") {
       cl.monitor_endpoint = value("--monitor");
+    } else if (a == "--stop-with-parent") {
+      cl.stop_with_parent = true;
     } else if (a == "--monitor-remote") {
       cl.monitor_remote = true;
     } else if (a == "--monitor-key") {
@@ -214,6 +218,7 @@ int main(int argc, char** argv) {
     // A stop signal ends a remote run as a failure, with summary.json written;
     // in-process, the default action (exit at once) stands.
     if (!cl.in_process) cosim::transport::install_stop_signal_handlers();
+    if (cl.stop_with_parent) cosim::transport::stop_with_parent();
     // Bound before the participants are built (a grain sample can take
     // seconds), so that waiting viewers are connected when step 0 comes.
     std::unique_ptr<cosim::monitor::MonitorPublisher> monitor;

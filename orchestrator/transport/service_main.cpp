@@ -6,6 +6,7 @@
 #include "bad_input.h"
 #include "endpoint.h"
 #include "serve.h"
+#include "stop_signal.h"
 
 namespace cosim::transport {
 
@@ -20,6 +21,7 @@ struct ServiceCommandLine {
   std::string scene;
   std::string endpoint;
   std::vector<std::string> overrides;
+  bool stop_with_parent = false;
 };
 
 void print_usage(const std::string& program) {
@@ -35,6 +37,7 @@ void print_usage(const std::string& program) {
       "--endpoint ENDPOINT   where to listen: ipc://PATH, or tcp://HOST:PORT (HOST is the bind\n"
       "                      address; tcp://:PORT binds %s). The heartbeat goes to\n"
       "                      ipc://PATH.heartbeat or to PORT+1.\n"
+      "--stop-with-parent    stop (as on SIGTERM) when the parent process ends\n"
       "\n"
       "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT.\n"
       "Exit codes: 0 done, 2 bad input, 3 failure.\n",
@@ -63,6 +66,8 @@ ServiceCommandLine parse(int argc, char** argv) {
       cl.overrides.push_back("grains.engine=" + value("--grain-engine"));
     } else if (a == "--endpoint") {
       cl.endpoint = value("--endpoint");
+    } else if (a == "--stop-with-parent") {
+      cl.stop_with_parent = true;
     } else {
       throw BadInput("unexpected argument " + a + " (see --help)");
     }
@@ -82,6 +87,10 @@ int service_main(int argc, char** argv, const std::string& role, const CoreFacto
     if (cl.help) {
       print_usage(program);
       return kExitDone;
+    }
+    if (cl.stop_with_parent) {
+      install_stop_signal_handlers();
+      stop_with_parent();
     }
     // Warnings are the orchestrator's to print: it loads the same scene.
     std::vector<std::string> warnings;

@@ -3,6 +3,11 @@
 #include <atomic>
 #include <csignal>
 
+#ifdef __linux__
+#include <sys/prctl.h>
+#include <unistd.h>
+#endif
+
 namespace cosim::transport {
 
 namespace {
@@ -31,6 +36,15 @@ bool stop_requested() {
 
 int stop_signal() {
   return received_signal.load();
+}
+
+void stop_with_parent() {
+#ifdef __linux__
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  // The parent may have gone before the request was made: then init (or a
+  // subreaper) has adopted this process already.
+  if (getppid() == 1) received_signal.store(SIGTERM);
+#endif
 }
 
 }  // namespace cosim::transport

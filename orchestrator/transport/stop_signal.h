@@ -14,4 +14,9 @@ bool stop_requested();
 // The signal that asked to stop (0 if none), for messages.
 int stop_signal();
 
+// Asks the kernel for SIGTERM when the parent process ends, however it ends
+// (even by SIGKILL): the launcher's children then stop with it instead of
+// living on as orphans. Linux only; elsewhere a no-op.
+void stop_with_parent();
+
 }  // namespace cosim::transport

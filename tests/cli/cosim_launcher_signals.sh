@@ -2,7 +2,7 @@
 # SIGTERM to the launcher, or SIGINT to its process group (Ctrl-C), mid-run: it stops the
 # orchestrator (which writes summary.json, status "failed") and the service,
 # exits with 3, and leaves no process behind: fluid over ipc and tcp, grain
-# over ipc.
+# over ipc. And kill -9 of the launcher leaves none either.
 set -u
 source "$(dirname "$0")/cosim_common.bash"
 # Job control: each launcher gets a process group of its own, as in an
@@ -50,4 +50,33 @@ for case in TERM/ipc/fluid TERM/tcp/fluid INT/ipc/fluid TERM/ipc/grain; do
   grep -q "interrupted by signal" "$out/summary.json" || fail "$case: summary lacks the reason"
   pass "$case: stopped in $seconds s, none of $children left"
 done
+# kill -9 of the launcher itself: no trap can run, but its children were
+# started with --stop-with-parent, so the kernel sends them SIGTERM; they stop
+# (the orchestrator writing summary.json) within a few seconds.
+out="$work/KILL-launcher"
+"$launcher" run "$scene" "${long_run[@]}" --quiet --out "$out" >/dev/null 2>"$out.err" &
+launcher_pid=$!
+started_pids+=("$launcher_pid")
+if wait_for_lines "$out/probes.csv" 6; then
+  children=$(pgrep -P "$launcher_pid" | tr '\n' ' ')
+  # shellcheck disable=SC2086
+  started_pids+=($children)
+  kill -KILL "$launcher_pid"
+  wait "$launcher_pid" 2>/dev/null
+  for tick in $(seq 1 60); do
+    # shellcheck disable=SC2086
+    any_alive $children || break
+    sleep 0.05
+  done
+  # shellcheck disable=SC2086
+  if any_alive $children; then
+    fail "KILL launcher: processes left 3 s later: $children"
+  else
+    pass "KILL launcher: none of $children left after $(echo "$tick * 0.05" | bc) s"
+  fi
+  for tick in $(seq 1 40); do [ -f "$out/summary.json" ] && break; sleep 0.05; done
+  summary_status_is "$out/summary.json" failed || fail "KILL launcher: summary.json status"
+else
+  fail "KILL launcher: the run did not start: $(cat "$out.err")"
+fi
 finish_test
