@@ -92,6 +92,17 @@ void write_key_pair(const std::string& prefix) {
   if (!pub) throw std::runtime_error("cannot write " + public_path);
 }
 
+std::optional<wire::MonitorFrame> FrameSubscriber::receive_latest(
+    std::chrono::milliseconds timeout) {
+  auto frame = receive(timeout);
+  while (frame && !frame->final()) {
+    auto newer = receive(std::chrono::milliseconds(0));
+    if (!newer) break;
+    frame = std::move(newer);
+  }
+  return frame;
+}
+
 std::vector<double> column_depths(const wire::MonitorFrame& frame) {
   std::vector<double> depths;
   if (!frame.has_field()) return depths;

@@ -26,6 +26,9 @@ class FrameSubscriber {
   // The next frame, or nothing if none arrives within timeout. A message
   // that does not decode is skipped (counted in undecodable()).
   std::optional<wire::MonitorFrame> receive(std::chrono::milliseconds timeout);
+  // Like receive(), then skips to the newest frame already queued (a final
+  // frame is never skipped): for viewers slower than the stream.
+  std::optional<wire::MonitorFrame> receive_latest(std::chrono::milliseconds timeout);
   int64_t undecodable() const { return undecodable_; }
 
  private:

@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
   bool silent_reported = false;
   bool any_frame = false;
   for (;;) {
-    const auto frame = subscriber.receive(std::chrono::milliseconds(250));
+    const auto frame = subscriber.receive_latest(std::chrono::milliseconds(250));
     const double quiet_for = std::chrono::duration<double>(Clock::now() - last_frame).count();
     if (!frame) {
       if (!silent_reported && quiet_for >= options.silence_seconds) {

@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   int exit_code = 4;
   std::string why = "interrupted";
   while (g_interrupted == 0) {
-    const auto frame = subscriber.receive(std::chrono::milliseconds(250));
+    const auto frame = subscriber.receive_latest(std::chrono::milliseconds(250));
     if (!frame) {
       const double quiet = std::chrono::duration<double>(Clock::now() - last_frame).count();
       if (frames > 0 && quiet >= options.silence_seconds) {

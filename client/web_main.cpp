@@ -294,7 +294,8 @@ int main(int argc, char** argv) {
   std::thread subscriber_thread([&] {
     cosim::client::FrameSubscriber subscriber(options.endpoint, options.server_key);
     while (!stop.load()) {
-      if (auto frame = subscriber.receive(std::chrono::milliseconds(200))) state.update(*frame);
+      if (auto frame = subscriber.receive_latest(std::chrono::milliseconds(200)))
+        state.update(*frame);
     }
   });
 

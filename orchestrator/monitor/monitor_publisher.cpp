@@ -194,6 +194,15 @@ void MonitorPublisher::hand_over(const wire::MonitorFrame& frame) {
   wake_.notify_one();
 }
 
+void MonitorPublisher::send(const std::string& bytes) {
+  // PUB never blocks: a subscriber at its high-water mark loses the frame.
+  try {
+    if (socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) ++frames_sent_;
+  } catch (const zmq::error_t&) {
+    // A failed send loses one frame; the run goes on regardless.
+  }
+}
+
 void MonitorPublisher::send_loop() {
   std::string bytes;
   for (;;) {
@@ -207,11 +216,15 @@ void MonitorPublisher::send_loop() {
     }
     if (frame) {
       frame->SerializeToString(&bytes);
-      // PUB never blocks: a subscriber at its high-water mark loses the frame.
-      try {
-        if (socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) ++frames_sent_;
-      } catch (const zmq::error_t&) {
-        // A failed send loses one frame; the run goes on regardless.
+      send(bytes);
+      // A viewer whose queue is full when the final frame comes would lose
+      // it and never learn that the run ended: repeat it (same sequence) a
+      // few times while its queue drains. The run is over by now.
+      if (frame->final()) {
+        for (int repeat = 0; repeat < kFinalFrameRepeats; ++repeat) {
+          std::this_thread::sleep_for(kFinalFrameRepeatInterval);
+          send(bytes);
+        }
       }
     }
     if (closing) break;

@@ -31,6 +31,9 @@ inline constexpr const char* kDefaultMonitorEndpoint = "tcp://127.0.0.1:5570";
 inline constexpr double kDefaultFrameRateHz = 5;
 // Frames queued per subscriber before ZeroMQ drops newer ones for it.
 inline constexpr int kSendHighWaterMark = 4;
+// The final frame is sent this many more times, this far apart (see send_loop).
+inline constexpr int kFinalFrameRepeats = 3;
+inline constexpr std::chrono::milliseconds kFinalFrameRepeatInterval{100};
 
 struct PublisherOptions {
   std::string endpoint = kDefaultMonitorEndpoint;
@@ -83,6 +86,7 @@ class MonitorPublisher final : public RunObserver {
  private:
   void hand_over(const wire::MonitorFrame& frame);
   void send_loop();
+  void send(const std::string& bytes);
 
   PublisherOptions options_;
   std::chrono::steady_clock::duration period_;
