@@ -96,7 +96,7 @@ class IpcFileRemover {
   std::vector<std::string> endpoints_;
 };
 
-ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
+ServeEnd serve_loop(const CoreBuilder& build_core, const std::string& requests_endpoint,
                     const std::string& beats_endpoint, const ServeOptions& options) {
   zmq::context_t context(1);
   zmq::socket_t socket =
@@ -107,6 +107,10 @@ ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
   socket.set(zmq::sockopt::maxmsgsize, options.max_request_bytes);
   HeartbeatPublisher heartbeat(context, beats_endpoint, options.liveness.heartbeat_interval,
                                options.role);
+  // Built only now, with the heartbeat running: building a grain sample can
+  // take longer than a client waits for a silent service, but not for one it
+  // hears. Requests that arrive meanwhile wait in the socket.
+  ServiceCore& core = build_core();
 
   zmq::message_t incoming;
   zmq::message_t outgoing;
@@ -151,12 +155,17 @@ ServeEnd serve_loop(ServiceCore& core, const std::string& requests_endpoint,
 }  // namespace
 
 ServeEnd serve(ServiceCore& core, const std::string& endpoint, const ServeOptions& options) {
+  return serve([&core]() -> ServiceCore& { return core; }, endpoint, options);
+}
+
+ServeEnd serve(const CoreBuilder& build_core, const std::string& endpoint,
+               const ServeOptions& options) {
   const std::string requests_endpoint = bind_endpoint(endpoint);
   const std::string beats_endpoint = heartbeat_endpoint(requests_endpoint);
   if (options.handle_stop_signals) install_stop_signal_handlers();
   // Its destructor runs once serve_loop has closed the sockets.
   const IpcFileRemover remover({requests_endpoint, beats_endpoint});
-  return serve_loop(core, requests_endpoint, beats_endpoint, options);
+  return serve_loop(build_core, requests_endpoint, beats_endpoint, options);
 }
 
 }  // namespace cosim::transport

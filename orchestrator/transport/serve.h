@@ -2,6 +2,7 @@
 // A service executable loads its scene, builds its core and calls serve().
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "liveness.h"
@@ -28,5 +29,11 @@ enum class ServeEnd {
 // non-fatal Error reply and the service keeps serving. Throws BadInput for a
 // malformed endpoint and RunFailure when it cannot bind.
 ServeEnd serve(ServiceCore& core, const std::string& endpoint, const ServeOptions& options = {});
+
+// The same, building the core once the sockets are bound and the heartbeat
+// runs, so that a slow start (generating a grain sample) reads as alive.
+using CoreBuilder = std::function<ServiceCore&()>;
+ServeEnd serve(const CoreBuilder& build_core, const std::string& endpoint,
+               const ServeOptions& options = {});
 
 }  // namespace cosim::transport

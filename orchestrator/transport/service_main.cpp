@@ -96,10 +96,15 @@ int service_main(int argc, char** argv, const std::string& role, const CoreFacto
     std::vector<std::string> warnings;
     const LoadedScene loaded = load_scene(cl.scene, cl.overrides, &warnings);
     // The orchestrator's Hello names the run folder before anything is written.
-    const std::unique_ptr<ServiceCore> core = make_core(loaded, ".");
+    std::unique_ptr<ServiceCore> core;
     ServeOptions options;
     options.role = role;
-    serve(*core, cl.endpoint, options);
+    serve(
+        [&]() -> ServiceCore& {
+          core = make_core(loaded, ".");
+          return *core;
+        },
+        cl.endpoint, options);
     return kExitDone;
   } catch (const BadInput& e) {
     std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
