@@ -235,6 +235,11 @@ void GrainServiceCore::finish(wire::FinishReply& reply) {
   fact("column_height_m", number(setup_.column_height));
   if (!wet_) {
     const auto deposit = grain::analyse_deposit(states_, setup_.column_width, tolerance);
+    // A run finished before any probe row still has its present front.
+    if (fronts_.empty()) {
+      front_times_.push_back(static_cast<double>(step_) * dt_);
+      fronts_.push_back(deposit.front);
+    }
     if (!grain::write_deposit_profile_csv((folder / "deposit_profile.csv").string(), states_,
                                           deposit, setup_.mean_radius, &error)) {
       throw RunFailure(error);
