@@ -1,4 +1,5 @@
 #include "dem_engine.h"
+#include <array>
 
 #include <algorithm>
 #include <cmath>
@@ -565,30 +566,7 @@ std::string DemEngine::save_state() const {
   ByteWriter out;
   out.put(kCheckpointMagic);
   out.put(step_count_);
-  for (const auto* v : {&x_,
-                        &y_,
-                        &angle_,
-                        &vx_,
-                        &vy_,
-                        &omega_,
-                        &radius_,
-                        &inv_mass_,
-                        &inv_inertia_,
-                        &mass_,
-                        &fx_,
-                        &fy_,
-                        &torque_,
-                        &ext_fx_,
-                        &ext_fy_,
-                        &ext_torque_,
-                        &x_at_build_,
-                        &y_at_build_,
-                        &pair_dashpot_,
-                        &pair_normal_,
-                        &pair_tangential_,
-                        &wall_dashpot_,
-                        &wall_normal_,
-                        &wall_tangential_}) {
+  for (const auto* v : checkpointed_vectors(*this)) {
     out.put_vector(*v);
   }
   out.put<uint64_t>(walls_.size());
@@ -626,30 +604,7 @@ void DemEngine::restore_state(const std::string& bytes) {
     throw std::invalid_argument("DEM restore_state: not a DEM checkpoint");
   }
   step_count_ = in.get<int64_t>();
-  for (auto* v : {&x_,
-                  &y_,
-                  &angle_,
-                  &vx_,
-                  &vy_,
-                  &omega_,
-                  &radius_,
-                  &inv_mass_,
-                  &inv_inertia_,
-                  &mass_,
-                  &fx_,
-                  &fy_,
-                  &torque_,
-                  &ext_fx_,
-                  &ext_fy_,
-                  &ext_torque_,
-                  &x_at_build_,
-                  &y_at_build_,
-                  &pair_dashpot_,
-                  &pair_normal_,
-                  &pair_tangential_,
-                  &wall_dashpot_,
-                  &wall_normal_,
-                  &wall_tangential_}) {
+  for (auto* v : checkpointed_vectors(*this)) {
     in.get_vector(*v);
   }
   walls_.resize(in.get<uint64_t>());

@@ -66,6 +66,35 @@ class DemEngine final : public GrainEngine {
   std::size_t contact_count() const { return active_contacts_; }
 
  private:
+  // Every per-body and per-contact array a checkpoint holds, in file order:
+  // one list for save and restore, so that they cannot drift apart.
+  template <class Self>
+  static auto checkpointed_vectors(Self& self) {
+    return std::array{&self.x_,
+                      &self.y_,
+                      &self.angle_,
+                      &self.vx_,
+                      &self.vy_,
+                      &self.omega_,
+                      &self.radius_,
+                      &self.inv_mass_,
+                      &self.inv_inertia_,
+                      &self.mass_,
+                      &self.fx_,
+                      &self.fy_,
+                      &self.torque_,
+                      &self.ext_fx_,
+                      &self.ext_fy_,
+                      &self.ext_torque_,
+                      &self.x_at_build_,
+                      &self.y_at_build_,
+                      &self.pair_dashpot_,
+                      &self.pair_normal_,
+                      &self.pair_tangential_,
+                      &self.wall_dashpot_,
+                      &self.wall_normal_,
+                      &self.wall_tangential_};
+  }
   void step(double h);
   void reset_forces();            // external load and weight only
   void compute_forces(double h);  // adds the contact forces
