@@ -81,6 +81,9 @@ TEST(MonitorStream, ASubscriberThatNeverReadsDoesNotSlowTheRun) {
   EXPECT_LT(stuck / idle, 1.2);
   // And the publisher itself, at 20 times its default rate with the full field.
   EXPECT_LT(stuck / bare, 1.2);
-  EXPECT_GT(sent_to_stuck, 50u);
+  // Enough frames to overflow the stuck subscriber's queue (one message of
+  // high-water mark and a 4 kB buffer, against ~48 kB frames) many times
+  // over; a quiet machine runs the scene in ~0.6 s, about 50 frames at 100 Hz.
+  EXPECT_GT(sent_to_stuck, 20u);
   EXPECT_LT(stuck_received, sent_to_stuck / 2) << "the subscriber did not fall behind";
 }
