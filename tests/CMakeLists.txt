@@ -25,6 +25,8 @@ foreach(source ${TEST_SOURCES})
     set(area_library cosim_orchestrator)
   endif()
   target_link_libraries(${target} PRIVATE ${area_library} GTest::gtest_main GTest::gmock)
+  # Test doubles shared between areas.
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${target} PRIVATE COSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              COSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(name MATCHES "_long$")

@@ -15,6 +15,7 @@
 #include <zmq.hpp>
 
 #include "bad_input.h"
+#include "failing_service_core.h"
 #include "fluid_service_core.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
@@ -134,24 +135,6 @@ TEST(MonitorStream, LateJoinersGetIncreasingFramesAndTheEnd) {
   EXPECT_LT(frames.size(), static_cast<size_t>(frames.back().total_steps() / 4));
 }
 
-// A fluid service that fails at step 40, as an engine blowing up would.
-class FailingCore : public cosim::ServiceCore {
- public:
-  explicit FailingCore(std::unique_ptr<cosim::ServiceCore> inner) : inner_(std::move(inner)) {}
-  void handle(const cosim::wire::Request& request, cosim::wire::Reply& reply) override {
-    if (request.has_step() && request.step().step() == 40) {
-      reply.Clear();
-      reply.mutable_error()->set_message("fluid service: the fluid became non-finite");
-      reply.mutable_error()->set_fatal(true);
-      return;
-    }
-    inner_->handle(request, reply);
-  }
-
- private:
-  std::unique_ptr<cosim::ServiceCore> inner_;
-};
-
 // A run that fails ends its stream with a final frame that says so and why.
 TEST(MonitorStream, TheFinalFrameOfAFailedRunGivesTheReason) {
   const auto loaded = dam_break(20, 0.5);
@@ -164,8 +147,8 @@ TEST(MonitorStream, TheFinalFrameOfAFailedRunGivesTheReason) {
   const std::string folder = fresh_folder("failed").string();
   auto participants = cosim::make_in_process_participants(loaded, folder);
   participants.fluid = std::make_unique<cosim::coupling::InProcessParticipant>(
-      "fluid",
-      std::make_unique<FailingCore>(std::make_unique<cosim::FluidServiceCore>(loaded, folder)));
+      "fluid", std::make_unique<cosim::test_support::FailingServiceCore>(
+                   std::make_unique<cosim::FluidServiceCore>(loaded, folder), 40));
   cosim::RunOptions run_options{folder, false, &publisher};
   EXPECT_EQ(cosim::run_scene(loaded, participants, run_options), cosim::kExitRunFailure);
   const auto frames = read_until_final(socket, std::chrono::seconds(10));

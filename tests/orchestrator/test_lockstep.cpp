@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bad_input.h"
+#include "failing_service_core.h"
 #include "fluid_service_core.h"
 #include "lockstep.h"
 #include "scene_loader.h"
@@ -92,24 +93,6 @@ TEST(Lockstep, SameSceneTwiceGivesIdenticalProbes) {
   }
 }
 
-// A fluid service that fails at step 5, as an engine blowing up would.
-class FailingCore : public cosim::ServiceCore {
- public:
-  explicit FailingCore(std::unique_ptr<cosim::ServiceCore> inner) : inner_(std::move(inner)) {}
-  void handle(const cosim::wire::Request& request, cosim::wire::Reply& reply) override {
-    if (request.has_step() && request.step().step() == 5) {
-      reply.Clear();
-      reply.mutable_error()->set_message("fluid service: the fluid became non-finite");
-      reply.mutable_error()->set_fatal(true);
-      return;
-    }
-    inner_->handle(request, reply);
-  }
-
- private:
-  std::unique_ptr<cosim::ServiceCore> inner_;
-};
-
 TEST(Lockstep, AFailingServiceStopsTheRunWithExit3AndKeepsOutputsValid) {
   const auto loaded = short_dam_break({"outputs.probe_interval.seconds=0"});
   const fs::path folder = fresh_folder("failure");
@@ -117,8 +100,8 @@ TEST(Lockstep, AFailingServiceStopsTheRunWithExit3AndKeepsOutputsValid) {
   auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
   // Wrap the real fluid core: reach it through a fresh in-process participant.
   participants.fluid = std::make_unique<cosim::coupling::InProcessParticipant>(
-      "fluid", std::make_unique<FailingCore>(
-                   std::make_unique<cosim::FluidServiceCore>(loaded, options.output_folder)));
+      "fluid", std::make_unique<cosim::test_support::FailingServiceCore>(
+                   std::make_unique<cosim::FluidServiceCore>(loaded, options.output_folder), 5));
   EXPECT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitRunFailure);
   const std::string summary = read(folder / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
