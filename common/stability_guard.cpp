@@ -58,8 +58,11 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
     d.smallest_radius = smallest_grain_radius(loaded);
     const double grain_mass =
         grains.material().density() * M_PI * d.smallest_radius * d.smallest_radius;
+    // The same stiffness rule as the DEM engine: a tangential spring acts on
+    // a rolling disc as if 3*k_t stiff (1/m_t = 1/m + r^2/I = 3/m).
+    const double stiffness = std::max(grains.contact().k_n(), 3.0 * grains.contact().k_t());
     d.dem_critical_dt =
-        dem_critical_time_step(grains.contact().k_n(), 0.5 * grain_mass, grains.contact().alpha());
+        dem_critical_time_step(stiffness, 0.5 * grain_mass, grains.contact().alpha());
     d.dem_dt_fraction = grains.dem().has_max_dt_fraction()
                             ? grains.dem().max_dt_fraction()
                             : kGuardThresholds.dem_dt_fraction_default;

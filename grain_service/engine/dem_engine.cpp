@@ -1,12 +1,14 @@
 #include "dem_engine.h"
-#include <array>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+
+#include "stability_guard.h"
 
 namespace cosim::grain {
 
@@ -175,9 +177,7 @@ double DemEngine::critical_time_step() const {
   // roll (1/m_t = 1/m + r^2/I = 3/m for a disc), so it is as stiff as 3*k_t.
   const double tangential = config_.contact.k_t * (config_.lock_rotation ? 1.0 : 3.0);
   const double stiffness = std::max(config_.contact.k_n, tangential);
-  const double omega = std::sqrt(stiffness / reduced);
-  const double alpha = config_.contact.alpha;
-  return 2.0 / omega * (std::sqrt(1.0 + alpha * alpha) - alpha);
+  return cosim::dem_critical_time_step(stiffness, reduced, config_.contact.alpha);
 }
 
 void DemEngine::check_step(double h) const {

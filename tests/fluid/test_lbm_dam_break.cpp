@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "fluid_model.h"
 #include "free_surface_lbm.h"
 #include "lbm_model.h"
+#include "scene_loader.h"
 #include "test_lbm_support.h"
 
 namespace cosim::fluid {
@@ -83,11 +82,8 @@ TEST(LbmDamBreak, TrtConservesMass) {
 // The project's scene (scenes/dam_break.pbtxt: a = h0 = 0.057 m, 60 cells
 // per h0, free-slip walls, TRT + Smagorinsky) run to its end, T = 3, with each operator.
 void expect_scene_conserves_mass(scene::CollisionOperator op) {
-  std::ifstream file(std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt");
-  ASSERT_TRUE(file.good()) << "scenes/dam_break.pbtxt not found";
-  std::stringstream text;
-  text << file.rdbuf();
-  scene::Scene scene = lbm_test::parse_scene(text.str());
+  scene::Scene scene =
+      cosim::parse_scene(std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt", {}).scene;
   scene.mutable_fluid()->mutable_collision()->set_op(op);
   const LatticeUnits units = derive_lattice_units(scene);
   auto model = make_fluid_model(scene, units);

@@ -8,21 +8,17 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "fluid_model.h"
+#include "scene_loader.h"
 #include "test_lbm_support.h"
 
 namespace cosim::fluid {
 namespace {
 
 void expect_tank_stays_at_rest(scene::CollisionOperator op) {
-  std::ifstream file(std::string(COSIM_SOURCE_DIR) + "/scenes/tank_at_rest.pbtxt");
-  ASSERT_TRUE(file.good()) << "scenes/tank_at_rest.pbtxt not found";
-  std::stringstream text;
-  text << file.rdbuf();
-  scene::Scene scene = lbm_test::parse_scene(text.str());
+  scene::Scene scene =
+      cosim::parse_scene(std::string(COSIM_SOURCE_DIR) + "/scenes/tank_at_rest.pbtxt", {}).scene;
   scene.mutable_fluid()->mutable_collision()->set_op(op);
   const LatticeUnits units = derive_lattice_units(scene);
   auto model = make_fluid_model(scene, units);
