@@ -181,8 +181,9 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
                                       fmt(", above the allowed fraction %.3g", d.dem_dt_fraction) +
                                       ". Fix: raise coupling.substeps or set it to 0 (automatic).");
     }
+    // One grain has no neighbour to close a pore with.
     if (d.lattice && d.fluid_gap_cells + 1e-9 < t.min_fluid_gap_cells &&
-        scene.coupling().has_hydraulic_radius_factor()) {
+        scene.coupling().has_hydraulic_radius_factor() && has_several_grains(loaded)) {
       refuse("coupling.hydraulic_radius_factor",
              fmt("kappa = %.3g leaves ", d.hydraulic_radius_factor) +
                  fmt("%.2g fluid cells", d.fluid_gap_cells) +

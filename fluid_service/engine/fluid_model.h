@@ -46,6 +46,28 @@ struct MonitorSample {
 void downsample_cells(const std::vector<double>& fill, const std::vector<uint8_t>& type_codes,
                       int nx, int ny, double dx, int stride, MonitorSample& out);
 
+// A grain as the fluid sees it, SI: centre, velocity, angular velocity
+// (counter-clockwise) and its true radius (the model applies kappa).
+struct SolidBody {
+  double x = 0, y = 0, vx = 0, vy = 0, omega = 0, radius = 0;
+};
+
+// What the fluid does to a grain: force, N/m, and torque, N (N m per m).
+struct BodyLoad {
+  double fx = 0, fy = 0, torque = 0;
+};
+
+// How the fluid couples to grains (scene `coupling`, resolved by the caller).
+struct GrainCoupling {
+  // kappa: the fluid sees discs of radius kappa*r.
+  double hydraulic_radius_factor = 1;
+  // Adds rho_f g pi r^2 (1 - kappa^2) upwards, times the submerged fraction
+  // of the disc, so that a grain's submerged weight is right with kappa < 1.
+  bool buoyancy_correction = true;
+  // Loads averaged over this step and the previous one instead of this step's.
+  bool average_two_steps = false;
+};
+
 class FluidModel {
  public:
   virtual ~FluidModel() = default;
@@ -73,6 +95,14 @@ class FluidModel {
 
   // Fill fraction and cell types down-sampled by stride (>= 1), for monitoring.
   virtual void sample_fields(int stride, MonitorSample& out) const = 0;
+
+  // Grains: the first call places them (the scene's water already has them
+  // inside), later calls move them before the next step(). Models without
+  // grain support throw std::logic_error.
+  virtual void set_grain_coupling(const GrainCoupling& coupling);
+  virtual void set_bodies(const std::vector<SolidBody>& bodies);
+  // Per body, from the last step (zero before the first).
+  virtual void body_loads(std::vector<BodyLoad>& out) const;
 
   // key=value facts for summary.json (lattice size, tau, operator, MLUPS...).
   virtual std::vector<std::pair<std::string, std::string>> summary_facts() const = 0;

@@ -86,10 +86,18 @@ inline double refined_exchange(int class_self, int class_other, double f_in, dou
   }
 }
 
+// One link closed by a grain: the momentum it gave the grain this step.
+struct GrainLinkLoad {
+  int32_t grain;
+  double fx, fy, torque;
+};
+
 struct TileOutput {
   double peak_speed2 = 0;
   double inflow = 0;
+  double grain_wall_mass = 0;  // mass the grains' wall-velocity terms put in
   int64_t updates = 0;
+  std::vector<GrainLinkLoad> grain_links;
   std::vector<int64_t> to_fluid;
   std::vector<int64_t> to_gas;
 };
@@ -120,6 +128,10 @@ class FreeSurfaceLbm final : public LbmEngine {
   int64_t active_cells() const override { return active_cells_; }
   int64_t total_cell_updates() const override { return total_updates_; }
   bool finite() const override { return finite_; }
+  void set_grains(const std::vector<GrainDisc>& grains, bool initial_placement) override;
+  const std::vector<GrainLoad>& grain_loads() const override { return loads_; }
+  double surface_height(int column) const override;
+  double grain_wall_mass() const override { return grain_wall_mass_; }
 
  private:
   size_t index(int x, int y) const { return static_cast<size_t>(y + 1) * width_ + (x + 1); }
@@ -184,6 +196,24 @@ class FreeSurfaceLbm final : public LbmEngine {
   std::pair<double, double> interface_normal(size_t c) const;
   void distribute_excess(size_t c, double excess, bool filled);
 
+  // Offset from grain g's centre to lattice point (px, py), with periodic
+  // edges taken the short way round, and the grain surface's velocity there.
+  struct SurfacePoint {
+    double rx, ry, ux, uy;
+  };
+  SurfacePoint grain_surface(int32_t g, double px, double py) const {
+    const GrainDisc& d = grains_[static_cast<size_t>(g)];
+    double rx = px - d.x, ry = py - d.y;
+    if (periodic_x_) rx -= nx_ * std::round(rx / nx_);
+    if (periodic_y_) ry -= ny_ * std::round(ry / ny_);
+    return {rx, ry, d.vx - d.omega * ry, d.vy + d.omega * rx};
+  }
+  // The distribution arriving at cell c along direction i from grain node
+  // `source` (bounce-back of f_out with the wall-velocity term), and the
+  // momentum that link hands the grain.
+  double grain_link(size_t c, int i, size_t source, double f_out, TileOutput& out) const;
+  void refill_cell(size_t c, int32_t grain);
+
   LbmConfig config_;
   RelaxationParameters relaxation_;
   int nx_, ny_;
@@ -203,6 +233,17 @@ class FreeSurfaceLbm final : public LbmEngine {
   std::vector<TileOutput> tile_out_;
   std::vector<size_t> active_tiles_;
   std::vector<size_t> changed_;
+  // Grains: owner per node (-1 outside grains; periodic ghosts mirror their
+  // partner), the list of grain cells, and the previous owner map (all -1
+  // between calls to set_grains, where it holds the old map for a moment).
+  std::vector<int32_t> owner_;
+  std::vector<int32_t> previous_owner_;
+  std::vector<size_t> grain_cells_;
+  std::vector<size_t> next_grain_cells_;
+  std::vector<GrainDisc> grains_;
+  std::vector<GrainLoad> pending_loads_;  // from covering and refilling, added at the next step
+  std::vector<GrainLoad> loads_;
+  double grain_wall_mass_ = 0;
   int cur_ = 0;
   int64_t steps_ = 0;
   double ledger_ = 0;
@@ -248,6 +289,8 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
   for (auto& buffer : fill_) buffer.assign(cells_, 0.0);
   mass_.assign(cells_, 0.0);
   node_.assign(cells_, kNodeGas);
+  owner_.assign(cells_, -1);
+  previous_owner_.assign(cells_, -1);
   scratch_.assign(cells_, 0);
   tile_liquid_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, 0);
   tile_out_.resize(tile_liquid_.size());
@@ -342,6 +385,7 @@ template <typename Real>
 void FreeSurfaceLbm<Real>::sync_periodic_ghosts(int b) {
   for (const auto& [ghost, partner] : periodic_ghosts_) {
     node_[ghost] = node_[partner];
+    owner_[ghost] = owner_[partner];
     fill_[b][ghost] = fill_[b][partner];
     for (int q = 0; q < kQ; ++q) f_[b][q * cells_ + ghost] = f_[b][q * cells_ + partner];
   }
@@ -583,6 +627,11 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
         f[i] = atmospheric(i, cell_ux, cell_uy, eps_self, normal_y, f_out);
         break;
       }
+      case kNodeGrain: {
+        f[i] = grain_link(c, i, source, f_out, out);
+        if (interface) exchanged += f[i] - f_out;
+        break;
+      }
       case kNodeInlet: {
         // Moving-wall bounce-back (Ladd 1994) at the reference density.
         const double u_wall = inlet_velocity_[cell_y(c)];
@@ -682,6 +731,8 @@ void FreeSurfaceLbm<Real>::run_kernel() {
     TileOutput& out = tile_out_[tile];
     out.peak_speed2 = 0;
     out.inflow = 0;
+    out.grain_wall_mass = 0;
+    out.grain_links.clear();
     out.updates = 0;
     out.to_fluid.clear();
     out.to_gas.clear();
@@ -946,11 +997,25 @@ void FreeSurfaceLbm<Real>::step() {
 
   double peak2 = 0;
   int64_t updates = 0;
+  // Grain loads: covering and refilling (from set_grains), then every link,
+  // summed in tile order so that the result does not depend on threads.
+  loads_.swap(pending_loads_);
+  pending_loads_.assign(loads_.size(), GrainLoad{});
   for (const size_t tile : active_tiles_) {
     const TileOutput& out = tile_out_[tile];
     if (!(out.peak_speed2 <= peak2)) peak2 = out.peak_speed2;
     boundary_inflow_ += out.inflow;
     updates += out.updates;
+    // The wall-velocity terms create or destroy mass; the ledger holds the
+    // opposite, so that the total stays conserved to round-off.
+    grain_wall_mass_ += out.grain_wall_mass;
+    ledger_ -= out.grain_wall_mass;
+    for (const GrainLinkLoad& link : out.grain_links) {
+      GrainLoad& load = loads_[static_cast<size_t>(link.grain)];
+      load.fx += link.fx;
+      load.fy += link.fy;
+      load.torque += link.torque;
+    }
   }
   convert_cells();
   cur_ = 1 - cur_;
@@ -1017,6 +1082,226 @@ void FreeSurfaceLbm<Real>::macroscopic_fields(std::vector<double>& density, std:
       uy[k] = m.uy;
     }
   }
+}
+
+// Moving bounce-back on grain links. Pull streaming: the population arriving
+// at fluid cell c along c_i comes from the grain node c - c_i; it is what c
+// sent towards the grain (f_out, along c_o = -c_i) reflected, plus Ladd's
+// wall-velocity term 6 w_i rho_0 c_i.u_w (rho_0 = 1; the ledger absorbs the
+// mass it makes). The simple scheme puts the wall half-way along the link.
+// The interpolated one (Bouzidi et al. 2001, linear) puts it where the link
+// crosses the circle, at q = |x_f - x_w| / |c_i|:
+//   q < 1/2:  f_i = 2q f_o(x_f) + (1 - 2q) f_o(x_f + c_i) + 6 w_i c_i.u_w
+//   q >= 1/2: f_i = [f_o(x_f) + (2q - 1) f_i(x_f) + 6 w_i c_i.u_w] / (2q)
+// (post-collision values). The link hands the grain the momentum
+// (c_o - u_w) f_o - (c_i - u_w) f_i (Wen et al. 2014): Ladd's momentum
+// exchange plus a correction that makes the force Galilean invariant. Stored
+// values are deviations from the rest weights, which removes the uniform
+// atmospheric pressure rho_A c_s^2 (its link sum vanishes around a closed
+// body anyway): a grain cut by the free surface then feels gauge pressure.
+template <typename Real>
+double FreeSurfaceLbm<Real>::grain_link(size_t c, int i, size_t source, double f_out,
+                                        TileOutput& out) const {
+  const int32_t g = owner_[source];
+  const int o = kOpposite[i];
+  const double cx = cell_x(c) + 0.5, cy = cell_y(c) + 0.5;
+  double q = 0.5;
+  if (config_.grain_boundary == GrainBoundaryScheme::kInterpolatedBounceBack) {
+    // Smallest t in (0, 1] with |x_f + t c_o - X| = R.
+    const GrainDisc& d = grains_[static_cast<size_t>(g)];
+    double px = cx - d.x, py = cy - d.y;
+    if (periodic_x_) px -= nx_ * std::round(px / nx_);
+    if (periodic_y_) py -= ny_ * std::round(py / ny_);
+    const double ex = kCx[o], ey = kCy[o];
+    const double a = ex * ex + ey * ey;
+    const double half_b = ex * px + ey * py;
+    const double cc = px * px + py * py - d.radius * d.radius;
+    const double disc = half_b * half_b - a * cc;
+    if (disc >= 0) q = std::clamp((-half_b - std::sqrt(disc)) / a, 1e-3, 1.0);
+  }
+  const SurfacePoint w = grain_surface(g, cx - q * kCx[i], cy - q * kCy[i]);
+  const double wall_term = 6.0 * kWeight[i] * (kCx[i] * w.ux + kCy[i] * w.uy);
+  double f_in = f_out + wall_term;
+  if (config_.grain_boundary == GrainBoundaryScheme::kInterpolatedBounceBack && q != 0.5) {
+    const int b = cur_;
+    if (q < 0.5) {
+      // Needs the next node away from the wall to be liquid; else simple.
+      const size_t behind = c + offset_[i];
+      if (is_liquid(node_[behind]))
+        f_in = 2.0 * q * f_out + (1.0 - 2.0 * q) * load_shifted(b, o, behind) + wall_term;
+    } else {
+      f_in = (f_out + (2.0 * q - 1.0) * load_shifted(b, i, c) + wall_term) / (2.0 * q);
+    }
+  }
+  out.grain_wall_mass += f_in - f_out;
+  const double fx = -kCx[i] * (f_out + f_in) - w.ux * (f_out - f_in);
+  const double fy = -kCy[i] * (f_out + f_in) - w.uy * (f_out - f_in);
+  out.grain_links.push_back({g, fx, fy, w.rx * fy - w.ry * fx});
+  return f_in;
+}
+
+// A cell a grain has left, with liquid around it: the equilibrium at the
+// grain surface's velocity there, at the mean density of its liquid
+// neighbours, plus the non-equilibrium part of the liquid neighbour that lies
+// furthest out from the grain (Caiazzo 2008 calls this the "equilibrium plus
+// non-equilibrium" refill). Fluid if it has no gas neighbour, else an empty
+// interface cell that the exchange then fills.
+template <typename Real>
+void FreeSurfaceLbm<Real>::refill_cell(size_t c, int32_t grain) {
+  const int b = cur_;
+  double rho = 0;
+  int liquid = 0, gas = 0;
+  size_t donor = 0;
+  double donor_score = -HUGE_VAL;
+  const SurfacePoint w = grain_surface(grain, cell_x(c) + 0.5, cell_y(c) + 0.5);
+  for (int i = 1; i < kQ; ++i) {
+    const int64_t n = resolve(c + offset_[i]);
+    if (n < 0) continue;
+    const size_t nn = static_cast<size_t>(n);
+    const uint8_t k = kind(nn);
+    if (k == kNodeGas) ++gas;
+    if (k != kNodeFluid && k != kNodeInterface) continue;
+    ++liquid;
+    rho += moments(b, nn).rho;
+    // Outward from the grain, fluid before interface.
+    const double score =
+        (kCx[i] * w.rx + kCy[i] * w.ry) / std::sqrt(kCx[i] * kCx[i] + kCy[i] * kCy[i]) +
+        (k == kNodeFluid ? 1e3 : 0.0);
+    if (score > donor_score) {
+      donor_score = score;
+      donor = nn;
+    }
+  }
+  if (liquid == 0) {
+    set_equilibrium(b, c, config_.atmospheric_density, 0, 0, false);
+    mass_[c] = 0;
+    fill_[b][c] = 0;
+    set_kind(c, kNodeGas);
+    return;
+  }
+  rho /= liquid;
+  const CellMoments dm = moments(b, donor);
+  for (int q = 0; q < kQ; ++q) {
+    const double neq =
+        load_shifted(b, q, donor) - (equilibrium(q, dm.rho, dm.ux, dm.uy) - kWeight[q]);
+    store_shifted(b, q, c, equilibrium(q, rho, w.ux, w.uy) - kWeight[q] + neq);
+  }
+  if (gas == 0) {
+    // New fluid: its mass comes from the ledger, and the grain gives it its momentum.
+    const double refilled = moments(b, c).rho;
+    ledger_ -= refilled;
+    mass_[c] = refilled;
+    fill_[b][c] = 1.0;
+    GrainLoad& load = pending_loads_[static_cast<size_t>(grain)];
+    load.fx -= refilled * w.ux;
+    load.fy -= refilled * w.uy;
+    load.torque -= refilled * (w.rx * w.uy - w.ry * w.ux);
+    set_kind(c, kNodeFluid);
+  } else {
+    mass_[c] = 0;
+    fill_[b][c] = 0;
+    set_kind(c, kNodeInterface);
+  }
+}
+
+// Mass of cells a grain covers and creates where it leaves: both go through
+// the ledger. The wall-velocity term of the moving bounce-back is what
+// pushes the displaced water aside (it adds, per step, the mass of the
+// volume the grain sweeps in front of it and removes the same behind), so
+// covered water is removed rather than handed to neighbours, which would
+// count the displacement twice. Fluid cells covered give the grain their
+// momentum (Aidun et al. 1998).
+template <typename Real>
+void FreeSurfaceLbm<Real>::set_grains(const std::vector<GrainDisc>& grains,
+                                      bool initial_placement) {
+  if (!initial_placement && grains.size() != grains_.size())
+    throw std::invalid_argument("the number of grains changed between steps");
+  const int b = cur_;
+  grains_ = grains;
+  pending_loads_.assign(grains_.size(), GrainLoad{});
+  if (loads_.size() != grains_.size()) loads_.assign(grains_.size(), GrainLoad{});
+
+  // New owner map in previous_owner_ (all -1 here), then swap.
+  std::vector<int32_t>& next = previous_owner_;
+  next_grain_cells_.clear();
+  for (size_t g = 0; g < grains_.size(); ++g) {
+    const GrainDisc& d = grains_[g];
+    if (!(d.radius > 0) || !std::isfinite(d.x) || !std::isfinite(d.y))
+      throw std::invalid_argument("grain " + std::to_string(g) +
+                                  " has no finite position or radius");
+    const int x0 = static_cast<int>(std::floor(d.x - d.radius));
+    const int x1 = static_cast<int>(std::ceil(d.x + d.radius));
+    const int y0 = static_cast<int>(std::floor(d.y - d.radius));
+    const int y1 = static_cast<int>(std::ceil(d.y + d.radius));
+    const double r2 = d.radius * d.radius;
+    for (int y = y0; y <= y1; ++y) {
+      int yy = y;
+      if (y < 0 || y >= ny_) {
+        if (!periodic_y_) continue;
+        yy = ((y % ny_) + ny_) % ny_;
+      }
+      const double dy = y + 0.5 - d.y;
+      for (int x = x0; x <= x1; ++x) {
+        const double dx = x + 0.5 - d.x;
+        if (dx * dx + dy * dy >= r2) continue;
+        int xx = x;
+        if (x < 0 || x >= nx_) {
+          if (!periodic_x_) continue;
+          xx = ((x % nx_) + nx_) % nx_;
+        }
+        const size_t c = index(xx, yy);
+        if (kind(c) == kNodeObstacle) continue;
+        if (next[c] < 0) next_grain_cells_.push_back(c);
+        next[c] = static_cast<int32_t>(g);
+      }
+    }
+  }
+  owner_.swap(previous_owner_);          // owner_: new map; previous_owner_: old map
+  grain_cells_.swap(next_grain_cells_);  // next_grain_cells_: old list
+
+  for (const size_t c : grain_cells_) {
+    if (previous_owner_[c] >= 0) continue;  // was grain already
+    const uint8_t k = kind(c);
+    if (k == kNodeFluid || k == kNodeInterface) {
+      const CellMoments m = moments(b, c);
+      const double mass = k == kNodeFluid ? m.rho : mass_[c];
+      if (!initial_placement) {
+        ledger_ += mass;
+        GrainLoad& load = pending_loads_[static_cast<size_t>(owner_[c])];
+        const SurfacePoint w = grain_surface(owner_[c], cell_x(c) + 0.5, cell_y(c) + 0.5);
+        load.fx += mass * m.ux;
+        load.fy += mass * m.uy;
+        load.torque += mass * (w.rx * m.uy - w.ry * m.ux);
+      }
+    }
+    mass_[c] = 0;
+    fill_[b][c] = 0;
+    set_kind(c, kNodeGrain);
+  }
+  for (const size_t c : next_grain_cells_) {
+    if (owner_[c] < 0) refill_cell(c, previous_owner_[c]);
+  }
+  for (const size_t c : next_grain_cells_) previous_owner_[c] = -1;
+
+  for (const size_t c : changed_) {
+    for (int i = 0; i < kQ; ++i) {
+      const int64_t n = resolve(c + offset_[i]);
+      if (n >= 0) refresh_flags(static_cast<size_t>(n));
+    }
+  }
+  changed_.clear();
+}
+
+template <typename Real>
+double FreeSurfaceLbm<Real>::surface_height(int column) const {
+  const int x = std::clamp(column, 0, nx_ - 1);
+  for (int y = ny_ - 1; y >= 0; --y) {
+    const size_t c = index(x, y);
+    const uint8_t k = kind(c);
+    if (k == kNodeFluid) return y + 1.0;
+    if (k == kNodeInterface) return y + std::clamp(fill_[cur_][c], 0.0, 1.0);
+  }
+  return 0.0;
 }
 
 template <typename Real>

@@ -22,10 +22,14 @@ enum class CellType : uint8_t {
   kInterface = 1,
   kFluid = 2,
   kObstacle = 3,  // resting no-slip solid inside the domain
-  kGrain = 4,     // reserved for moving grains (coupling); treated as a resting solid for now
+  kGrain = 4,     // inside a moving grain (see LbmEngine::set_grains)
 };
 
 enum class CollisionKind { kBgk, kTrt };
+// How links that end inside a grain are closed: Ladd's bounce-back with the
+// wall half-way along the link, or Bouzidi's linear interpolation with the
+// wall where the link crosses the circle.
+enum class GrainBoundaryScheme { kSimpleBounceBack, kInterpolatedBounceBack };
 enum class StoragePrecision { kDouble, kFloat };
 
 enum class BoundaryKind {
@@ -56,6 +60,7 @@ struct LbmConfig {
   double conversion_hysteresis = 1e-3;
   // Atmospheric density at the free surface; the hydrostatic initialisation uses it too.
   double atmospheric_density = 1.0;
+  GrainBoundaryScheme grain_boundary = GrainBoundaryScheme::kSimpleBounceBack;
   int threads = 0;  // OpenMP threads; 0 keeps the runtime default
   // Steps with fewer active-tile cells than this run serially: below it the
   // fork-join of the team costs more than it saves on a shared machine.
@@ -68,6 +73,21 @@ struct CellState {
   double mass = 0;  // lattice mass
   double density = 0;
   double ux = 0, uy = 0;
+};
+
+// A disc the fluid flows around, in lattice units: cell (i, j) spans
+// [i, i+1] x [j, j+1], so its centre is at (i + 1/2, j + 1/2).
+struct GrainDisc {
+  double x = 0, y = 0;    // centre
+  double vx = 0, vy = 0;  // cells per step
+  double omega = 0;       // radians per step, counter-clockwise
+  double radius = 0;      // cells: the hydraulic radius the fluid sees
+};
+
+// What the fluid did to one grain over the last step, lattice units: force
+// (momentum per step) and torque about the grain's centre.
+struct GrainLoad {
+  double fx = 0, fy = 0, torque = 0;
 };
 
 class LbmEngine {
@@ -110,6 +130,27 @@ class LbmEngine {
   virtual int64_t active_cells() const = 0;        // liquid + interface cells updated last step
   virtual int64_t total_cell_updates() const = 0;  // summed over all steps
   virtual bool finite() const = 0;
+
+  // Moves the grains to these states before the next step(). Cells whose
+  // centre lies inside a disc become grain cells. Cells a grain leaves are
+  // refilled (liquid neighbours: equilibrium at the grain-surface velocity
+  // plus a neighbour's non-equilibrium part, their mass taken from those
+  // neighbours; no liquid neighbour: gas). Cells a grain covers hand their
+  // liquid mass to their liquid neighbours, which is how a grain raises the
+  // free surface. With initial_placement the covered liquid is removed
+  // instead (the scene's water is given with the grains already in it).
+  // The number and order of grains must stay the same between calls.
+  virtual void set_grains(const std::vector<GrainDisc>& grains, bool initial_placement) = 0;
+  // Per grain, from the last step (momentum exchange with Wen et al.'s 2014
+  // Galilean-invariant correction, plus the momentum of covered and
+  // refilled cells). Zero before the first step.
+  virtual const std::vector<GrainLoad>& grain_loads() const = 0;
+  // Free-surface elevation in a column of cells: the top of the highest
+  // fluid cell, or the highest interface cell's y plus its fill fraction.
+  virtual double surface_height(int column) const = 0;
+  // Mass that moving walls (grain links) put into the fluid so far; the
+  // ledger takes it back, so total_mass() is unaffected.
+  virtual double grain_wall_mass() const = 0;
 };
 
 std::unique_ptr<LbmEngine> make_lbm_engine(const LbmConfig& config, StoragePrecision precision);

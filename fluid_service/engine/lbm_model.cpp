@@ -33,6 +33,16 @@ std::string format_number(double value) {
   return buffer;
 }
 
+// Fraction of a disc's area below a horizontal surface at height `surface`.
+double submerged_fraction(double centre_y, double radius, double surface) {
+  const double depth = std::clamp(surface - (centre_y - radius), 0.0, 2.0 * radius);
+  const double s = radius - depth;  // signed distance from the centre to the surface chord
+  const double segment =
+      radius * radius * std::acos(std::clamp(s / radius, -1.0, 1.0)) -
+      s * std::sqrt(std::max(0.0, radius * radius - s * s));
+  return segment / (M_PI * radius * radius);
+}
+
 class LbmFluidModel final : public FluidModel {
  public:
   LbmFluidModel(const scene::Scene& scene, const LatticeUnits& units)
@@ -48,9 +58,48 @@ class LbmFluidModel final : public FluidModel {
   void step() override {
     const auto start = std::chrono::steady_clock::now();
     engine_->step();
+    if (!discs_.empty()) collect_loads();
     wall_seconds_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
+
+  void set_grain_coupling(const GrainCoupling& coupling) override { coupling_ = coupling; }
+
+  void set_bodies(const std::vector<SolidBody>& bodies) override {
+    const auto start = std::chrono::steady_clock::now();
+    const bool initial = !placed_;
+    if (!initial && bodies.size() != bodies_.size()) {
+      throw std::invalid_argument("the fluid was given " + std::to_string(bodies.size()) +
+                                  " grains, after " + std::to_string(bodies_.size()));
+    }
+    bodies_ = bodies;
+    discs_.resize(bodies.size());
+    const double inv_dx = 1.0 / units_.dx;
+    const double velocity = units_.dt / units_.dx;  // m/s to cells per step
+    for (size_t k = 0; k < bodies.size(); ++k) {
+      const SolidBody& b = bodies[k];
+      GrainDisc& d = discs_[k];
+      d.x = b.x * inv_dx;
+      d.y = b.y * inv_dx;
+      d.vx = b.vx * velocity;
+      d.vy = b.vy * velocity;
+      d.omega = b.omega * units_.dt;
+      d.radius = coupling_.hydraulic_radius_factor * b.radius * inv_dx;
+    }
+    engine_->set_grains(discs_, initial);
+    if (initial) {
+      // The scene's water is given around the grains: the mass they cover
+      // at placement was never water.
+      placed_ = true;
+      initial_lattice_mass_ = engine_->total_mass();
+      loads_.assign(bodies.size(), BodyLoad{});
+      previous_raw_.assign(bodies.size(), BodyLoad{});
+    }
+    wall_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  void body_loads(std::vector<BodyLoad>& out) const override { out = loads_; }
   int64_t step_count() const override { return engine_->step_count(); }
   double dt() const override { return units_.dt; }
   std::string description() const override { return "lbm/" + engine_->description(); }
@@ -202,6 +251,34 @@ class LbmFluidModel final : public FluidModel {
     downsample_cells(engine_->fill_field(), codes, units_.nx, units_.ny, units_.dx, stride, out);
   }
 
+  // Lattice loads to SI, with the buoyancy correction and the optional
+  // two-step average.
+  void collect_loads() {
+    const auto& lattice = engine_->grain_loads();
+    const double force_scale =
+        units_.rho_reference * units_.dx * units_.dx * units_.dx / (units_.dt * units_.dt);
+    const double torque_scale = force_scale * units_.dx;
+    const double kappa = coupling_.hydraulic_radius_factor;
+    for (size_t k = 0; k < bodies_.size(); ++k) {
+      BodyLoad raw{lattice[k].fx * force_scale, lattice[k].fy * force_scale,
+                   lattice[k].torque * torque_scale};
+      if (coupling_.buoyancy_correction && kappa < 1) {
+        const SolidBody& b = bodies_[k];
+        const int column = static_cast<int>(std::floor(b.x / units_.dx));
+        const double surface = units_.metres(engine_->surface_height(column));
+        raw.fy += units_.rho_reference * units_.gravity * M_PI * b.radius * b.radius *
+                  (1.0 - kappa * kappa) * submerged_fraction(b.y, b.radius, surface);
+      }
+      if (coupling_.average_two_steps && engine_->step_count() > 1) {
+        loads_[k] = {0.5 * (raw.fx + previous_raw_[k].fx), 0.5 * (raw.fy + previous_raw_[k].fy),
+                     0.5 * (raw.torque + previous_raw_[k].torque)};
+      } else {
+        loads_[k] = raw;
+      }
+      previous_raw_[k] = raw;
+    }
+  }
+
   std::vector<std::pair<std::string, std::string>> summary_facts() const override {
     const LbmConfig& c = engine_->config();
     const double mass = engine_->total_mass();
@@ -230,6 +307,18 @@ class LbmFluidModel final : public FluidModel {
         {"mass_drift", format_number(drift)},
         {"mass_ledger", format_number(engine_->mass_ledger())},
     };
+    if (placed_) {
+      facts.emplace_back("grains", std::to_string(bodies_.size()));
+      facts.emplace_back("hydraulic_radius_factor",
+                         format_number(coupling_.hydraulic_radius_factor));
+      facts.emplace_back("buoyancy_correction", coupling_.buoyancy_correction ? "true" : "false");
+      facts.emplace_back("grain_boundary",
+                         c.grain_boundary == GrainBoundaryScheme::kInterpolatedBounceBack
+                             ? "interpolated_bounce_back"
+                             : "simple_bounce_back");
+      facts.emplace_back("grain_force", coupling_.average_two_steps ? "average_two_steps" : "hold");
+      facts.emplace_back("grain_wall_mass_lattice", format_number(engine_->grain_wall_mass()));
+    }
     return facts;
   }
 
@@ -238,6 +327,11 @@ class LbmFluidModel final : public FluidModel {
   std::unique_ptr<LbmEngine> engine_;
   double initial_lattice_mass_ = 0;
   double wall_seconds_ = 0;
+  GrainCoupling coupling_;
+  bool placed_ = false;
+  std::vector<SolidBody> bodies_;
+  std::vector<GrainDisc> discs_;
+  std::vector<BodyLoad> loads_, previous_raw_;
 };
 
 }  // namespace
@@ -254,6 +348,8 @@ LbmConfig lbm_config_from_scene(const scene::Scene& scene, const LatticeUnits& u
   c.smagorinsky_constant =
       collision.has_smagorinsky_constant() ? collision.smagorinsky_constant() : 0.1;
   c.gravity = units.g_lattice;
+  if (scene.coupling().boundary() == scene::INTERPOLATED_BOUNCE_BACK)
+    c.grain_boundary = GrainBoundaryScheme::kInterpolatedBounceBack;
   const auto& domain = scene.domain();
   c.left = boundary_of(domain.left());
   c.right = boundary_of(domain.right());

@@ -30,8 +30,16 @@ FluidServiceCore::FluidServiceCore(const LoadedScene& loaded, std::string run_fo
       digest_(scene_digest(loaded.scene)),
       engine_(loaded.scene.fluid().model() == scene::SHALLOW_WATER ? "shallow_water" : "lbm"),
       folder_(std::move(run_folder)),
-      model_(fluid::make_fluid_model(loaded.scene, units_for(loaded.scene))),
-      initial_mass_(model_->diagnostics().total_mass) {}
+      model_(fluid::make_fluid_model(loaded.scene, units_for(loaded.scene))) {
+  if (loaded.scene.has_grains()) {
+    fluid::GrainCoupling coupling;
+    coupling.hydraulic_radius_factor = derive_parameters(loaded).hydraulic_radius_factor;
+    const auto& c = loaded.scene.coupling();
+    coupling.buoyancy_correction = !c.has_buoyancy_correction() || c.buoyancy_correction();
+    coupling.average_two_steps = c.force() == scene::AVERAGE_TWO_STEPS;
+    model_->set_grain_coupling(coupling);
+  }
+}
 
 void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) {
   reply.Clear();
@@ -85,13 +93,36 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
     throw RunFailure("step " + std::to_string(request.step()) + " requested after step " +
                      std::to_string(step_));
   }
-  if (request.bodies().id_size() > 0) {
-    throw RunFailure("grains in the fluid need the coupling layer, which is not built yet");
-  }
   const auto start = std::chrono::steady_clock::now();
+  const auto& map = request.bodies();
+  const bool coupled = map.id_size() > 0;
+  if (coupled) {
+    const int n = map.id_size();
+    if (map.x_size() != n || map.y_size() != n || map.vx_size() != n || map.vy_size() != n ||
+        map.omega_size() != n || map.radius_size() != n) {
+      throw RunFailure("the boundary map's fields have different lengths");
+    }
+    bodies_.resize(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      bodies_[static_cast<size_t>(k)] = {map.x(k),  map.y(k),     map.vx(k),
+                                         map.vy(k), map.omega(k), map.radius(k)};
+    }
+    // Step 0 places the grains; later steps move them before the fluid steps.
+    model_->set_bodies(bodies_);
+  }
   if (request.step() > 0) {
     model_->step();
     step_ = request.step();
+  }
+  if (coupled) {
+    model_->body_loads(loads_);
+    auto* forces = reply.mutable_forces();
+    forces->mutable_id()->Add(map.id().begin(), map.id().end());
+    for (const auto& load : loads_) {
+      forces->add_fx(load.fx);
+      forces->add_fy(load.fy);
+      forces->add_torque(load.torque);
+    }
   }
   write_outputs(request.outputs(), reply);
   // Diagnostics scan the whole lattice, gas included: only with the probes.
@@ -103,7 +134,7 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
     }
     auto* diagnostics = reply.mutable_diagnostics();
     diagnostics->set_total_mass(d.total_mass);
-    diagnostics->set_initial_mass(initial_mass_);
+    diagnostics->set_initial_mass(d.initial_mass);
     diagnostics->set_peak_velocity(d.peak_velocity);
     diagnostics->set_peak_mach(d.peak_mach);
     diagnostics->set_finite(d.finite);

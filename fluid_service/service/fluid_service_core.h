@@ -35,8 +35,9 @@ class FluidServiceCore : public ServiceCore {
   std::unique_ptr<io::PvdSeries> series_;
   std::vector<fluid::ProbeColumn> columns_;
   fluid::MonitorSample sample_;  // reused between monitoring frames
+  std::vector<fluid::SolidBody> bodies_;  // reused every coupled step
+  std::vector<fluid::BodyLoad> loads_;
   int64_t step_ = 0;
-  double initial_mass_ = 0;
   bool failed_ = false;
 };
 

@@ -132,6 +132,7 @@ class LockstepRun {
   const scene::Scene& scene_;
   Participants& participants_;
   RunOptions options_;
+  bool parallel_ = false;  // coupling scheme: Jacobi instead of Gauss-Seidel
   double dt_ = 0;
   double reference_time_ = 1;
   OutputSchedule schedule_;
@@ -216,27 +217,59 @@ void LockstepRun::do_step(int64_t step) {
     request->set_step(step);
     *request->mutable_outputs() = outputs;
   }
-  // Only one participant in the scenes that run so far (the coupling layer
-  // has not landed): the serial and the parallel schemes coincide.
-  if (grain != nullptr) {
+  auto run_grain = [&](bool receive_only) {
     const auto t0 = std::chrono::steady_clock::now();
-    grain->exchange(grain_request_, grain_reply_);
+    if (!receive_only) grain->send(grain_request_);
+    grain->receive(grain_reply_);
     const auto t1 = std::chrono::steady_clock::now();
     check(grain_reply_, *grain, step);
     grain_clock_.total += std::chrono::duration<double>(t1 - t0).count();
     grain_clock_.compute += grain_reply_.step().compute_seconds();
     if (grain_reply_.step().has_diagnostics())
       grain_diagnostics_ = grain_reply_.step().diagnostics();
-  }
-  if (fluid != nullptr) {
+  };
+  auto run_fluid = [&](bool receive_only) {
     const auto t0 = std::chrono::steady_clock::now();
-    fluid->exchange(fluid_request_, fluid_reply_);
+    if (!receive_only) fluid->send(fluid_request_);
+    fluid->receive(fluid_reply_);
     const auto t1 = std::chrono::steady_clock::now();
     check(fluid_reply_, *fluid, step);
     fluid_clock_.total += std::chrono::duration<double>(t1 - t0).count();
     fluid_clock_.compute += fluid_reply_.step().compute_seconds();
     if (fluid_reply_.step().has_diagnostics())
       fluid_diagnostics_ = fluid_reply_.step().diagnostics();
+  };
+  if (fluid != nullptr && grain != nullptr) {
+    // Coupled. The grains advance under the forces of the previous step
+    // (none before step 1). Serial: the fluid then maps the grains' new
+    // states. Parallel: the fluid maps the states of the previous step, so
+    // both compute at once. Step 0 only places the grains, serially.
+    auto* loads = grain_request_.mutable_step()->mutable_loads();
+    if (step > 0) {
+      *loads = fluid_reply_.step().forces();
+    } else {
+      loads->Clear();
+    }
+    auto* bodies = fluid_request_.mutable_step()->mutable_bodies();
+    if (parallel_ && step > 0) {
+      *bodies = grain_reply_.step().bodies();
+      const auto t0 = std::chrono::steady_clock::now();
+      grain->send(grain_request_);
+      fluid->send(fluid_request_);
+      const auto t1 = std::chrono::steady_clock::now();
+      // Each clock counts from the moment both requests were out.
+      grain_clock_.total += std::chrono::duration<double>(t1 - t0).count();
+      run_grain(true);
+      run_fluid(true);
+    } else {
+      run_grain(false);
+      *bodies = grain_reply_.step().bodies();
+      run_fluid(false);
+    }
+  } else if (grain != nullptr) {
+    run_grain(false);
+  } else if (fluid != nullptr) {
+    run_fluid(false);
   }
   if (outputs.probes()) {
     row_.clear();
@@ -309,11 +342,7 @@ int LockstepRun::run() {
                    std::string(scene_.has_fluid() ? "needed" : "not needed") +
                    ", grains: " + std::string(scene_.has_grains() ? "needed" : "not needed") + ")");
   }
-  if (participants_.fluid && participants_.grain) {
-    throw BadInput(loaded_.locate("grains") +
-                   ": grains: grains in water need the fluid-grain coupling layer, which has "
-                   "not landed yet; `cosim check` validates such scenes");
-  }
+  parallel_ = scene_.coupling().scheme() == scene::PARALLEL;
   reference_time_ = reference_time(scene_);
   if (participants_.fluid) {
     handshake(*participants_.fluid,
