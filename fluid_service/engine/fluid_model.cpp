@@ -15,7 +15,9 @@ void FluidModel::set_grain_coupling(const GrainCoupling& /*coupling*/) {
 void FluidModel::set_bodies(const std::vector<SolidBody>& /*bodies*/) {
   throw std::logic_error(description() + " cannot carry grains");
 }
-void FluidModel::body_loads(std::vector<BodyLoad>& out) const { out.clear(); }
+void FluidModel::body_loads(std::vector<BodyLoad>& out) const {
+  out.clear();
+}
 
 void downsample_cells(const std::vector<double>& fill, const std::vector<uint8_t>& type_codes,
                       int nx, int ny, double dx, int stride, MonitorSample& out) {

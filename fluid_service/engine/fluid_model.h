@@ -21,12 +21,12 @@ struct ProbeColumn {
 };
 
 struct FluidDiagnostics {
-  double total_mass = 0;           // kg/m (physical), all liquid incl. excess ledger
-  double initial_mass = 0;         // kg/m at step 0
-  double peak_velocity = 0;        // m/s
-  double peak_mach = 0;            // lattice peak speed over c_s
-  int64_t active_cells = 0;        // liquid + interface cells updated last step
-  bool finite = true;              // false once any NaN/Inf appears
+  double total_mass = 0;     // kg/m (physical), all liquid incl. excess ledger
+  double initial_mass = 0;   // kg/m at step 0
+  double peak_velocity = 0;  // m/s
+  double peak_mach = 0;      // lattice peak speed over c_s
+  int64_t active_cells = 0;  // liquid + interface cells updated last step
+  bool finite = true;        // false once any NaN/Inf appears
 };
 
 // A down-sampled view of the fluid for live monitoring: blocks of stride x

@@ -680,8 +680,22 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
     // tau near 1/2 its density oscillation grows until it blows up. It turns
     // to gas, and its mass goes to the ledger (it has no interface neighbour
     // to receive it) to be placed with the next conversion.
+    // An interface cell with no gas neighbour, whose interface neighbours
+    // have none either, lies inside the liquid (left behind where a grain
+    // passed, for instance). It takes no atmospheric link, so its fluid is
+    // already full; only its mass says otherwise, and that missing mass
+    // would stay as a phantom bubble that floats the surface. It becomes
+    // fluid at any fill, the deficit going to the ledger.
+    bool enclosed = false;
+    if (no_gas && !no_fluid && mass <= 0.9 * m.rho) {
+      enclosed = true;
+      for (int i = 1; i < kQ && enclosed; ++i) {
+        const uint8_t n = node_[c + offset_[i]];
+        if ((n & kKindMask) == kNodeInterface && !(n & kNoGasNeighboursBit)) enclosed = false;
+      }
+    }
     const bool isolated = (node & kIsolatedBit) != 0;
-    if (mass > (1.0 + h) * m.rho || (no_gas && !no_fluid && mass > 0.9 * m.rho))
+    if (mass > (1.0 + h) * m.rho || (no_gas && !no_fluid && mass > 0.9 * m.rho) || enclosed)
       out.to_fluid.push_back(static_cast<int64_t>(c));
     else if (isolated || mass < -h * m.rho || (no_fluid && !no_gas && mass < 0.1 * m.rho))
       out.to_gas.push_back(static_cast<int64_t>(c));

@@ -37,9 +37,8 @@ std::string format_number(double value) {
 double submerged_fraction(double centre_y, double radius, double surface) {
   const double depth = std::clamp(surface - (centre_y - radius), 0.0, 2.0 * radius);
   const double s = radius - depth;  // signed distance from the centre to the surface chord
-  const double segment =
-      radius * radius * std::acos(std::clamp(s / radius, -1.0, 1.0)) -
-      s * std::sqrt(std::max(0.0, radius * radius - s * s));
+  const double segment = radius * radius * std::acos(std::clamp(s / radius, -1.0, 1.0)) -
+                         s * std::sqrt(std::max(0.0, radius * radius - s * s));
   return segment / (M_PI * radius * radius);
 }
 

@@ -1,5 +1,6 @@
 #include "grain_service_core.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -164,6 +165,16 @@ void GrainServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
     };
     add("grains_front", front);
     add("grains_kinetic_energy", energy);
+    // Mean grain velocity: the settling speed of a single grain, the bulk
+    // motion of a column.
+    double vx = 0, vy = 0;
+    for (size_t i = 0; i < states_.size(); ++i) {
+      vx += states_.vx[i];
+      vy += states_.vy[i];
+    }
+    const double count = std::max<double>(1.0, static_cast<double>(states_.size()));
+    add("grains_mean_vx", vx / count);
+    add("grains_mean_vy", vy / count);
     reply.mutable_diagnostics()->set_kinetic_energy(energy);
     reply.mutable_diagnostics()->set_finite(true);
   }

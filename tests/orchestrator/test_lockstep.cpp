@@ -167,7 +167,7 @@ TEST(Lockstep, ADryGrainSceneRunsThroughTheGrainService) {
   ASSERT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitDone);
   const auto rows = lines(read(folder / "probes.csv"));
   ASSERT_GE(rows.size(), 2u);
-  EXPECT_EQ(rows[0], "step,t,T,grains_front,grains_kinetic_energy");
+  EXPECT_EQ(rows[0], "step,t,T,grains_front,grains_kinetic_energy,grains_mean_vx,grains_mean_vy");
   EXPECT_TRUE(fs::exists(folder / "final_state.csv"));
   EXPECT_NE(read(folder / "summary.json").find("\"runout_m\""), std::string::npos);
 }
