@@ -202,8 +202,11 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
     try {
       const auto records = read_grain_file(path);
       for (const auto& g : records) {
-        if (g.x - g.r < 0 || g.x + g.r > domain.length() || g.y - g.r < 0 ||
-            g.y + g.r > domain.height()) {
+        // A compacted sample presses on the walls: an overlap of up to 1% of
+        // the radius is a contact, not a misplaced grain.
+        const double inside = 0.99 * g.r;
+        if (g.x - inside < 0 || g.x + inside > domain.length() || g.y - inside < 0 ||
+            g.y + inside > domain.height()) {
           problems.add("grains.grain_file",
                        "grain " + std::to_string(g.id) + " at (" + Problems::format(g.x) + ", " +
                            Problems::format(g.y) + ") m lies outside the domain");

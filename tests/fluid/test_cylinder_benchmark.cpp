@@ -1,0 +1,20 @@
+// Fixed cylinder in a channel, Schaefer & Turek 2D-1 (issue 5, validation
+// 2), at 10 cells per diameter: the fast variant of
+// test_cylinder_benchmark_long.cpp, which holds the issue's 3% at 20.
+#include "test_cylinder_benchmark.h"
+
+namespace cosim::fluid::cylinder_test {
+namespace {
+
+TEST(CylinderBenchmark, BothClosuresNearTheReferenceAtTenCellsPerDiameter) {
+  const double interpolated =
+      drag_coefficient(GrainBoundaryScheme::kInterpolatedBounceBack, 10) / kReferenceDrag;
+  const double simple =
+      drag_coefficient(GrainBoundaryScheme::kSimpleBounceBack, 10) / kReferenceDrag;
+  // At half the issue's resolution: within 6%.
+  EXPECT_NEAR(interpolated, 1.0, 0.06);
+  EXPECT_NEAR(simple, 1.0, 0.06);
+}
+
+}  // namespace
+}  // namespace cosim::fluid::cylinder_test

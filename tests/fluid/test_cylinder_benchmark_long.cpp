@@ -1,0 +1,23 @@
+// Fixed cylinder in a channel, Schaefer & Turek 2D-1 (issue 5, validation
+// 2) at 20 cells per diameter, the issue's resolution (about 2 minutes on
+// one loaded core per closure, hence the long label).
+#include "test_cylinder_benchmark.h"
+
+namespace cosim::fluid::cylinder_test {
+namespace {
+
+TEST(CylinderBenchmark, InterpolatedBounceBackMeetsSchaeferTurekDrag) {
+  // Issue 5 validation 2: within 3% at 20 cells per diameter or more.
+  EXPECT_NEAR(drag_coefficient(GrainBoundaryScheme::kInterpolatedBounceBack, 20) / kReferenceDrag,
+              1.0, 0.03);
+}
+
+TEST(CylinderBenchmark, SimpleBounceBackDragAtTwentyCellsPerDiameter) {
+  // The staircase moves the wall by up to half a cell; the issue asks for
+  // its error to be reported (measured +1.9%). Bound: 5%.
+  EXPECT_NEAR(drag_coefficient(GrainBoundaryScheme::kSimpleBounceBack, 20) / kReferenceDrag, 1.0,
+              0.05);
+}
+
+}  // namespace
+}  // namespace cosim::fluid::cylinder_test
