@@ -11,7 +11,9 @@
 #include <numbers>
 #include <vector>
 
+#include "fluid_model.h"
 #include "free_surface_lbm.h"
+#include "test_lbm_support.h"
 
 namespace cosim::fluid {
 namespace {
@@ -88,6 +90,58 @@ TEST(GrainBuoyancy, ApproachesTheCircleAsResolutionGrows) {
   EXPECT_NEAR(fine.force_y / fine.circle_force, 1.0, 0.01);
   EXPECT_LT(std::abs(fine.force_y / fine.circle_force - 1),
             std::abs(coarse.force_y / coarse.circle_force - 1));
+}
+
+// Issue 5 validation 5b: with kappa = 0.7 the pressure field buoys only the
+// reduced disc; the buoyancy correction adds rho_f g pi r^2 (1 - kappa^2)
+// and the submerged weight (weight minus hydrodynamic force) must then match
+// that at kappa = 1 within 1%. SI, through the fluid model: a glass disc of
+// r = 2 mm held in a 20 mm deep tank at 10 cells per mm (r = 20 cells, so
+// kappa r = 14 cells and the staircase is under 1%).
+double submerged_weight(double kappa, bool correction) {
+  const scene::Scene scene = lbm_test::parse_scene(R"(
+name: "held_grain"
+domain { length: 0.02 height: 0.025 left { kind: FREE_SLIP } right { kind: FREE_SLIP }
+         bottom { kind: FREE_SLIP } top { kind: FREE_SLIP } }
+fluid { model: LBM density: 1000 kinematic_viscosity: 1e-5 h0: 0.02
+        water { x0: 0 x1: 0.02 y0: 0 y1: 0.02 }
+        resolution { cells_per_reference: 10 reference_length: 0.001 mach: 0.1
+                     peak_velocity: 0.5 }
+        collision { op: TRT } }
+)");
+  const LatticeUnits units = derive_lattice_units(scene);
+  auto model = make_fluid_model(scene, units);
+  GrainCoupling coupling;
+  coupling.hydraulic_radius_factor = kappa;
+  coupling.buoyancy_correction = correction;
+  model->set_grain_coupling(coupling);
+  const double r = 0.002, rho_s = 2500;
+  const SolidBody grain{0.01013, 0.01007, 0, 0, 0, r};
+  model->set_bodies({grain});
+  std::vector<BodyLoad> loads;
+  double fy = 0;
+  const int steps = 600, averaged = 200;
+  for (int s = 0; s < steps; ++s) {
+    model->set_bodies({grain});
+    model->step();
+    model->body_loads(loads);
+    if (s >= steps - averaged) fy += loads[0].fy / averaged;
+  }
+  const double weight = rho_s * units.gravity * std::numbers::pi * r * r;
+  std::printf("kappa %.2f correction %s: hydrodynamic %.6e N/m, submerged weight %.6e N/m\n", kappa,
+              correction ? "on" : "off", fy, weight - fy);
+  return weight - fy;
+}
+
+TEST(GrainBuoyancy, KappaCorrectionRestoresTheSubmergedWeight) {
+  const double full = submerged_weight(1.0, true);
+  const double corrected = submerged_weight(0.7, true);
+  const double uncorrected = submerged_weight(0.7, false);
+  // Issue 5 validation 5b: within 1% of kappa = 1.
+  EXPECT_NEAR(corrected / full, 1.0, 0.01);
+  // Without the correction the grain is too heavy by rho_f g pi r^2 (1 - kappa^2),
+  // 51% of its buoyancy: about 34% of this submerged weight.
+  EXPECT_GT(uncorrected / full, 1.25);
 }
 
 }  // namespace
