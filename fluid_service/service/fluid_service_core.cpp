@@ -36,7 +36,7 @@ FluidServiceCore::FluidServiceCore(const LoadedScene& loaded, std::string run_fo
     coupling.hydraulic_radius_factor = derive_parameters(loaded).hydraulic_radius_factor;
     const auto& c = loaded.scene.coupling();
     coupling.buoyancy_correction = !c.has_buoyancy_correction() || c.buoyancy_correction();
-    coupling.average_two_steps = c.force() == scene::AVERAGE_TWO_STEPS;
+    coupling.average_two_steps = c.force() != scene::HOLD;
     model_->set_grain_coupling(coupling);
   }
 }
