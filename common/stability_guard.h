@@ -40,6 +40,12 @@ struct GuardThresholds {
   int min_cells_per_side = 4;
   // Memory above which a scene is refused (bytes), to fail before allocating.
   double memory_error_bytes = 16.0 * 1024 * 1024 * 1024;
+  // The runtime detector: a run stops when a cell's speed exceeds this Mach
+  // number (or its density or velocity is not finite, or its density <= 0).
+  double runtime_max_mach = 0.5;
+  // Steps between two full scans of the lattice (negative densities show in
+  // no speed); the peak speed is checked every step.
+  int runtime_scan_interval = 50;
 };
 
 inline constexpr GuardThresholds kGuardThresholds{};

@@ -211,6 +211,9 @@ class FreeSurfaceLbm final : public LbmEngine {
   int64_t active_cells_ = 0;
   int64_t total_updates_ = 0;
   bool finite_ = true;
+
+ public:
+  HealthIssue first_unhealthy_cell(double max_mach) const override;
 };
 
 template <typename Real>
@@ -1051,6 +1054,48 @@ double FreeSurfaceLbm<Real>::total_mass() const {
   double total = ledger_;
   for (const double s : tile_sum) total += s;
   return total;
+}
+
+template <typename Real>
+LbmEngine::HealthIssue FreeSurfaceLbm<Real>::first_unhealthy_cell(double max_mach) const {
+  HealthIssue issue;
+  issue.step = steps_;
+  const double max_speed2 = max_mach * max_mach / 3.0;
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const size_t c = index(x, y);
+      if (!is_liquid(node_[c])) continue;
+      const CellMoments m = moments(cur_, c);
+      const double speed2 = m.ux * m.ux + m.uy * m.uy;
+      const char* quantity = nullptr;
+      double value = 0;
+      if (!std::isfinite(m.rho)) {
+        quantity = "density";
+        value = m.rho;
+      } else if (!std::isfinite(speed2)) {
+        quantity = "velocity";
+        value = std::sqrt(speed2);
+      } else if (kind(c) == kNodeInterface && !std::isfinite(mass_[c])) {
+        quantity = "mass";
+        value = mass_[c];
+      } else if (m.rho <= 0) {
+        quantity = "density";
+        value = m.rho;
+      } else if (speed2 > max_speed2) {
+        quantity = "mach";
+        value = std::sqrt(3.0 * speed2);
+      }
+      if (quantity != nullptr) {
+        issue.found = true;
+        issue.x = x;
+        issue.y = y;
+        issue.quantity = quantity;
+        issue.value = value;
+        return issue;
+      }
+    }
+  }
+  return issue;
 }
 
 }  // namespace

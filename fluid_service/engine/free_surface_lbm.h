@@ -110,6 +110,20 @@ class LbmEngine {
   virtual int64_t active_cells() const = 0;        // liquid + interface cells updated last step
   virtual int64_t total_cell_updates() const = 0;  // summed over all steps
   virtual bool finite() const = 0;
+
+  // The runtime detector (issue 9): the first unhealthy liquid or interface
+  // cell, scanning rows from the bed up and x fastest. Unhealthy: a
+  // non-finite density, velocity or interface mass, a density <= 0, or a
+  // speed above max_mach * c_s (c_s = 1/sqrt(3)). A full scan of the lattice;
+  // call it when peak_speed() trips, and every few tens of steps.
+  struct HealthIssue {
+    bool found = false;
+    int64_t step = 0;      // step_count() at the scan
+    int x = -1, y = -1;    // cell
+    std::string quantity;  // "density", "velocity", "mass" or "mach"
+    double value = 0;      // the offending value (density, speed, mass or Mach)
+  };
+  virtual HealthIssue first_unhealthy_cell(double max_mach) const = 0;
 };
 
 std::unique_ptr<LbmEngine> make_lbm_engine(const LbmConfig& config, StoragePrecision precision);

@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "bad_input.h"
 #include "io/png_image.h"
 #include "io/vtk.h"
+#include "stability_guard.h"
 
 namespace cosim::fluid {
 namespace {
@@ -50,6 +52,7 @@ class LbmFluidModel final : public FluidModel {
     engine_->step();
     wall_seconds_ +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    check_health();
   }
   int64_t step_count() const override { return engine_->step_count(); }
   double dt() const override { return units_.dt; }
@@ -234,6 +237,41 @@ class LbmFluidModel final : public FluidModel {
   }
 
  private:
+  // The runtime detector (issue 9). The peak speed comes with every step (a
+  // NaN shows as inf); a full scan runs when it trips and every
+  // runtime_scan_interval steps, since a negative density shows in no speed.
+  // Throws RunFailure naming the step, the cell and the quantity.
+  void check_health() const {
+    const double max_mach = kGuardThresholds.runtime_max_mach;
+    const int64_t step = engine_->step_count();
+    const bool tripped =
+        !(engine_->peak_speed() * std::sqrt(3.0) <= max_mach) || !engine_->finite();
+    if (!tripped && step % kGuardThresholds.runtime_scan_interval != 0) return;
+    const LbmEngine::HealthIssue issue = engine_->first_unhealthy_cell(max_mach);
+    char where[160];
+    std::snprintf(where, sizeof where, "the fluid became unstable at step %lld (t = %.6g s): ",
+                  static_cast<long long>(step), static_cast<double>(step) * units_.dt);
+    if (!issue.found) {
+      if (engine_->finite()) return;  // the peak speed is that of the collision, a moment earlier
+      throw RunFailure(std::string(where) + "the mass ledger is not finite (" +
+                       format_number(engine_->mass_ledger()) + ")");
+    }
+    char cell[160];
+    std::snprintf(cell, sizeof cell, "cell (x, y) = (%d, %d) at (%.6g m, %.6g m): ", issue.x,
+                  issue.y, units_.metres(issue.x + 0.5), units_.metres(issue.y + 0.5));
+    std::string what;
+    if (issue.quantity == "mach") {
+      what = "Mach number " + format_number(issue.value) + " above " + format_number(max_mach);
+    } else if (std::isfinite(issue.value)) {
+      what = issue.quantity + " " + format_number(issue.value) + " (lattice units) is not positive";
+    } else {
+      what = issue.quantity + " is not finite (" + format_number(issue.value) + ")";
+    }
+    throw RunFailure(std::string(where) + cell + what +
+                     ". Fix: lower fluid.resolution.mach, raise the viscosity, or use TRT with "
+                     "fluid.collision.smagorinsky (see docs/stability.md)");
+  }
+
   LatticeUnits units_;
   std::unique_ptr<LbmEngine> engine_;
   double initial_lattice_mass_ = 0;
