@@ -147,7 +147,8 @@ inline DemPoint dem_point(double dt_fraction, double restitution, const DemMapOp
         static_cast<int64_t>(std::ceil(o.pile_periods * 2 * std::numbers::pi / omega_pair / dt));
     grain::BodyStates s;
     double peak = 0;
-    for (int64_t i = 0; i < steps && !unstable; ++i) {
+    bool column_failed = false;
+    for (int64_t i = 0; i < steps && !column_failed; ++i) {
       engine->advance(dt, 1);
       if (i % 16 != 0 && i != steps - 1) continue;
       engine->read_states(s);
@@ -160,14 +161,13 @@ inline DemPoint dem_point(double dt_fraction, double restitution, const DemMapOp
       }
       if (!std::isfinite(kinetic)) lost = true;
       peak = std::max(peak, kinetic);
-      if (lost) {
-        unstable = true;
-        p.reason = "the column left its place";
-      } else if (kinetic > e0) {
-        unstable = true;
-        p.reason = "the column gained energy";
+      if (lost || kinetic > e0) {
+        column_failed = true;
+        if (!p.reason.empty()) p.reason += "; ";
+        p.reason += lost ? "the column left its place" : "the column gained energy";
       }
     }
+    unstable = unstable || column_failed;
     p.pile_energy_ratio = peak / e0;
   }
   if (unstable) {

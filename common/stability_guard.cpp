@@ -131,22 +131,48 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
     const std::string op = std::string(bgk ? "BGK" : "TRT") + (subgrid ? "+Smagorinsky" : "");
     const std::string tau_text =
         fmt("tau = %.6g", u.tau) + " (tau - 1/2 = " + fmt("%.3g", margin) + ") for " + op;
+    // Acoustic scaling: tau - 1/2 = 3 nu Ma c_s / (U dx) grows in proportion
+    // to the Mach number and to the cells per reference length.
+    const double mach_limit = subgrid && bgk ? t.bgk_subgrid_mach_error : t.mach_error;
+    auto margin_alternatives = [&](double wanted) {
+      const double scale = margin > 0 ? wanted / margin : HUGE_VAL;
+      const double cells = scene.fluid().resolution().cells_per_reference();
+      std::string text =
+          " Fix: switch on fluid.collision.smagorinsky with op TRT (stable to Mach " +
+          fmt("%.2g", t.mach_error) + " in the maps)";
+      if (std::isfinite(scale) && u.mach * scale <= mach_limit)
+        text += fmt(", or raise fluid.resolution.mach to %.3g", u.mach * scale);
+      if (std::isfinite(scale))
+        text += fmt(", or refine to fluid.resolution.cells_per_reference >= %.0f",
+                    std::ceil(cells * scale));
+      text += fmt(", or raise fluid.kinematic_viscosity to %.3g m^2/s",
+                  scene.fluid().kinematic_viscosity() * scale);
+      if (!bgk && !subgrid)
+        text += fmt(" (BGK needs only tau - 1/2 > %.3g)", t.bgk_tau_margin_error);
+      return text + " (docs/stability.md).";
+    };
     if (margin <= margin_error) {
       refuse("fluid.kinematic_viscosity",
              tau_text + " is below the stable margin " + fmt("%.3g", margin_error) +
-                 ". Fix: switch on fluid.collision.smagorinsky, use TRT, coarsen the time step "
-                 "(raise fluid.resolution.mach), refine less, or raise the viscosity.");
+                 " of the stability maps." +
+                 (subgrid ? std::string(" Fix: the molecular tau must exceed 1/2: raise "
+                                        "fluid.kinematic_viscosity or fluid.resolution.mach.")
+                          : margin_alternatives(2.0 * margin_error)));
     } else if (margin < margin_warning) {
       warn("fluid.kinematic_viscosity",
            tau_text + " is close to 1/2 (margin " + fmt("%.3g", margin_warning) +
                "); expect noise." +
                (subgrid ? std::string(" Raise the Mach number or the viscosity if it shows.")
-                        : std::string(" Fix: switch on fluid.collision.smagorinsky.")));
+                        : margin_alternatives(margin_warning)));
     }
-    if (u.mach > t.mach_error) {
-      refuse("fluid.resolution.mach", fmt("peak Mach %.3g", u.mach) + " exceeds " +
-                                          fmt("%.2g", t.mach_error) +
-                                          ". Fix: lower fluid.resolution.mach.");
+    if (u.mach > mach_limit) {
+      refuse("fluid.resolution.mach",
+             fmt("peak Mach %.3g", u.mach) + " exceeds " + fmt("%.2g", mach_limit) + " for " + op +
+                 ", beyond which the stability maps blow up. Fix: lower fluid.resolution.mach to " +
+                 fmt("%.2g", std::min(mach_limit, t.mach_warning)) +
+                 (subgrid && bgk ? fmt(", or use op TRT (stable to Mach %.2g)", t.mach_error)
+                                 : std::string()) +
+                 ".");
     } else if (u.mach > t.mach_warning) {
       warn("fluid.resolution.mach", fmt("peak Mach %.3g", u.mach) + " exceeds " +
                                         fmt("%.2g", t.mach_warning) +
@@ -174,6 +200,20 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
     }
   }
   if (d.has_grains) {
+    if (d.dem_dt_fraction > t.dem_dt_fraction_error) {
+      refuse("grains.dem.max_dt_fraction",
+             fmt("a DEM step of %.3g of the critical step", d.dem_dt_fraction) +
+                 fmt(" is allowed, above %.2g", t.dem_dt_fraction_error) +
+                 ", beyond which the DEM stability map blows up (resting contacts gain energy). "
+                 "Fix: set grains.dem.max_dt_fraction to " +
+                 fmt("%.2g", t.dem_dt_fraction_default) + " (the default) or at most " +
+                 fmt("%.2g.", t.dem_dt_fraction_error));
+    } else if (d.dem_dt > t.dem_dt_fraction_warning * d.dem_critical_dt * (1 + 1e-12)) {
+      warn("grains.dem.max_dt_fraction",
+           fmt("the DEM step is %.3g of the critical step", d.dem_dt / d.dem_critical_dt) +
+               fmt("; above %.2g the restitution error of the map exceeds 10%%",
+                   t.dem_dt_fraction_warning));
+    }
     if (d.dem_dt > d.dem_dt_fraction * d.dem_critical_dt * (1 + 1e-12)) {
       refuse("coupling.substeps", fmt("the DEM step %.3g s", d.dem_dt) +
                                       fmt(" is %.3g", d.dem_dt / d.dem_critical_dt) +

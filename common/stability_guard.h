@@ -2,8 +2,8 @@
 // region where the methods are known to work, and says how to fix it.
 //
 // Every threshold lives in kGuardThresholds below, with the reason for it.
-// Later work (the stability maps) charts where the methods really fail and
-// adjusts this table; docs/stability.md mirrors it.
+// The stability maps (docs/stability.md, issue 9) chart where the methods
+// really fail and set this table; docs/stability.md mirrors it.
 #pragma once
 
 #include <optional>
@@ -15,24 +15,44 @@
 
 namespace cosim {
 
+// The numbers come from the stability maps of docs/stability.md (issue 9):
+// bench_fluid_stability_map (decaying shear wave; dry dam break at 32 and 64
+// cells per h0) and bench_grain_stability_map. The refusals cover every
+// point the maps show unstable, with one grid step (a factor 3 in tau - 1/2)
+// of margin where the maps allow it; warnings mark where they show errors
+// above 10%.
 struct GuardThresholds {
-  // tau - 1/2 margins, per operator, without a subgrid model.
-  double bgk_tau_margin_warning = 0.05;
-  double bgk_tau_margin_error = 0.01;
-  double trt_tau_margin_warning = 0.01;
-  double trt_tau_margin_error = 0.0005;
+  // tau - 1/2 margins, per operator, without a subgrid model. The dam break
+  // blows up with BGK at tau - 1/2 <= 3e-4 from Mach 0.25 (64 cells per h0),
+  // and with TRT (magic 1/4) at tau - 1/2 <= 1e-3 from Mach 0.1 and <= 3e-3
+  // at Mach 0.3: near 1/2 its odd rate omega- = 1/(1/2 + 1/4/(tau - 1/2))
+  // all but stops relaxing, which the free surface does not survive.
+  double bgk_tau_margin_warning = 0.003;
+  double bgk_tau_margin_error = 0.001;
+  double trt_tau_margin_warning = 0.03;
+  double trt_tau_margin_error = 0.01;
   // With Smagorinsky the effective tau grows with the local strain rate, so
-  // only the molecular tau must stay above 1/2.
+  // only the molecular tau must stay above 1/2 (both operators are stable
+  // down to tau - 1/2 = 1e-4 below their Mach limits).
   double subgrid_tau_margin_warning = 1e-4;
   double subgrid_tau_margin_error = 0.0;
-  // Peak Mach number on the expected peak speed (compressibility error ~ Ma^2).
+  // Peak Mach number on the expected peak speed (compressibility error ~
+  // Ma^2). TRT + Smagorinsky holds to Mach 0.3 and blows up from 0.4; BGK +
+  // Smagorinsky blows up at Mach 0.3 (64 cells per h0) and holds to 0.25;
+  // the plain operators hold to 0.3 above their tau margins.
   double mach_warning = 0.1;
   double mach_error = 0.3;
+  double bgk_subgrid_mach_error = 0.25;
   // Hydrostatic density variation 3*g*h over the reference depth (lattice units).
   double hydrostatic_warning = 0.01;
   double hydrostatic_error = 0.03;
-  // DEM: default largest step as a fraction of the critical step.
+  // DEM, as fractions of the critical step: the default largest step; the
+  // map's restitution error stays within 10% up to 0.2 (warning above), and
+  // nothing blows up up to 0.3 (refusal above; the first blow-up is at 0.5,
+  // restitution 0.1, a resting column gaining energy).
   double dem_dt_fraction_default = 0.1;
+  double dem_dt_fraction_warning = 0.2;
+  double dem_dt_fraction_error = 0.3;
   // Fluid nodes (cell widths) between two touching grains after the
   // hydraulic-radius reduction; 2D pores do not percolate below this.
   double min_fluid_gap_cells = 2.0;

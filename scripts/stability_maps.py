@@ -4,9 +4,9 @@
     scripts/stability_maps.py [--build DIR] [--plot-only]
 
 Runs build/bench/bench_fluid_stability_map (shear wave; dry dam break at 32
-cells per h0) and build/bench/bench_grain_stability_map, writes their CSVs to
-docs/figures/stability_{shear_wave,dam_break,dem}.csv and charts them as
-docs/figures/stability_{shear_wave,dam_break,dem}.png, with the stability
+and 64 cells per h0) and build/bench/bench_grain_stability_map, writes their
+CSVs to docs/figures/stability_{shear_wave,dam_break_32,dam_break_64,dem}.csv
+and charts each as the .png of the same name, with the stability
 guard's refusal lines read from common/stability_guard.h (kGuardThresholds).
 --plot-only redraws from the committed CSVs.
 """
@@ -45,7 +45,9 @@ def run_tools(build):
     runs = [
         [fluid, "--flow", "shear_wave", "--out", os.path.join(FIGURES, "stability_shear_wave.csv")],
         [fluid, "--flow", "dam_break", "--cells", "32", "--scene", scene, "--out",
-         os.path.join(FIGURES, "stability_dam_break.csv")],
+         os.path.join(FIGURES, "stability_dam_break_32.csv")],
+        [fluid, "--flow", "dam_break", "--cells", "64", "--scene", scene, "--out",
+         os.path.join(FIGURES, "stability_dam_break_64.csv")],
         [os.path.join(bench, "bench_grain_stability_map"), "--out",
          os.path.join(FIGURES, "stability_dem.csv")],
     ]
@@ -79,7 +81,9 @@ def chart_fluid(flow, title, guard):
             margin = guard["trt_tau_margin_error"]
         if margin > 0:
             ax.axvspan(1e-5, margin, color="grey", alpha=0.18, lw=0)
-        ax.axhspan(guard["mach_error"], 2.0, color="grey", alpha=0.18, lw=0)
+        mach_limit = guard["bgk_subgrid_mach_error"] if op == "BGK+Smagorinsky" else \
+            guard["mach_error"]
+        ax.axhspan(mach_limit, 2.0, color="grey", alpha=0.18, lw=0)
         ax.set_xscale("log")
         ax.set_xlim(5e-5, 2)
         ax.set_ylim(0, 1.08)
@@ -102,7 +106,7 @@ def chart_fluid(flow, title, guard):
 
 def chart_dem(guard):
     rows = list(csv.DictReader(open(os.path.join(FIGURES, "stability_dem.csv"))))
-    fig, ax = plt.subplots(figsize=(7.5, 5))
+    fig, ax = plt.subplots(figsize=(7.5, 5.4))
     for verdict in ("stable", "inaccurate", "unstable"):
         xs = [float(r["dt_fraction"]) for r in rows if r["verdict"] == verdict]
         ys = [float(r["restitution"]) for r in rows if r["verdict"] == verdict]
@@ -119,7 +123,8 @@ def chart_dem(guard):
     ax.grid(alpha=0.3, which="both")
     handles = legend_handles() + [plt.Rectangle((0, 0), 1, 1, color="grey", alpha=0.18,
                                                 label="refused by the guard")]
-    ax.legend(handles=handles, loc="lower left", fontsize=8)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4,
+              fontsize=8, frameon=False)
     ax.set_title("DEM: binary collision and resting column (custom engine)")
     fig.tight_layout()
     out = os.path.join(FIGURES, "stability_dem.png")
@@ -140,8 +145,9 @@ def main():
     guard = guard_thresholds()
     chart_fluid("shear_wave", "Decaying shear wave, periodic 16 x 32 (error: decay rate "
                 "against exp(-nu k^2 t))", guard)
-    chart_fluid("dam_break", "Dry dam break, 32 cells per h0, to T = 2 (error: front "
-                "against TRT+Smagorinsky water at Mach 0.05)", guard)
+    for cells in (32, 64):
+        chart_fluid("dam_break_%d" % cells, "Dry dam break, %d cells per h0, to T = 2 (error: "
+                    "front against TRT+Smagorinsky water at Mach 0.05)" % cells, guard)
     chart_dem(guard)
     return 0
 
