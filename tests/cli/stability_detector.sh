@@ -9,12 +9,17 @@
 # fluid.h0 a quarter of the real column (0.057 m of water, h0 = 0.0143 m) at
 # Mach 0.25. The guard sizes the time step for a front at 2 sqrt(g h0); the
 # front of the real column runs about twice as fast and passes Mach 0.5
-# near T = 1.8 (about 250 steps at 10 cells per h0).
+# near T = 1.8 (about 250 steps at 10 cells per h0; the tank is cut to
+# 0.2 m, which the front does not reach by then).
 set -u
 source "$(dirname "$0")/cosim_common.bash"
 
 unstable=(--set fluid.h0=0.0143 --set fluid.resolution.mach=0.25
-  --set fluid.resolution.cells_per_reference=10 --set outputs.field_interval.T=100)
+  --set fluid.resolution.cells_per_reference=10 --set outputs.field_interval.T=100
+  --set domain.length=0.2)
+# One OpenMP thread: the lattice is small, and on a loaded machine a team of
+# two spinning at every probe step (total_mass) made this run 20 times slower.
+export OMP_NUM_THREADS=1
 
 check_unstable_run() {  # label, launcher arguments...
   local label="$1" out="$work/$1" code=0
