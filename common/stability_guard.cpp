@@ -178,6 +178,31 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
                                         fmt("%.2g", t.mach_warning) +
                                         "; compressibility errors grow as Ma^2.");
     }
+    // The time step trusts the expected peak speed. Water above h0 falls
+    // faster than 2 sqrt(g h0), and an inlet may be faster than the peak
+    // speed: the run then exceeds its Mach number, which only the runtime
+    // detector (Mach 0.5) catches.
+    if (!scene.fluid().resolution().has_peak_velocity()) {
+      double top = 0;
+      for (const auto& box : scene.fluid().water()) top = std::max(top, box.y1());
+      const double h0 = scene.fluid().h0();
+      if (top > (1.0 + t.water_above_h0_warning) * h0) {
+        warn("fluid.h0",
+             fmt("the water reaches %.4g m", top) + fmt(", above h0 = %.4g m", h0) +
+                 ": its front can run faster than the expected peak speed 2 sqrt(g h0), " +
+                 fmt("up to Mach %.2g", u.mach * std::sqrt(top / h0)) +
+                 ". Fix: set fluid.h0 to the water depth or fluid.resolution.peak_velocity.");
+      }
+    }
+    if (scene.domain().left().kind() == scene::VELOCITY_INLET &&
+        std::fabs(scene.domain().left().velocity()) > u.peak_velocity) {
+      warn("domain.left.velocity",
+           fmt("the inlet velocity %.4g m/s", std::fabs(scene.domain().left().velocity())) +
+               fmt(" exceeds the expected peak speed %.4g m/s", u.peak_velocity) +
+               fmt(" (Mach %.2g at the inlet)",
+                   u.mach * std::fabs(scene.domain().left().velocity()) / u.peak_velocity) +
+               ". Fix: set fluid.resolution.peak_velocity.");
+    }
     if (u.hydrostatic_variation > t.hydrostatic_error) {
       refuse("fluid.resolution.mach",
              fmt("hydrostatic density variation %.3g%%", 100 * u.hydrostatic_variation) +

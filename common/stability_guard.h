@@ -43,6 +43,9 @@ struct GuardThresholds {
   double mach_warning = 0.1;
   double mach_error = 0.3;
   double bgk_subgrid_mach_error = 0.25;
+  // Water deeper than h0 by more than this fraction: a warning (the front
+  // can outrun 2 sqrt(g h0) and the Mach number the time step was sized for).
+  double water_above_h0_warning = 0.05;
   // Hydrostatic density variation 3*g*h over the reference depth (lattice units).
   double hydrostatic_warning = 0.01;
   double hydrostatic_error = 0.03;

@@ -169,5 +169,24 @@ TEST(StabilityGuardMaps, TauRefusalOffersAlternativesThatPass) {
   }
 }
 
+TEST(StabilityGuardMaps, WarnsWhenTheWaterRunsFasterThanTheTimeStepAssumes) {
+  // The scene of tests/cli/stability_detector.sh: h0 a quarter of the water
+  // column. It passes (the guard sizes dt on h0) but is warned about: the
+  // front may reach Mach 0.25 sqrt(4) = 0.5.
+  const std::string path = std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt";
+  const LoadedScene loaded = parse_scene(path, {"fluid.h0=0.01425", "fluid.resolution.mach=0.25",
+                                                "fluid.resolution.cells_per_reference=10"});
+  const GuardReport report = run_stability_guard(loaded);
+  EXPECT_TRUE(report.errors.empty());
+  bool warned = false;
+  for (const auto& w : report.warnings)
+    warned |=
+        w.find("fluid.h0") != std::string::npos && w.find("up to Mach 0.5") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // The scene as written (h0 = the water depth) is not warned about.
+  for (const auto& w : run_stability_guard(parse_scene(path, {})).warnings)
+    EXPECT_EQ(w.find("fluid.h0"), std::string::npos) << w;
+}
+
 }  // namespace
 }  // namespace cosim
