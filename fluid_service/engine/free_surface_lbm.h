@@ -133,12 +133,14 @@ class LbmEngine {
 
   // Moves the grains to these states before the next step(). Cells whose
   // centre lies inside a disc become grain cells. Cells a grain leaves are
-  // refilled (liquid neighbours: equilibrium at the grain-surface velocity
-  // plus a neighbour's non-equilibrium part, their mass taken from those
-  // neighbours; no liquid neighbour: gas). Cells a grain covers hand their
-  // liquid mass to their liquid neighbours, which is how a grain raises the
-  // free surface. With initial_placement the covered liquid is removed
-  // instead (the scene's water is given with the grains already in it).
+  // refilled: with liquid around, equilibrium at the grain-surface velocity
+  // plus a neighbour's non-equilibrium part (fluid, or an empty interface
+  // cell if gas is next to it); with none, gas. The mass of covered cells
+  // goes to the ledger and refilled cells take theirs from it: the
+  // wall-velocity term of the moving bounce-back is what pushes the
+  // displaced water aside and raises the free surface (see the .cpp). With
+  // initial_placement covered liquid is simply removed (the scene's water
+  // is given with the grains already in it).
   // The number and order of grains must stay the same between calls.
   virtual void set_grains(const std::vector<GrainDisc>& grains, bool initial_placement) = 0;
   // Per grain, from the last step (momentum exchange with Wen et al.'s 2014
@@ -151,6 +153,20 @@ class LbmEngine {
   // Mass that moving walls (grain links) put into the fluid so far; the
   // ledger takes it back, so total_mass() is unaffected.
   virtual double grain_wall_mass() const = 0;
+
+  // The runtime detector (issue 9): the first unhealthy liquid or interface
+  // cell, scanning rows from the bed up and x fastest. Unhealthy: a
+  // non-finite density, velocity or interface mass, a density <= 0, or a
+  // speed above max_mach * c_s (c_s = 1/sqrt(3)). A full scan of the lattice;
+  // call it when peak_speed() trips, and every few tens of steps.
+  struct HealthIssue {
+    bool found = false;
+    int64_t step = 0;      // step_count() at the scan
+    int x = -1, y = -1;    // cell
+    std::string quantity;  // "density", "velocity", "mass" or "mach"
+    double value = 0;      // the offending value (density, speed, mass or Mach)
+  };
+  virtual HealthIssue first_unhealthy_cell(double max_mach) const = 0;
 };
 
 std::unique_ptr<LbmEngine> make_lbm_engine(const LbmConfig& config, StoragePrecision precision);
