@@ -299,6 +299,12 @@ void validate_scene(const LoadedScene& loaded) {
   if (problems.list().empty() && !(to_seconds(scene.run().end(), scene) > 0)) {
     problems.add("run.end", "the run must last longer than zero");
   }
+  if (scene.run().has_checkpoint_interval()) {
+    check_time(problems, scene, "run.checkpoint_interval", scene.run().checkpoint_interval(), true);
+    if (problems.list().empty() && !(to_seconds(scene.run().checkpoint_interval(), scene) > 0)) {
+      problems.add("run.checkpoint_interval", "must be longer than zero (absent: no checkpoints)");
+    }
+  }
   check_outputs(problems, scene);
   if (!problems.list().empty()) {
     std::string message = problems.list().front();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,7 +29,7 @@ constexpr const char* kUsage = R"(usage:
   orchestrator check    SCENE [--set path=value]...
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
-                        [--monitor E] [--monitor-remote] [--monitor-key FILE]
+                        [--monitor E] [--monitor-remote] [--monitor-key FILE] [--resume DIR]
   orchestrator services SCENE [--set path=value]...
 
 check     validates a scene and prints the derived lattice, DEM and memory figures.
@@ -41,6 +42,10 @@ services  prints the services the scene needs, one a line: fluid, grain.
 --fluid-endpoint E     where the fluid service listens (ipc://PATH or tcp://HOST:PORT)
 --grain-endpoint E     where the grain service listens
 --in-process           run the services' cores in this process instead
+--resume DIR           continue the run in DIR from its last complete checkpoint (the scene
+                       sets run.checkpoint_interval); give the same scene and --set
+                       overrides; probes.csv and the field series continue, summary.json
+                       covers the whole run (docs/checkpoints.md)
 --quiet                no progress display
 --stop-with-parent     end the run (as on SIGTERM) when the parent process ends
 --monitor E            publish live frames on ZeroMQ endpoint E (also on when the scene
@@ -69,6 +74,7 @@ struct CommandLine {
   bool monitor_remote = false;
   bool stop_with_parent = false;
   std::string monitor_key_file;
+  std::string resume;
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -95,6 +101,8 @@ CommandLine parse_command_line(int argc, char** argv) {
       cl.fluid_endpoint = value("--fluid-endpoint");
     } else if (a == "--grain-endpoint") {
       cl.grain_endpoint = value("--grain-endpoint");
+    } else if (a == "--resume") {
+      cl.resume = value("--resume");
     } else if (a == "--in-process") {
       cl.in_process = true;
     } else if (a == "--transport") {
@@ -126,6 +134,12 @@ CommandLine parse_command_line(int argc, char** argv) {
     throw cosim::BadInput("unknown command '" + cl.command + "' (choose check, run or services)");
   }
   if (cl.scene.empty()) throw cosim::BadInput(cl.command + ": no scene file given");
+  if (!cl.resume.empty() && !cl.out.empty() &&
+      std::filesystem::path(cl.resume).lexically_normal() !=
+          std::filesystem::path(cl.out).lexically_normal()) {
+    throw cosim::BadInput("--resume " + cl.resume + " continues the run in that folder: --out " +
+                          cl.out + " cannot differ");
+  }
   return cl;
 }
 
@@ -213,7 +227,10 @@ int main(int argc, char** argv) {
     }
     cosim::RunOptions options;
     options.output_folder =
-        cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out;
+        !cl.resume.empty()
+            ? cl.resume
+            : (cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out);
+    options.resume = !cl.resume.empty();
     options.show_progress = !cl.quiet;
     // A stop signal ends a remote run as a failure, with summary.json written;
     // in-process, the default action (exit at once) stands.

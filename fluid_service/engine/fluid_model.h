@@ -76,6 +76,12 @@ class FluidModel {
 
   // key=value facts for summary.json (lattice size, tau, operator, MLUPS...).
   virtual std::vector<std::pair<std::string, std::string>> summary_facts() const = 0;
+
+  // Checkpoints: the model's whole evolving state as bytes, restored bit for
+  // bit into a model built from the same scene (std::invalid_argument if the
+  // bytes are not such a state).
+  virtual std::string save_state() const = 0;
+  virtual void restore_state(const std::string& bytes) = 0;
 };
 
 // Builds the fluid model a validated scene asks for (LBM or shallow water).

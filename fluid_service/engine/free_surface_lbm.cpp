@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "io/state_bytes.h"
 #include "lbm_collision.h"
 #include "lbm_d2q9.h"
 
@@ -211,6 +212,36 @@ class FreeSurfaceLbm final : public LbmEngine {
   int64_t active_cells_ = 0;
   int64_t total_updates_ = 0;
   bool finite_ = true;
+
+ public:
+  std::string save_state() const override;
+  void restore_state(const std::string& bytes) override;
+
+ private:
+  // THE list of checkpointed state, walked by both save_state and
+  // restore_state (add new state here, nowhere else). Not in it: what the
+  // config fixes (sizes, offsets, relaxation, ghosts, inlet profile) and the
+  // per-step scratch rebuilt at the start of every step (active_tiles_,
+  // tile_out_, changed_).
+  template <typename Self, typename Visit>
+  static void visit_state(Self& self, Visit&& visit) {
+    visit(self.f_[0]);
+    visit(self.f_[1]);
+    visit(self.fill_[0]);
+    visit(self.fill_[1]);
+    visit(self.mass_);
+    visit(self.node_);
+    visit(self.scratch_);
+    visit(self.tile_liquid_);
+    visit(self.cur_);
+    visit(self.steps_);
+    visit(self.ledger_);
+    visit(self.boundary_inflow_);
+    visit(self.peak_speed_);
+    visit(self.active_cells_);
+    visit(self.total_updates_);
+    visit(self.finite_);
+  }
 };
 
 template <typename Real>
@@ -1051,6 +1082,36 @@ double FreeSurfaceLbm<Real>::total_mass() const {
   double total = ledger_;
   for (const double s : tile_sum) total += s;
   return total;
+}
+
+constexpr uint32_t kLbmCheckpointMagic = 0x314d424c;  // "LBM1"
+
+template <typename Real>
+std::string FreeSurfaceLbm<Real>::save_state() const {
+  io::StateWriter out;
+  out.put(kLbmCheckpointMagic);
+  out.put(static_cast<uint32_t>(sizeof(Real)));
+  out.put(static_cast<int32_t>(nx_));
+  out.put(static_cast<int32_t>(ny_));
+  visit_state(*this, [&out](const auto& member) { out.put(member); });
+  return out.take();
+}
+
+template <typename Real>
+void FreeSurfaceLbm<Real>::restore_state(const std::string& bytes) {
+  io::StateReader in(bytes, "LBM restore_state");
+  if (in.get<uint32_t>() != kLbmCheckpointMagic) in.fail("not an LBM");
+  if (in.get<uint32_t>() != sizeof(Real)) in.fail("another storage precision's");
+  if (in.get<int32_t>() != nx_ || in.get<int32_t>() != ny_) in.fail("another lattice size's");
+  // Fixed-size arrays must come back with the sizes the config gave them.
+  const size_t f_size = f_[0].size(), fill_size = fill_[0].size(), tiles = tile_liquid_.size();
+  visit_state(*this, [&in](auto& member) { in.get(member); });
+  if (!in.done()) in.fail("trailing bytes in the");
+  if (f_[0].size() != f_size || f_[1].size() != f_size || fill_[0].size() != fill_size ||
+      fill_[1].size() != fill_size || mass_.size() != fill_size || node_.size() != fill_size ||
+      scratch_.size() != fill_size || tile_liquid_.size() != tiles || (cur_ != 0 && cur_ != 1)) {
+    in.fail("inconsistent");
+  }
 }
 
 }  // namespace

@@ -110,6 +110,13 @@ class LbmEngine {
   virtual int64_t active_cells() const = 0;        // liquid + interface cells updated last step
   virtual int64_t total_cell_updates() const = 0;  // summed over all steps
   virtual bool finite() const = 0;
+
+  // Checkpoints: the whole evolving state (distributions, fill, mass, cell
+  // kinds, activity map, counters) as bytes, restored bit for bit into an
+  // engine built with the same config. restore_state throws
+  // std::invalid_argument for bytes of another lattice or precision.
+  virtual std::string save_state() const = 0;
+  virtual void restore_state(const std::string& bytes) = 0;
 };
 
 std::unique_ptr<LbmEngine> make_lbm_engine(const LbmConfig& config, StoragePrecision precision);

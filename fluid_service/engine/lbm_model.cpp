@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "io/png_image.h"
+#include "io/state_bytes.h"
 #include "io/vtk.h"
 
 namespace cosim::fluid {
@@ -238,6 +239,23 @@ class LbmFluidModel final : public FluidModel {
   std::unique_ptr<LbmEngine> engine_;
   double initial_lattice_mass_ = 0;
   double wall_seconds_ = 0;
+
+ public:
+  // The engine's state, then the compute time so far (for MLUPS over the run).
+  std::string save_state() const override {
+    io::StateWriter out;
+    out.put(engine_->save_state());
+    out.put(wall_seconds_);
+    return out.take();
+  }
+  void restore_state(const std::string& bytes) override {
+    io::StateReader in(bytes, "LBM model restore_state");
+    std::string engine_bytes;
+    in.get(engine_bytes);
+    in.get(wall_seconds_);
+    if (!in.done()) in.fail("trailing bytes in the");
+    engine_->restore_state(engine_bytes);
+  }
 };
 
 }  // namespace

@@ -116,6 +116,15 @@ void ShallowWater1D::set_state(std::span<const double> depth, std::span<const do
   }
 }
 
+void ShallowWater1D::set_conserved_state(std::span<const double> depth,
+                                         std::span<const double> discharge) {
+  if (depth.size() != h_.size() || discharge.size() != h_.size())
+    throw std::invalid_argument(
+        "ShallowWater1D::set_conserved_state: sizes differ from the cell count");
+  std::copy(depth.begin(), depth.end(), h_.begin());
+  std::copy(discharge.begin(), discharge.end(), hu_.begin());
+}
+
 void ShallowWater1D::set_bed(std::span<const double> bed) {
   if (bed.size() != z_.size())
     throw std::invalid_argument("ShallowWater1D::set_bed: size differs from the cell count");

@@ -53,6 +53,8 @@ class ShallowWater1D {
   void set_scheme(Scheme scheme) { scheme_ = scheme; }
   // Depth at or below which a cell counts as dry; default 1e-10 m.
   void set_dry_depth(double depth);
+  // Depth and discharge hu per cell as they are (checkpoints: bit for bit).
+  void set_conserved_state(std::span<const double> depth, std::span<const double> discharge);
 
   // Advances by dt. Returns the CFL number dt * max|wave speed| / dx seen in
   // the step's stages (so callers with a fixed dt can refuse an unstable run).

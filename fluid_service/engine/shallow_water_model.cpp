@@ -7,6 +7,7 @@
 
 #include "io/number_format.h"
 #include "io/png_image.h"
+#include "io/state_bytes.h"
 #include "io/vtk.h"
 
 namespace cosim::fluid {
@@ -256,6 +257,38 @@ class ShallowWaterModel final : public FluidModel {
   double initial_mass_ = 0;
   double max_cfl_ = 0;
   int64_t steps_ = 0;
+
+ public:
+  // Depth and discharge (the conserved variables: the whole evolving state of
+  // the solver), the step count and the largest CFL number so far.
+  std::string save_state() const override {
+    io::StateWriter out;
+    out.put(kShallowWaterCheckpointMagic);
+    out.put(solver_.depth());
+    out.put(solver_.discharge());
+    out.put(steps_);
+    out.put(max_cfl_);
+    return out.take();
+  }
+  void restore_state(const std::string& bytes) override {
+    io::StateReader in(bytes, "shallow-water restore_state");
+    if (in.get<uint32_t>() != kShallowWaterCheckpointMagic) in.fail("not a shallow-water");
+    std::vector<double> depth, discharge;
+    in.get(depth);
+    in.get(discharge);
+    const auto steps = in.get<int64_t>();
+    const auto max_cfl = in.get<double>();
+    if (!in.done()) in.fail("trailing bytes in the");
+    if (depth.size() != static_cast<size_t>(solver_.cells()) || discharge.size() != depth.size()) {
+      in.fail("another cell count's");
+    }
+    solver_.set_conserved_state(depth, discharge);
+    steps_ = steps;
+    max_cfl_ = max_cfl;
+  }
+
+ private:
+  static constexpr uint32_t kShallowWaterCheckpointMagic = 0x31575753;  // "SWW1"
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "bad_input.h"
+#include "checkpoint_file.h"
 #include "io/csv.h"
 #include "stability_guard.h"
 #include "units.h"
@@ -67,6 +68,12 @@ void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
       case wire::Request::kHeartbeat:
         reply.mutable_heartbeat()->set_sequence(request.heartbeat().sequence());
         return;
+      case wire::Request::kCheckpoint:
+        checkpoint(request.checkpoint(), *reply.mutable_checkpoint());
+        return;
+      case wire::Request::kRestore:
+        restore(request.restore(), *reply.mutable_restore());
+        return;
       case wire::Request::BODY_NOT_SET:
         reply.mutable_error()->set_message("fluid service: empty request");
         return;
@@ -89,6 +96,7 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
     throw RunFailure("grains in the fluid need the coupling layer, which is not built yet");
   }
   const auto start = std::chrono::steady_clock::now();
+  stepped_ = true;
   if (request.step() > 0) {
     model_->step();
     step_ = request.step();
@@ -162,6 +170,36 @@ void FluidServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
       throw RunFailure(error);
     }
   }
+}
+
+void FluidServiceCore::checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply) {
+  if (failed_) throw RunFailure("the fluid model failed earlier: no checkpoint");
+  if (request.step() != step_) {
+    throw RunFailure("checkpoint of step " + std::to_string(request.step()) +
+                     " requested after step " + std::to_string(step_));
+  }
+  wire::ServiceState state;
+  state.set_format(wire::CHECKPOINT_FORMAT_CURRENT);
+  state.set_role("fluid");
+  state.set_scene_digest(digest_);
+  state.set_engine(engine_);
+  state.set_step(step_);
+  state.set_engine_state(model_->save_state());
+  state.set_initial_mass(initial_mass_);
+  save_series(series_.get(), state);
+  reply.set_bytes(write_service_state(request.path(), state));
+  reply.set_step(step_);
+}
+
+void FluidServiceCore::restore(const wire::Restore& request, wire::RestoreReply& reply) {
+  if (stepped_) throw RunFailure("restore requested after the run started");
+  const wire::ServiceState state =
+      read_service_state(request.path(), "fluid", digest_, engine_, request.step());
+  model_->restore_state(state.engine_state());
+  step_ = state.step();
+  initial_mass_ = state.initial_mass();
+  series_ = restore_series((fs::path(folder_) / "fluid.pvd").string(), state);
+  reply.set_step(step_);
 }
 
 }  // namespace cosim

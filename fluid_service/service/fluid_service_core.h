@@ -26,6 +26,10 @@ class FluidServiceCore : public ServiceCore {
  private:
   void step(const wire::StepRequest& request, wire::StepReply& reply);
   void write_outputs(const wire::OutputRequest& outputs, wire::StepReply& reply);
+  // Saves the model, step, initial mass and field series after step_ into
+  // request.path(); restore() reads them back before the first step.
+  void checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply);
+  void restore(const wire::Restore& request, wire::RestoreReply& reply);
 
   scene::Scene scene_;
   std::string digest_;
@@ -38,6 +42,7 @@ class FluidServiceCore : public ServiceCore {
   int64_t step_ = 0;
   double initial_mass_ = 0;
   bool failed_ = false;
+  bool stepped_ = false;  // a step was asked for: too late to restore
 };
 
 }  // namespace cosim

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "bad_input.h"
+#include "checkpoint_file.h"
 #include "io/png_image.h"
 #include "units.h"
 
@@ -46,6 +47,7 @@ GrainServiceCore::GrainServiceCore(const LoadedScene& loaded, std::string run_fo
     substeps_ = setup_.fixed_substeps > 0 ? setup_.fixed_substeps : kDryFrameSteps;
     dt_ = setup_.step * substeps_;
   }
+  has_gate_ = setup_.gate_wall >= 0;
   setup_.engine->read_states(states_);
 }
 
@@ -78,6 +80,12 @@ void GrainServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
       case wire::Request::kHeartbeat:
         reply.mutable_heartbeat()->set_sequence(request.heartbeat().sequence());
         return;
+      case wire::Request::kCheckpoint:
+        checkpoint(request.checkpoint(), *reply.mutable_checkpoint());
+        return;
+      case wire::Request::kRestore:
+        restore(request.restore(), *reply.mutable_restore());
+        return;
       case wire::Request::BODY_NOT_SET:
         reply.mutable_error()->set_message("grain service: empty request");
         return;
@@ -97,6 +105,7 @@ void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
                      std::to_string(step_));
   }
   const auto start = std::chrono::steady_clock::now();
+  stepped_ = true;
   if (request.step() > 0) {
     const auto& loads = request.loads();
     if (loads.id_size() > 0) {
@@ -252,6 +261,42 @@ void GrainServiceCore::finish(wire::FinishReply& reply) {
     fact("front_settling_time_sqrt_H_over_g",
          number(grain::front_settling_time(front_times_, fronts_, deposit.runout) / time_scale));
   }
+}
+
+void GrainServiceCore::checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply) {
+  if (failed_) throw RunFailure("the grain engine failed earlier: no checkpoint");
+  if (request.step() != step_) {
+    throw RunFailure("checkpoint of step " + std::to_string(request.step()) +
+                     " requested after step " + std::to_string(step_));
+  }
+  wire::ServiceState state;
+  state.set_format(wire::CHECKPOINT_FORMAT_CURRENT);
+  state.set_role("grain");
+  state.set_scene_digest(digest_);
+  state.set_engine(setup_.engine_name);
+  state.set_step(step_);
+  state.set_engine_state(setup_.engine->save_state());
+  state.set_gate_released(has_gate_ && setup_.gate_wall < 0);
+  state.mutable_front_times()->Add(front_times_.begin(), front_times_.end());
+  state.mutable_fronts()->Add(fronts_.begin(), fronts_.end());
+  save_series(series_.get(), state);
+  reply.set_bytes(write_service_state(request.path(), state));
+  reply.set_step(step_);
+}
+
+void GrainServiceCore::restore(const wire::Restore& request, wire::RestoreReply& reply) {
+  if (stepped_) throw RunFailure("restore requested after the run started");
+  const wire::ServiceState state =
+      read_service_state(request.path(), "grain", digest_, setup_.engine_name, request.step());
+  // The engine's walls must match the saved ones before its state goes in.
+  if (state.gate_released()) grain::release_gate(setup_);
+  setup_.engine->restore_state(state.engine_state());
+  step_ = state.step();
+  front_times_.assign(state.front_times().begin(), state.front_times().end());
+  fronts_.assign(state.fronts().begin(), state.fronts().end());
+  series_ = restore_series((fs::path(folder_) / "grains.pvd").string(), state);
+  setup_.engine->read_states(states_);
+  reply.set_step(step_);
 }
 
 }  // namespace cosim

@@ -31,6 +31,12 @@ class GrainServiceCore : public ServiceCore {
   void step(const wire::StepRequest& request, wire::StepReply& reply);
   void write_outputs(const wire::OutputRequest& outputs, wire::StepReply& reply);
   void finish(wire::FinishReply& reply);
+  // Saves the engine, step, gate, front history and frame series after step_
+  // into request.path(); restore() reads them back before the first step.
+  // The DEM restores bit for bit; Box2D loses its contact cache
+  // (docs/checkpoints.md).
+  void checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply);
+  void restore(const wire::Restore& request, wire::RestoreReply& reply);
   double kinetic_energy() const;
 
   scene::Scene scene_;
@@ -46,6 +52,8 @@ class GrainServiceCore : public ServiceCore {
   std::unique_ptr<io::PvdSeries> series_;
   std::vector<double> front_times_, fronts_;
   bool failed_ = false;
+  bool stepped_ = false;   // a step was asked for: too late to restore
+  bool has_gate_ = false;  // the scene has a gate (released or not)
 };
 
 }  // namespace cosim

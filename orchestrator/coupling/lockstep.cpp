@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "bad_input.h"
+#include "checkpoint.h"
 #include "fluid_service_core.h"
 #include "grain_service_core.h"
 #include "io/atomic_file.h"
@@ -32,6 +34,19 @@ class ProbeFile {
   explicit ProbeFile(const std::string& path) : path_(path), out_(path) {
     if (!out_) throw RunFailure(path + ": cannot open for writing");
   }
+  // Continues a file already cut back to a checkpoint's `bytes` and `rows`.
+  ProbeFile(const std::string& path, uint64_t bytes, uint64_t rows, size_t columns)
+      : path_(path),
+        out_(path, std::ios::app),
+        header_written_(rows > 0),
+        column_count_(columns),
+        bytes_(bytes),
+        rows_(rows) {
+    if (!out_) throw RunFailure(path + ": cannot open for appending");
+  }
+  uint64_t bytes() const { return bytes_; }
+  uint64_t rows() const { return rows_; }
+  size_t columns() const { return column_count_; }
   void write_row(int64_t step, double t, double T, const std::vector<wire::ProbeValue>& columns) {
     std::string line;
     if (!header_written_) {
@@ -57,6 +72,8 @@ class ProbeFile {
     out_ << line;
     out_.flush();
     if (!out_) throw RunFailure(path_ + ": write failed");
+    bytes_ += line.size();
+    ++rows_;
   }
 
  private:
@@ -64,6 +81,8 @@ class ProbeFile {
   std::ofstream out_;
   bool header_written_ = false;
   size_t column_count_ = 0;
+  uint64_t bytes_ = 0;  // written so far (checkpoints)
+  uint64_t rows_ = 0;
 };
 
 std::string fmt(const char* format, double value) {
@@ -127,6 +146,9 @@ class LockstepRun {
   }
   void write_summary(const std::string& status, const std::string& reason, int64_t steps,
                      double wall);
+  // Checkpoints (checkpoint.h): save after `step`; resume returns the next step.
+  void save_checkpoint(int64_t step, double wall);
+  int64_t resume_from(const ResumePoint& point);
 
   const LoadedScene& loaded_;
   const scene::Scene& scene_;
@@ -142,6 +164,8 @@ class LockstepRun {
   wire::Diagnostics fluid_diagnostics_, grain_diagnostics_;
   ParticipantClock fluid_clock_, grain_clock_;
   std::vector<std::pair<std::string, std::string>> fluid_facts_, grain_facts_;
+  CheckpointSchedule checkpoints_;
+  double resumed_wall_ = 0;  // wall time of the run before its checkpoint
 };
 
 void LockstepRun::handshake(coupling::Participant& participant, const std::string& engine) {
@@ -302,6 +326,64 @@ void LockstepRun::write_summary(const std::string& status, const std::string& re
   }
 }
 
+void LockstepRun::save_checkpoint(int64_t step, double wall) {
+  const std::string folder = checkpoint_folder(options_.output_folder, step);
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw RunFailure(folder + ": cannot create the checkpoint folder: " + ec.message());
+  wire::OrchestratorState state;
+  state.set_format(wire::CHECKPOINT_FORMAT_CURRENT);
+  state.set_scene_digest(scene_digest(scene_));
+  state.set_step(step);
+  state.set_total_steps(schedule_.total_steps);
+  state.set_dt(dt_);
+  for (auto* participant : {participants_.fluid.get(), participants_.grain.get()}) {
+    if (participant == nullptr) continue;
+    save_participant_state(*participant, step, service_state_path(folder, participant->name()));
+    state.add_services(participant->name());
+  }
+  state.set_probe_bytes(probes_->bytes());
+  state.set_probe_rows(probes_->rows());
+  state.set_probe_columns(probes_->columns());
+  for (const auto& value : row_) *state.add_last_row() = value;
+  *state.mutable_fluid_diagnostics() = fluid_diagnostics_;
+  *state.mutable_grain_diagnostics() = grain_diagnostics_;
+  state.mutable_fluid_clock()->set_compute_s(fluid_clock_.compute);
+  state.mutable_fluid_clock()->set_total_s(fluid_clock_.total);
+  state.mutable_grain_clock()->set_compute_s(grain_clock_.compute);
+  state.mutable_grain_clock()->set_total_s(grain_clock_.total);
+  state.set_wall_s(resumed_wall_ + wall);
+  complete_checkpoint(options_.output_folder, state);
+}
+
+int64_t LockstepRun::resume_from(const ResumePoint& point) {
+  const auto& state = point.state;
+  if (state.total_steps() != schedule_.total_steps || state.dt() != dt_) {
+    throw BadInput("--resume " + options_.output_folder + ": the checkpoint's schedule (" +
+                   std::to_string(state.total_steps()) + " steps) differs from this run's (" +
+                   std::to_string(schedule_.total_steps) + ")");
+  }
+  for (auto* participant : {participants_.fluid.get(), participants_.grain.get()}) {
+    if (participant == nullptr) continue;
+    restore_participant_state(*participant, state.step(),
+                              service_state_path(point.folder, participant->name()));
+  }
+  const std::string path = (fs::path(options_.output_folder) / "probes.csv").string();
+  truncate_probe_file(path, state.probe_bytes());
+  probes_ = std::make_unique<ProbeFile>(path, state.probe_bytes(), state.probe_rows(),
+                                        static_cast<size_t>(state.probe_columns()));
+  row_.assign(state.last_row().begin(), state.last_row().end());
+  fluid_diagnostics_ = state.fluid_diagnostics();
+  grain_diagnostics_ = state.grain_diagnostics();
+  fluid_clock_ = {state.fluid_clock().compute_s(), state.fluid_clock().total_s()};
+  grain_clock_ = {state.grain_clock().compute_s(), state.grain_clock().total_s()};
+  resumed_wall_ = state.wall_s();
+  std::fprintf(stderr, "resuming %s from step %lld of %lld (%s)\n", scene_.name().c_str(),
+               static_cast<long long>(state.step()), static_cast<long long>(schedule_.total_steps),
+               point.folder.c_str());
+  return state.step() + 1;
+}
+
 int LockstepRun::run() {
   if (scene_.has_fluid() != (participants_.fluid != nullptr) ||
       scene_.has_grains() != (participants_.grain != nullptr)) {
@@ -315,31 +397,37 @@ int LockstepRun::run() {
                    "not landed yet; `cosim check` validates such scenes");
   }
   reference_time_ = reference_time(scene_);
+  std::optional<ResumePoint> resume;
+  if (options_.resume) resume = find_resume_point(options_.output_folder, scene_digest(scene_));
   if (participants_.fluid) {
     handshake(*participants_.fluid,
               scene_.fluid().model() == scene::SHALLOW_WATER ? "shallow_water" : "lbm");
   }
   if (participants_.grain) handshake(*participants_.grain, scene_.grains().engine());
   schedule_ = make_output_schedule(scene_, dt_);
+  checkpoints_ = make_checkpoint_schedule(scene_, dt_, schedule_.total_steps);
 
-  prepare_run_folder(options_.output_folder);
+  if (!resume) prepare_run_folder(options_.output_folder);
   const fs::path folder(options_.output_folder);
   std::string error;
   if (!io::write_file_atomic((folder / "scene.pbtxt").string(), scene_to_text(scene_), &error)) {
     throw RunFailure(error);
   }
-  probes_ = std::make_unique<ProbeFile>((folder / "probes.csv").string());
+  const int64_t first_step = resume ? resume_from(*resume) : 0;
+  if (!resume) probes_ = std::make_unique<ProbeFile>((folder / "probes.csv").string());
 
   ProgressDisplay progress(scene_.name(), schedule_.total_steps, options_.show_progress);
+  progress.resume_at(first_step);
   std::string status = "completed";
   std::string reason;
   int exit_code = kExitDone;
-  int64_t step = 0;
+  int64_t step = first_step;
   try {
     for (; step <= schedule_.total_steps; ++step) {
       do_step(step);
       if (options_.observer != nullptr) observe(step, progress.elapsed_seconds());
       progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_text());
+      if (checkpoints_.due(step)) save_checkpoint(step, progress.elapsed_seconds());
     }
     step = schedule_.total_steps;
     wire::Request finish;
@@ -363,7 +451,7 @@ int LockstepRun::run() {
     exit_code = kExitRunFailure;
     step = std::max<int64_t>(0, step - 1);
   }
-  const double wall = progress.elapsed_seconds();
+  const double wall = resumed_wall_ + progress.elapsed_seconds();
   progress.finish(exit_code == kExitDone ? "done in " + format_duration(wall)
                                          : "FAILED: " + reason);
   write_summary(status, reason, step, wall);

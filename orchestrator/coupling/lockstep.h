@@ -49,6 +49,9 @@ struct RunOptions {
   std::string output_folder;
   bool show_progress = true;
   RunObserver* observer = nullptr;  // not owned; may be null
+  // Continue the run in output_folder from its last complete checkpoint
+  // (coupling/checkpoint.h) instead of starting afresh.
+  bool resume = false;
 };
 
 struct Participants {

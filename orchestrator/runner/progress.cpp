@@ -43,7 +43,7 @@ void ProgressDisplay::update(int64_t step, double T, const std::string& diagnost
   last_draw_ = now;
   last_decile_ = decile;
   const double elapsed = elapsed_seconds();
-  const double rate = elapsed > 0 ? static_cast<double>(step) / elapsed : 0;
+  const double rate = elapsed > 0 ? static_cast<double>(step - first_step_) / elapsed : 0;
   const double eta = rate > 0 ? static_cast<double>(total_ - step) / rate : -1;
   constexpr int kWidth = 24;
   const int filled = static_cast<int>(fraction * kWidth);

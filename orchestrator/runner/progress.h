@@ -15,6 +15,8 @@ class ProgressDisplay {
   void update(int64_t step, double T, const std::string& diagnostics);
   void finish(const std::string& closing);
   double elapsed_seconds() const;
+  // A resumed run starts at `step`: rates count the steps done since.
+  void resume_at(int64_t step) { first_step_ = step; }
 
  private:
   std::string label_;
@@ -22,6 +24,7 @@ class ProgressDisplay {
   bool enabled_;
   bool terminal_;
   int last_decile_ = -1;
+  int64_t first_step_ = 0;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
 };
