@@ -167,6 +167,13 @@ class LbmEngine {
     double value = 0;      // the offending value (density, speed, mass or Mach)
   };
   virtual HealthIssue first_unhealthy_cell(double max_mach) const = 0;
+
+  // Checkpoints: the whole evolving state (distributions, fill, mass, cell
+  // kinds, activity map, counters) as bytes, restored bit for bit into an
+  // engine built with the same config. restore_state throws
+  // std::invalid_argument for bytes of another lattice or precision.
+  virtual std::string save_state() const = 0;
+  virtual void restore_state(const std::string& bytes) = 0;
 };
 
 std::unique_ptr<LbmEngine> make_lbm_engine(const LbmConfig& config, StoragePrecision precision);

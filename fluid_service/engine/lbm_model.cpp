@@ -8,6 +8,7 @@
 
 #include "bad_input.h"
 #include "io/png_image.h"
+#include "io/state_bytes.h"
 #include "io/vtk.h"
 #include "stability_guard.h"
 
@@ -369,6 +370,35 @@ class LbmFluidModel final : public FluidModel {
   std::vector<SolidBody> bodies_;
   std::vector<GrainDisc> discs_;
   std::vector<BodyLoad> loads_, previous_raw_;
+
+ public:
+  // The engine's state, then the compute time so far (for MLUPS over the run).
+  std::string save_state() const override {
+    io::StateWriter out;
+    out.put(engine_->save_state());
+    out.put(wall_seconds_);
+    out.put(initial_lattice_mass_);
+    out.put(placed_);
+    out.put(bodies_);
+    out.put(discs_);
+    out.put(loads_);
+    out.put(previous_raw_);
+    return out.take();
+  }
+  void restore_state(const std::string& bytes) override {
+    io::StateReader in(bytes, "LBM model restore_state");
+    std::string engine_bytes;
+    in.get(engine_bytes);
+    in.get(wall_seconds_);
+    in.get(initial_lattice_mass_);
+    in.get(placed_);
+    in.get(bodies_);
+    in.get(discs_);
+    in.get(loads_);
+    in.get(previous_raw_);
+    if (!in.done()) in.fail("trailing bytes in the");
+    engine_->restore_state(engine_bytes);
+  }
 };
 
 }  // namespace
