@@ -170,6 +170,26 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
   problems.require_non_negative("grains.contact.mu", contact.mu());
   problems.require_non_negative("grains.contact.k_t", contact.k_t());
   problems.require_non_negative("grains.contact.mu_wall", contact.mu_wall());
+  // Rolling resistance and the rough bed (issue 10).
+  problems.require_non_negative("grains.contact.mu_r", contact.mu_r());
+  if (contact.rolling_model() == scene::Contact::EPSD && contact.mu_r() > 0.47) {
+    // Its rolling spring 2.25*k_n*mu_r^2*R^2 would then set the critical step,
+    // which the stability guard computes from k_n and k_t alone.
+    problems.add("grains.contact.mu_r", "the EPSD rolling model takes mu_r <= 0.47, got " +
+                                            Problems::format(contact.mu_r()));
+  }
+  if (contact.has_rolling_damping() && !(contact.rolling_damping() >= 0)) {
+    problems.add("grains.contact.rolling_damping", "must be non-negative");
+  }
+  if (grains.has_rough_bed()) {
+    const auto& bed = grains.rough_bed();
+    const double x1 = bed.has_x1() ? bed.x1() : domain.length();
+    if (bed.x0() < 0 || x1 > domain.length() || !(x1 > bed.x0())) {
+      problems.add("grains.rough_bed.x0", "the bed [" + Problems::format(bed.x0()) + ", " +
+                                              Problems::format(x1) +
+                                              "] m must be a non-empty part of the floor");
+    }
+  }
   if (grains.dem().has_max_dt_fraction() &&
       !(grains.dem().max_dt_fraction() > 0 && grains.dem().max_dt_fraction() <= 1)) {
     problems.add("grains.dem.max_dt_fraction", "must lie in (0, 1]");

@@ -2,6 +2,7 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -105,6 +106,66 @@ int Box2dEngine::add_wall(const WallSegment& wall) {
   return static_cast<int>(walls_.size() - 1);
 }
 
+int Box2dEngine::add_fixed_disc(double x, double y, double radius) {
+  if (!(radius > 0)) throw std::invalid_argument("box2d add_fixed_disc: radius must be positive");
+  if (fixed_body_ == nullptr) {
+    b2BodyDef def;
+    def.type = b2_staticBody;
+    fixed_body_ = world_->CreateBody(&def);
+  }
+  b2CircleShape circle;
+  circle.m_p.Set(static_cast<float>(x * length_scale_), static_cast<float>(y * length_scale_));
+  circle.m_radius = static_cast<float>(radius * length_scale_);
+  b2FixtureDef fixture;
+  fixture.shape = &circle;
+  fixture.friction = static_cast<float>(config_.contact.mu);
+  fixture.restitution = static_cast<float>(restitution_);
+  fixed_body_->CreateFixture(&fixture);
+  return static_cast<int>(fixed_count_++);
+}
+
+void Box2dEngine::apply_rolling_resistance(double h) {
+  const double mu_r = config_.contact.mu_r;
+  if (!(mu_r > 0) || config_.lock_rotation || !(last_substep_ > 0)) return;
+  for (b2Contact* contact = world_->GetContactList(); contact != nullptr;
+       contact = contact->GetNext()) {
+    if (!contact->IsTouching()) continue;
+    const b2Manifold* manifold = contact->GetManifold();
+    double impulse = 0;
+    for (int k = 0; k < manifold->pointCount; ++k) impulse += manifold->points[k].normalImpulse;
+    if (!(impulse > 0)) continue;
+    const double normal = impulse / last_substep_;  // Box2D force units
+    b2Fixture* fa = contact->GetFixtureA();
+    b2Fixture* fb = contact->GetFixtureB();
+    b2Body* a = fa->GetBody();
+    b2Body* b = fb->GetBody();
+    const bool circle_a = fa->GetType() == b2Shape::e_circle;
+    const bool circle_b = fb->GetType() == b2Shape::e_circle;
+    const double ra = circle_a ? fa->GetShape()->m_radius : 0.0;
+    const double rb = circle_b ? fb->GetShape()->m_radius : 0.0;
+    double radius;
+    if (circle_a && circle_b) {
+      radius = ra * rb / (ra + rb);
+    } else {
+      radius = circle_a ? ra : rb;  // a disc against a wall
+    }
+    const bool dynamic_a = a->GetType() == b2_dynamicBody;
+    const bool dynamic_b = b->GetType() == b2_dynamicBody;
+    const double inverse_inertia =
+        (dynamic_a ? 1.0 / a->GetInertia() : 0.0) + (dynamic_b ? 1.0 / b->GetInertia() : 0.0);
+    const double omega_rel = static_cast<double>(a->GetAngularVelocity()) -
+                             (dynamic_b ? static_cast<double>(b->GetAngularVelocity()) : 0.0);
+    if (omega_rel == 0.0 || !(inverse_inertia > 0)) continue;
+    // The DEM's regularisation: at most what stops the relative rotation in
+    // eight sub-steps.
+    const double magnitude =
+        std::min(mu_r * radius * normal, std::abs(omega_rel) / (8.0 * h * inverse_inertia));
+    const auto torque = static_cast<float>(-std::copysign(magnitude, omega_rel));
+    if (dynamic_a) a->ApplyTorque(torque, false);
+    if (dynamic_b) b->ApplyTorque(-torque, false);
+  }
+}
+
 void Box2dEngine::remove_wall(int wall_id) {
   if (wall_id < 0 || wall_id >= static_cast<int>(walls_.size()) ||
       walls_[static_cast<std::size_t>(wall_id)] == nullptr) {
@@ -139,8 +200,10 @@ void Box2dEngine::advance(double dt, int substeps) {
         bodies_[i]->ApplyTorque(static_cast<float>(ext_torque_[i] * torque_scale), false);
       }
     }
+    apply_rolling_resistance(h);
     world_->Step(static_cast<float>(h), config_.box2d_velocity_iterations,
                  config_.box2d_position_iterations);
+    last_substep_ = h;
   }
   last_substep_ = h;
 }

@@ -16,6 +16,19 @@
 // (b2_velocityThreshold; 2 mm/s for 1 mm grains): slower impacts are fully
 // inelastic. Contacts keep a slop of 0.005 units (b2_linearSlop) of overlap,
 // and motion is capped at 2 units per sub-step (b2_maxTranslation).
+//
+// Rolling resistance (mu_r > 0) has no Box2D counterpart; the adapter applies
+// the constant model as an external torque before each sub-step: for every
+// touching contact, M = -mu_r*R*N*sign(omega_A - omega_B) on A and -M on B,
+// R = r_A*r_B/(r_A + r_B) (the disc's r against a wall). It differs from the
+// DEM's in that N is the previous sub-step's normal impulse over its length
+// (Box2D solves the contact after the torque is applied, so the torque lags
+// by one sub-step), the torque enters the velocity solver, whose friction
+// constraint then shares it between spin and translation, the same
+// eight-sub-step cap regularises it near omega_rel = 0, and it is in single
+// precision. The EPSD model is not available: a scene asking for it gets
+// the constant model in Box2D.
+// Fixed discs (a rough bed) are circles on one static body, with mu.
 // Sleeping is off; stepping is deterministic for identical inputs on one
 // build. save_state/restore_state keep positions, angles, velocities and the
 // external loads in float, but not the warm-starting contact cache, so a
@@ -42,6 +55,8 @@ class Box2dEngine final : public GrainEngine {
   int add_disc(const Disc& disc) override;
   int add_wall(const WallSegment& wall) override;
   void remove_wall(int wall_id) override;
+  int add_fixed_disc(double x, double y, double radius) override;
+  std::size_t fixed_disc_count() const override { return fixed_count_; }
   std::size_t body_count() const override { return bodies_.size(); }
   void set_external_load(int body_id, double fx, double fy, double torque) override;
   void advance(double dt, int substeps) override;
@@ -67,7 +82,10 @@ class Box2dEngine final : public GrainEngine {
   std::vector<double> radius_;
   std::vector<b2Body*> walls_;  // nullptr once removed
   std::vector<double> ext_fx_, ext_fy_, ext_torque_;
-  double last_substep_ = 0;  // s, for the contact forces
+  double last_substep_ = 0;       // s, for the contact forces
+  b2Body* fixed_body_ = nullptr;  // holds the fixed discs
+  std::size_t fixed_count_ = 0;
+  void apply_rolling_resistance(double h);
 };
 
 }  // namespace cosim::grain

@@ -71,7 +71,11 @@ class ByteReader {
   std::size_t offset_ = 0;
 };
 
-constexpr uint32_t kCheckpointMagic = 0x314d4544;  // "DEM1"
+constexpr uint32_t kCheckpointMagic = 0x324d4544;  // "DEM2"
+
+// Constant rolling model: the torque is capped at what stops the pair's
+// relative rotation in this many sub-steps (dem_engine.h).
+constexpr double kRollingStopSteps = 8.0;
 
 }  // namespace
 
@@ -79,8 +83,9 @@ DemEngine::DemEngine(const GrainEngineConfig& config) : config_(config) {
   const auto& c = config_.contact;
   if (!(c.k_n > 0)) throw std::invalid_argument("DEM: contact k_n must be positive");
   if (c.alpha < 0 || c.alpha >= 1) throw std::invalid_argument("DEM: alpha must be in [0, 1)");
-  if (c.beta < 0 || c.mu < 0 || c.k_t < 0) {
-    throw std::invalid_argument("DEM: beta, mu and k_t must be non-negative");
+  if (c.beta < 0 || c.mu < 0 || c.k_t < 0 || c.mu_r < 0 || c.rolling_damping < 0) {
+    throw std::invalid_argument(
+        "DEM: beta, mu, k_t, mu_r and rolling_damping must be non-negative");
   }
   if (!(config_.max_dt_fraction > 0)) {
     throw std::invalid_argument("DEM: max_dt_fraction must be positive");
@@ -122,6 +127,22 @@ int DemEngine::add_wall(const WallSegment& wall) {
   neighbours_valid_ = false;
   forces_valid_ = false;
   return static_cast<int>(walls_.size() - 1);
+}
+
+int DemEngine::add_fixed_disc(double x, double y, double radius) {
+  if (!(radius > 0)) throw std::invalid_argument("DEM add_fixed_disc: radius must be positive");
+  fixed_x_.push_back(x);
+  fixed_y_.push_back(y);
+  fixed_r_.push_back(radius);
+  fixed_max_radius_ = std::max(fixed_max_radius_, radius);
+  fixed_order_.resize(fixed_x_.size());
+  for (std::size_t k = 0; k < fixed_order_.size(); ++k) fixed_order_[k] = static_cast<int32_t>(k);
+  std::stable_sort(fixed_order_.begin(), fixed_order_.end(), [&](int32_t a, int32_t b) {
+    return fixed_x_[static_cast<std::size_t>(a)] < fixed_x_[static_cast<std::size_t>(b)];
+  });
+  neighbours_valid_ = false;
+  forces_valid_ = false;
+  return static_cast<int>(fixed_x_.size() - 1);
 }
 
 void DemEngine::remove_wall(int wall_id) {
@@ -176,7 +197,14 @@ double DemEngine::critical_time_step() const {
   // A tangential spring acts on a smaller effective mass when the discs can
   // roll (1/m_t = 1/m + r^2/I = 3/m for a disc), so it is as stiff as 3*k_t.
   const double tangential = config_.contact.k_t * (config_.lock_rotation ? 1.0 : 3.0);
-  const double stiffness = std::max(config_.contact.k_n, tangential);
+  double stiffness = std::max(config_.contact.k_n, tangential);
+  // EPSD rolling spring: k_r/I_r <= 4.5*mu_r^2*k_n*(1/m_i + 1/m_j) <= 9*mu_r^2*k_n/m_min
+  // (R <= min(r_i, r_j), I = m r^2/2), which is a stiffness 4.5*mu_r^2*k_n on
+  // the reduced mass m_min/2 used here.
+  if (config_.contact.rolling_model == RollingModel::kEpsd && !config_.lock_rotation) {
+    const double mu_r = config_.contact.mu_r;
+    stiffness = std::max(stiffness, 4.5 * mu_r * mu_r * config_.contact.k_n);
+  }
   return cosim::dem_critical_time_step(stiffness, reduced, config_.contact.alpha);
 }
 
@@ -214,9 +242,10 @@ void DemEngine::rebuild_neighbours() {
   skin_ = 0.3 * max_radius_;
   // Keep the old lists to carry the tangential history over.
   std::vector<uint64_t> old_key;
-  std::vector<double> old_xi;
+  std::vector<double> old_xi, old_roll;
   old_key.swap(pair_key_);
   old_xi.swap(pair_xi_);
+  old_roll.swap(pair_roll_);
 
   pair_i_.clear();
   pair_j_.clear();
@@ -275,6 +304,7 @@ void DemEngine::rebuild_neighbours() {
     std::sort(pair_key_.begin(), pair_key_.end());
   }
   pair_xi_.assign(pair_key_.size(), 0.0);
+  pair_roll_.assign(pair_key_.size(), 0.0);
   pair_i_.resize(pair_key_.size());
   pair_j_.resize(pair_key_.size());
   pair_dashpot_.resize(pair_key_.size());
@@ -288,14 +318,18 @@ void DemEngine::rebuild_neighbours() {
     const double mj = mass_[static_cast<std::size_t>(pair_j_[p])];
     pair_dashpot_[p] = damping * std::sqrt(mi * mj / (mi + mj));
     while (q < old_key.size() && old_key[q] < pair_key_[p]) ++q;
-    if (q < old_key.size() && old_key[q] == pair_key_[p]) pair_xi_[p] = old_xi[q];
+    if (q < old_key.size() && old_key[q] == pair_key_[p]) {
+      pair_xi_[p] = old_xi[q];
+      pair_roll_[p] = old_roll[q];
+    }
   }
 
   // Disc-wall candidates.
   std::vector<uint64_t> old_wall_key;
-  std::vector<double> old_wall_xi;
+  std::vector<double> old_wall_xi, old_wall_roll;
   old_wall_key.swap(wall_key_);
   old_wall_xi.swap(wall_xi_);
+  old_wall_roll.swap(wall_roll_);
   wall_disc_.clear();
   wall_index_.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -315,6 +349,7 @@ void DemEngine::rebuild_neighbours() {
     }
   }
   wall_xi_.assign(wall_key_.size(), 0.0);
+  wall_roll_.assign(wall_key_.size(), 0.0);
   wall_disc_.resize(wall_key_.size());
   wall_index_.resize(wall_key_.size());
   wall_dashpot_.resize(wall_key_.size());
@@ -325,7 +360,54 @@ void DemEngine::rebuild_neighbours() {
     wall_index_[p] = static_cast<int32_t>(wall_key_[p] & 0xffffffffu);
     wall_dashpot_[p] = damping * std::sqrt(mass_[static_cast<std::size_t>(wall_disc_[p])]);
     while (q < old_wall_key.size() && old_wall_key[q] < wall_key_[p]) ++q;
-    if (q < old_wall_key.size() && old_wall_key[q] == wall_key_[p]) wall_xi_[p] = old_wall_xi[q];
+    if (q < old_wall_key.size() && old_wall_key[q] == wall_key_[p]) {
+      wall_xi_[p] = old_wall_xi[q];
+      wall_roll_[p] = old_wall_roll[q];
+    }
+  }
+
+  // Disc-fixed-disc candidates: the fixed discs sorted by x, a window in x
+  // per disc, then the distance.
+  std::vector<uint64_t> old_fixed_key;
+  std::vector<double> old_fixed_xi, old_fixed_roll;
+  old_fixed_key.swap(fixed_key_);
+  old_fixed_xi.swap(fixed_xi_);
+  old_fixed_roll.swap(fixed_roll_);
+  if (!fixed_x_.empty()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double reach_x = radius_[i] + fixed_max_radius_ + skin_;
+      auto first = std::lower_bound(
+          fixed_order_.begin(), fixed_order_.end(), x_[i] - reach_x,
+          [&](int32_t k, double value) { return fixed_x_[static_cast<std::size_t>(k)] < value; });
+      for (auto it = first; it != fixed_order_.end(); ++it) {
+        const auto k = static_cast<std::size_t>(*it);
+        if (fixed_x_[k] > x_[i] + reach_x) break;
+        const double dx = x_[i] - fixed_x_[k];
+        const double dy = y_[i] - fixed_y_[k];
+        const double reach = radius_[i] + fixed_r_[k] + skin_;
+        if (dx * dx + dy * dy < reach * reach) {
+          fixed_key_.push_back(pair_key(static_cast<int32_t>(i), static_cast<int32_t>(k)));
+        }
+      }
+    }
+    std::sort(fixed_key_.begin(), fixed_key_.end());
+  }
+  fixed_xi_.assign(fixed_key_.size(), 0.0);
+  fixed_roll_.assign(fixed_key_.size(), 0.0);
+  fixed_disc_.resize(fixed_key_.size());
+  fixed_index_.resize(fixed_key_.size());
+  fixed_dashpot_.resize(fixed_key_.size());
+  fixed_normal_.assign(fixed_key_.size(), 0.0);
+  fixed_tangential_.assign(fixed_key_.size(), 0.0);
+  for (std::size_t p = 0, q = 0; p < fixed_key_.size(); ++p) {
+    fixed_disc_[p] = static_cast<int32_t>(fixed_key_[p] >> 32);
+    fixed_index_[p] = static_cast<int32_t>(fixed_key_[p] & 0xffffffffu);
+    fixed_dashpot_[p] = damping * std::sqrt(mass_[static_cast<std::size_t>(fixed_disc_[p])]);
+    while (q < old_fixed_key.size() && old_fixed_key[q] < fixed_key_[p]) ++q;
+    if (q < old_fixed_key.size() && old_fixed_key[q] == fixed_key_[p]) {
+      fixed_xi_[p] = old_fixed_xi[q];
+      fixed_roll_[p] = old_fixed_roll[q];
+    }
   }
 
   x_at_build_ = x_;
@@ -394,6 +476,36 @@ void DemEngine::compute_forces(double h) {
     }
   };
 
+  // Rolling-resistance torque on the first body of a contact (the second, if
+  // any, gets the opposite), from the normal force, the rolling radius, the
+  // relative rolling velocity, 1/I_r and the EPSD spring (dem_engine.h).
+  const double mu_r = c.mu_r;
+  const bool rolling = mu_r > 0 && !config_.lock_rotation;
+  const bool epsd = c.rolling_model == RollingModel::kEpsd;
+  const double rolling_spring = 2.25 * k_n * mu_r * mu_r;  // k_r / R^2
+  auto rolling_torque = [&](double normal, double radius, double omega_rel, double inverse_inertia,
+                            double& roll_spring) {
+    const double limit = mu_r * radius * std::max(normal, 0.0);
+    if (epsd) {
+      const double k_r = rolling_spring * radius * radius;
+      roll_spring -= k_r * omega_rel * h;
+      if (std::abs(roll_spring) >= limit) {
+        roll_spring = std::copysign(limit, roll_spring);
+        return roll_spring;
+      }
+      const double damping =
+          inverse_inertia > 0 ? 2.0 * c.rolling_damping * std::sqrt(k_r / inverse_inertia) : 0.0;
+      return roll_spring - damping * omega_rel;
+    }
+    if (omega_rel == 0.0) return 0.0;
+    double magnitude = limit;
+    if (h > 0 && inverse_inertia > 0) {
+      magnitude = std::min(limit, std::abs(omega_rel) / (kRollingStopSteps * h * inverse_inertia));
+    }
+    return -std::copysign(magnitude, omega_rel);
+  };
+  const double* __restrict pinv_inertia = inv_inertia_.data();
+
   const std::size_t pairs = pair_i_.size();
   for (std::size_t p = 0; p < pairs; ++p) {
     const auto i = static_cast<std::size_t>(pair_i_[p]);
@@ -404,6 +516,7 @@ void DemEngine::compute_forces(double h) {
     const double d2 = dx * dx + dy * dy;
     if (d2 >= reach * reach) {
       pair_xi_[p] = 0.0;
+      pair_roll_[p] = 0.0;
       pnormal[p] = 0.0;
       ptangential[p] = 0.0;
       continue;
@@ -429,6 +542,12 @@ void DemEngine::compute_forces(double h) {
     pfy[i] -= fy;
     ptq[i] -= pr[i] * tangential;
     ptq[j] -= pr[j] * tangential;
+    if (rolling) {
+      const double m = rolling_torque(normal, pr[i] * pr[j] / reach, pw[i] - pw[j],
+                                      pinv_inertia[i] + pinv_inertia[j], pair_roll_[p]);
+      ptq[i] += m;
+      ptq[j] -= m;
+    }
     max_overlap = std::max(max_overlap, -gap);
     ++contacts;
   }
@@ -447,6 +566,7 @@ void DemEngine::compute_forces(double h) {
     const double d2 = dx * dx + dy * dy;
     if (d2 >= pr[i] * pr[i] || d2 == 0.0) {
       wall_xi_[p] = 0.0;
+      wall_roll_[p] = 0.0;
       wall_normal_[p] = 0.0;
       wall_tangential_[p] = 0.0;
       continue;
@@ -468,8 +588,48 @@ void DemEngine::compute_forces(double h) {
     pfx[i] += fx;
     pfy[i] += fy;
     ptq[i] -= pr[i] * tangential;
+    if (rolling) {
+      ptq[i] += rolling_torque(normal, pr[i], pw[i], pinv_inertia[i], wall_roll_[p]);
+    }
     wall.force_x -= fx;
     wall.force_y -= fy;
+    max_overlap = std::max(max_overlap, -gap);
+  }
+
+  const std::size_t fixed_pairs = fixed_disc_.size();
+  for (std::size_t p = 0; p < fixed_pairs; ++p) {
+    const auto i = static_cast<std::size_t>(fixed_disc_[p]);
+    const auto k = static_cast<std::size_t>(fixed_index_[p]);
+    const double dx = px[i] - fixed_x_[k];
+    const double dy = py[i] - fixed_y_[k];
+    const double reach = pr[i] + fixed_r_[k];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= reach * reach || d2 == 0.0) {
+      fixed_xi_[p] = 0.0;
+      fixed_roll_[p] = 0.0;
+      fixed_normal_[p] = 0.0;
+      fixed_tangential_[p] = 0.0;
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    const double nx = dx / d, ny = dy / d;  // from the fixed disc to the disc
+    const double gap = d - reach;
+    // Velocity of the disc's contact point (at -r*n); the fixed disc is still.
+    const double rvx = pvx[i] + ny * pw[i] * pr[i];
+    const double rvy = pvy[i] - nx * pw[i] * pr[i];
+    const double gap_rate = rvx * nx + rvy * ny;
+    const double v_t = -rvx * ny + rvy * nx;
+    double normal, tangential;
+    contact_forces(gap, gap_rate, v_t, fixed_dashpot_[p], c.mu, fixed_xi_[p], normal, tangential);
+    fixed_normal_[p] = normal;
+    fixed_tangential_[p] = tangential;
+    pfx[i] += normal * nx - tangential * ny;
+    pfy[i] += normal * ny + tangential * nx;
+    ptq[i] -= pr[i] * tangential;
+    if (rolling) {
+      ptq[i] += rolling_torque(normal, pr[i] * fixed_r_[k] / reach, pw[i], pinv_inertia[i],
+                               fixed_roll_[p]);
+    }
     max_overlap = std::max(max_overlap, -gap);
   }
   max_overlap_ = max_overlap;
@@ -549,6 +709,10 @@ std::vector<double> DemEngine::contact_force_magnitudes() const {
     magnitude[static_cast<std::size_t>(wall_disc_[p])] +=
         std::hypot(wall_normal_[p], wall_tangential_[p]);
   }
+  for (std::size_t p = 0; p < fixed_disc_.size(); ++p) {
+    magnitude[static_cast<std::size_t>(fixed_disc_[p])] +=
+        std::hypot(fixed_normal_[p], fixed_tangential_[p]);
+  }
   return magnitude;
 }
 
@@ -587,6 +751,11 @@ std::string DemEngine::save_state() const {
   out.put_vector(wall_disc_);
   out.put_vector(wall_index_);
   out.put_vector(wall_xi_);
+  out.put_vector(fixed_order_);
+  out.put_vector(fixed_key_);
+  out.put_vector(fixed_disc_);
+  out.put_vector(fixed_index_);
+  out.put(fixed_max_radius_);
   out.put(skin_);
   out.put(max_radius_);
   out.put(min_mass_);
@@ -623,6 +792,11 @@ void DemEngine::restore_state(const std::string& bytes) {
   in.get_vector(wall_disc_);
   in.get_vector(wall_index_);
   in.get_vector(wall_xi_);
+  in.get_vector(fixed_order_);
+  in.get_vector(fixed_key_);
+  in.get_vector(fixed_disc_);
+  in.get_vector(fixed_index_);
+  fixed_max_radius_ = in.get<double>();
   skin_ = in.get<double>();
   max_radius_ = in.get<double>();
   min_mass_ = in.get<double>();

@@ -11,6 +11,23 @@
 // velocity-dependent forces use the end-of-step velocity predicted from the
 // half-step velocity and the last acceleration.
 //
+// Rolling resistance (mu_r > 0), per contact with rolling radius
+// R = r_i*r_j/(r_i + r_j) (R = r against walls and fixed discs), normal force
+// N and relative rolling velocity omega_rel = omega_i - omega_j (omega_i
+// against walls and fixed discs); the torque M acts on i and -M on j:
+//   constant model: M = -mu_r*R*N*sign(omega_rel), regularised: |M| is capped
+//     at I_r*|omega_rel|/(8h), the torque that would stop the pair's relative
+//     rotation in eight sub-steps (1/I_r = 1/I_i + 1/I_j), so that M goes to
+//     zero linearly below omega_c = 8*h*mu_r*R*N/I_r instead of flipping sign
+//     every step. h -> 0 recovers the sign function.
+//   EPSD model: a rolling spring M_k -= k_r*omega_rel*h, k_r =
+//     2.25*k_n*mu_r^2*R^2, capped at mu_r*R*N, plus a dashpot
+//     -2*eta_r*sqrt(I_r*k_r)*omega_rel while the spring is below the cap
+//     (Ai, Chen, Rotter & Ooi 2011, model C). M_k is per-contact state.
+//
+// Fixed discs (a rough bed) are obstacles with the grain-grain law, listed
+// apart from the bodies and kept sorted by x for the neighbour search.
+//
 // Critical step: 2/omega*(sqrt(1 + alpha^2) - alpha), omega = sqrt(k/m) with m
 // half the lightest disc's mass and k = k_n, or 3*k_t if that is stiffer (a
 // tangential spring on rolling discs); advance() refuses a sub-step above
@@ -40,6 +57,8 @@ class DemEngine final : public GrainEngine {
   int add_disc(const Disc& disc) override;
   int add_wall(const WallSegment& wall) override;
   void remove_wall(int wall_id) override;
+  int add_fixed_disc(double x, double y, double radius) override;
+  std::size_t fixed_disc_count() const override { return fixed_x_.size(); }
   std::size_t body_count() const override { return x_.size(); }
   void set_external_load(int body_id, double fx, double fy, double torque) override;
   void set_external_loads(const std::vector<double>& fx, const std::vector<double>& fy,
@@ -93,7 +112,17 @@ class DemEngine final : public GrainEngine {
                       &self.pair_tangential_,
                       &self.wall_dashpot_,
                       &self.wall_normal_,
-                      &self.wall_tangential_};
+                      &self.wall_tangential_,
+                      &self.pair_roll_,
+                      &self.wall_roll_,
+                      &self.fixed_x_,
+                      &self.fixed_y_,
+                      &self.fixed_r_,
+                      &self.fixed_xi_,
+                      &self.fixed_roll_,
+                      &self.fixed_dashpot_,
+                      &self.fixed_normal_,
+                      &self.fixed_tangential_};
   }
   void step(double h);
   void reset_forces();            // external load and weight only
@@ -136,6 +165,19 @@ class DemEngine final : public GrainEngine {
   std::vector<double> wall_xi_;
   std::vector<double> wall_dashpot_;
   std::vector<double> wall_normal_, wall_tangential_;
+  // Rolling-spring torque of each candidate pair (EPSD), N; carried over a
+  // rebuild like the tangential elongation.
+  std::vector<double> pair_roll_, wall_roll_;
+
+  // Fixed discs (obstacles), in the order added; fixed_order_ sorts them by x.
+  std::vector<double> fixed_x_, fixed_y_, fixed_r_;
+  std::vector<int32_t> fixed_order_;
+  double fixed_max_radius_ = 0;
+  // Candidate disc-fixed-disc pairs, sorted by key (disc << 32 | fixed disc).
+  std::vector<uint64_t> fixed_key_;
+  std::vector<int32_t> fixed_disc_, fixed_index_;
+  std::vector<double> fixed_xi_, fixed_roll_, fixed_dashpot_;
+  std::vector<double> fixed_normal_, fixed_tangential_;
 
   // Cell list scratch (rebuilt with the neighbour list).
   std::vector<int32_t> cell_start_, cell_order_, cell_of_;

@@ -14,6 +14,15 @@
 
 namespace cosim::grain {
 
+// Rolling resistance models (issue 10), as in the scene's Contact.RollingModel.
+//   kConstant: torque -mu_r*R*N*sign(omega_rel) (Ai et al. 2011, model A),
+//              regularised near omega_rel = 0 (see dem_engine.h).
+//   kEpsd:     elastic-plastic spring-dashpot (Ai et al. 2011, model C): a
+//              rolling spring k_r = 2.25*k_n*mu_r^2*R^2 capped at mu_r*R*N,
+//              with a dashpot of damping ratio eta_r while below the cap. DEM
+//              only; Box2D applies the constant model.
+enum class RollingModel { kConstant, kEpsd };
+
 // Contact law parameters, as in the scene's Contact message (per unit length).
 struct ContactParameters {
   double k_n = 1e5;           // normal stiffness, N/m per m
@@ -23,6 +32,11 @@ struct ContactParameters {
   double mu_wall = -1;        // grain-wall Coulomb coefficient; negative: same as mu
   double k_t = 0.0;           // tangential spring, N/m per m; 0: regularised Coulomb only
   bool clamp_normal = false;  // N >= 0 (no attraction while the overlap closes)
+  // Rolling resistance, dimensionless; acts over the rolling radius
+  // R = r_i*r_j/(r_i + r_j) (R = r against walls and fixed discs). 0: none.
+  double mu_r = 0.0;
+  RollingModel rolling_model = RollingModel::kConstant;
+  double rolling_damping = 0.3;  // EPSD eta_r (Ai et al. 2011 recommend 0.3)
 
   double wall_friction() const { return mu_wall < 0 ? mu : mu_wall; }
 };
@@ -78,6 +92,11 @@ class GrainEngine {
   virtual int add_wall(const WallSegment& wall) = 0;
   // Removes a wall (a gate release). The id is not reused.
   virtual void remove_wall(int wall_id) = 0;
+  // A fixed disc (a grain of a rough bed): an obstacle, not a body. It never
+  // moves, has no id among the bodies (read_states does not list it) and uses
+  // the grain-grain contact law (mu, not mu_wall). Returns its index.
+  virtual int add_fixed_disc(double x, double y, double radius) = 0;
+  virtual std::size_t fixed_disc_count() const = 0;
 
   virtual std::size_t body_count() const = 0;
 

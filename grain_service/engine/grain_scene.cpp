@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <random>
 #include <stdexcept>
 
 #include "bad_input.h"
@@ -37,6 +38,10 @@ GrainEngineConfig engine_config(const scene::Scene& scene) {
   config.contact.mu_wall = c.mu_wall() > 0 ? c.mu_wall() : -1.0;  // 0 means "same as mu"
   config.contact.k_t = c.k_t();
   config.contact.clamp_normal = c.clamp_normal();
+  config.contact.mu_r = c.mu_r();
+  config.contact.rolling_model =
+      c.rolling_model() == scene::Contact::EPSD ? RollingModel::kEpsd : RollingModel::kConstant;
+  if (c.has_rolling_damping()) config.contact.rolling_damping = c.rolling_damping();
   config.max_dt_fraction =
       grains.dem().has_max_dt_fraction() ? grains.dem().max_dt_fraction() : 0.1;
   return config;
@@ -66,6 +71,20 @@ class DisjointSets {
 };
 
 }  // namespace
+
+std::vector<SampleGrain> rough_bed_grains(const std::vector<double>& diameters, double x0,
+                                          double x1) {
+  std::vector<SampleGrain> bed;
+  if (diameters.empty()) return bed;
+  double x = x0;
+  for (std::size_t k = 0;; ++k) {
+    const double d = diameters[k % diameters.size()];
+    if (x + d > x1) break;
+    bed.push_back({static_cast<int>(bed.size()), x + 0.5 * d, 0.5 * d, 0.5 * d});
+    x += d;
+  }
+  return bed;
+}
 
 int GrainSetup::substeps_for(double coupling_dt) const {
   if (fixed_substeps > 0) return fixed_substeps;
@@ -100,6 +119,7 @@ GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene
 
   // The grains, in metres, before the engine (Box2D's scale needs their size).
   double x_offset = 0;
+  BetaDiameterDistribution distribution;
   if (grains.has_sample()) {
     const auto& s = grains.sample();
     ColumnSpecification column;
@@ -115,6 +135,7 @@ GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene
     compaction.gravity = setup.config.gravity;
     compaction.contact.k_n = setup.config.contact.k_n;
     const GrainSample sample = generate_sample(column, compaction);
+    distribution = column.distribution;
     setup.initial_grains = sample.grains;
     setup.packing_fraction = sample.packing_fraction;
     x_offset = s.x0();
@@ -125,12 +146,32 @@ GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene
   } else {
     throw BadInput("grains: give either a sample to generate or a grain_file");
   }
+  if (grains.has_rough_bed()) {
+    const auto& bed = grains.rough_bed();
+    const double x1 = bed.has_x1() ? bed.x1() : scene.domain().length();
+    // Enough diameters to fill the bed with the smallest grains.
+    std::vector<double> diameters;
+    if (grains.has_sample()) {
+      const int count = static_cast<int>(std::ceil((x1 - bed.x0()) / distribution.d_min)) + 1;
+      diameters = sample_diameters(distribution, count, bed.seed());
+    } else {
+      // A grain file: its own diameters, in a seeded random order.
+      for (const SampleGrain& g : setup.initial_grains) diameters.push_back(2 * g.r);
+      std::mt19937_64 random(bed.seed());
+      std::shuffle(diameters.begin(), diameters.end(), random);
+    }
+    setup.rough_bed = rough_bed_grains(diameters, bed.x0(), x1);
+    for (const SampleGrain& g : setup.rough_bed) {
+      setup.bed_height = std::max(setup.bed_height, g.y + g.r);
+    }
+  }
   double radius_sum = 0;
   for (SampleGrain& g : setup.initial_grains) {
     g.x += x_offset;
     radius_sum += g.r;
     setup.column_width = std::max(setup.column_width, g.x + g.r);
     setup.column_height = std::max(setup.column_height, g.y + g.r);
+    g.y += setup.bed_height;
   }
   setup.mean_radius = radius_sum / static_cast<double>(setup.initial_grains.size());
   setup.config.box2d_reference_radius = setup.mean_radius;
@@ -140,6 +181,7 @@ GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene
   for (const SampleGrain& g : setup.initial_grains) {
     engine.add_disc({.radius = g.r, .density = grains.material().density(), .x = g.x, .y = g.y});
   }
+  for (const SampleGrain& g : setup.rough_bed) engine.add_fixed_disc(g.x, g.y, g.r);
   const double length = scene.domain().length();
   const double height = scene.domain().height();
   setup.floor_wall = engine.add_wall({0, 0, length, 0});

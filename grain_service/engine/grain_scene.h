@@ -50,7 +50,18 @@ struct GrainSetup {
   double column_height = 0;                 // m, top of the highest grain
   double packing_fraction = 0;              // of a generated sample; 0 for a grain file
   double mean_radius = 0;                   // m
+
+  // grains.rough_bed: the fixed grains of the bed (x, y = r, r; ids are the
+  // engine's fixed-disc indices), and the height of its highest top, by which
+  // the column was lifted. column_height stays the column's own height.
+  std::vector<SampleGrain> rough_bed;
+  double bed_height = 0;  // m
 };
+
+// The rough bed's grains: side by side from x0 (touching), centres at y = r,
+// as many as fit before x1, diameters from `diameters` in order (cycled).
+std::vector<SampleGrain> rough_bed_grains(const std::vector<double>& diameters, double x0,
+                                          double x1);
 
 // Throws BadInput (common/bad_input.h) for a grain file that cannot be read,
 // std::invalid_argument for a scene without grains.
