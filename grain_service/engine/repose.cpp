@@ -116,45 +116,60 @@ HeapResult pour_heap(const HeapSettings& settings) {
       h = std::max(h, s.y[i] + std::sqrt(s.radius[i] * s.radius[i] - dx * dx) - bed_top);
     }
   }
-  int peak = 0;
-  for (int b = 1; b < bins; ++b) {
-    if (surface[static_cast<std::size_t>(b)] > surface[static_cast<std::size_t>(peak)]) peak = b;
+  // The heap's centre: the mean x of its grains.
+  double x_centre = 0;
+  int counted = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (std::abs(s.x[i]) > half_width) continue;
+    x_centre += s.x[i];
+    ++counted;
   }
-  result.peak_height = surface[static_cast<std::size_t>(peak)];
-  double n = 0, su = 0, sh = 0, suu = 0, suh = 0;
+  x_centre /= std::max(1, counted);
+  for (int b = 0; b < bins; ++b) {
+    result.peak_height = std::max(result.peak_height, surface[static_cast<std::size_t>(b)]);
+  }
   int first = bins, last = -1;
   for (int b = 0; b < bins; ++b) {
-    const double h = surface[static_cast<std::size_t>(b)];
-    if (h > 0.5 * d_mean) {
+    if (surface[static_cast<std::size_t>(b)] > 0.5 * d_mean) {
       first = std::min(first, b);
       last = std::max(last, b);
     }
-    if (h < settings.fit_low * result.peak_height || h > settings.fit_high * result.peak_height) {
-      continue;
-    }
-    const double u = std::abs(centre(b) - centre(peak));
-    n += 1;
-    su += u;
-    sh += h;
-    suu += u * u;
-    suh += u * h;
   }
   result.half_base = last >= first ? 0.5 * (centre(last) - centre(first) + d_mean) : 0.0;
-  result.fit_bins = static_cast<int>(n);
-  if (n >= 3) {
-    const double slope = (n * suh - su * sh) / (n * suu - su * su);
-    const double intercept = (sh - slope * su) / n;
-    result.angle_deg = std::atan(-slope) * 180.0 / std::numbers::pi;
-    double residual = 0;
+  // One least-squares line per flank (left and right of the centre), over the
+  // bins between fit_low and fit_high of the peak height.
+  double slope_sum = 0, residual = 0;
+  int flanks = 0;
+  for (int side = -1; side <= 1; side += 2) {
+    double n = 0, sx = 0, sh = 0, sxx = 0, sxh = 0;
+    std::vector<std::pair<double, double>> points;
     for (int b = 0; b < bins; ++b) {
-      const double h = surface[static_cast<std::size_t>(b)];
+      const double x = centre(b), h = surface[static_cast<std::size_t>(b)];
+      if ((x - x_centre) * side <= 0) continue;
       if (h < settings.fit_low * result.peak_height || h > settings.fit_high * result.peak_height) {
         continue;
       }
-      const double e = h - (intercept + slope * std::abs(centre(b) - centre(peak)));
+      points.emplace_back(x, h);
+      n += 1;
+      sx += x;
+      sh += h;
+      sxx += x * x;
+      sxh += x * h;
+    }
+    if (n < 3) continue;
+    const double slope = (n * sxh - sx * sh) / (n * sxx - sx * sx);
+    const double intercept = (sh - slope * sx) / n;
+    for (const auto& [x, h] : points) {
+      const double e = h - (intercept + slope * x);
       residual += e * e;
     }
-    result.fit_rms = std::sqrt(residual / n);
+    slope_sum += -side * slope;  // both flanks fall away from the centre
+    result.fit_bins += static_cast<int>(n);
+    ++flanks;
+  }
+  if (flanks == 2) {
+    result.angle_deg = std::atan(0.5 * slope_sum) * 180.0 / std::numbers::pi;
+    result.fit_rms = std::sqrt(residual / result.fit_bins);
   }
   return result;
 }

@@ -12,9 +12,10 @@
 //
 // The angle: the heap's top surface h(x) (the highest grain top above each
 // bin of one mean diameter, above the bed) is fitted by least squares with
-// h = h_peak - tan(theta)*|x - x_peak| over the bins whose height lies between
-// `fit_low` and `fit_high` of the peak height (the rounded top and the
-// scattered toe left out), x_peak being the highest bin.
+// one straight line per flank, left and right of the heap's centre (the mean
+// x of its grains), over the bins whose height lies between `fit_low` and
+// `fit_high` of the peak height (the rounded top and the scattered toe left
+// out); the angle is atan of the mean of the two slopes' magnitudes.
 #pragma once
 
 #include <cstdint>
@@ -45,7 +46,7 @@ struct HeapSettings {
 struct HeapResult {
   double angle_deg = 0;    // repose angle from the fit
   double fit_rms = 0;      // rms residual of the fit, m
-  int fit_bins = 0;        // bins used by the fit
+  int fit_bins = 0;        // bins used by the fit (both flanks)
   double peak_height = 0;  // m above the bed
   double half_base = 0;    // m, half the width of the heap at the bed (bins above 0.5 d)
   double max_speed = 0;    // m/s, largest grain speed at the end

@@ -12,7 +12,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -174,6 +177,68 @@ TEST(RollingResistance, Box2dDiscStopsWithRollingResistance) {
   const Trace free_roll =
       roll("box2d", disc_config(0, RollingModel::kConstant), v0, t_stop, interval, 10);
   EXPECT_NEAR(free_roll.v.back() / v0, 1.0, 0.01);
+}
+
+// Checkpoints keep the new per-contact state: a small pile on a rough bed of
+// fixed discs, with the EPSD rolling springs, restored into a fresh engine
+// and continued, is bit-identical with the uninterrupted run (reference).
+TEST(RollingResistance, DemCheckpointWithRollingSpringsAndFixedDiscsIsBitIdentical) {
+  GrainEngineConfig config = disc_config(0.2, RollingModel::kEpsd);
+  config.contact.k_t = 0.5 * kStiffness;
+  auto build = [&]() {
+    auto engine = std::make_unique<DemEngine>(config);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> size(0.8, 1.2);
+    for (int k = 0; k < 40; ++k) {
+      engine->add_disc({.radius = kRadius * size(rng),
+                        .density = kDensity,
+                        .x = 1.25e-3 * (k % 5) + 1.0e-3,
+                        .y = 1.25e-3 * (k / 5) + 1.8e-3,
+                        .vx = 0.05 * (size(rng) - 1.0)});
+    }
+    for (int k = 0; k < 12; ++k) engine->add_fixed_disc(0.6e-3 * (2 * k + 1), 0.6e-3, 0.6e-3);
+    engine->add_wall({0, 0, 0, 0.05});
+    engine->add_wall({0.0075, 0, 0.0075, 0.05});
+    return engine;
+  };
+  const double h = 0.05 * build()->critical_time_step();
+  auto reference = build();
+  reference->advance(4000 * h, 4000);
+  const std::string checkpoint = reference->save_state();
+  reference->advance(2000 * h, 2000);
+  auto restored = build();
+  restored->restore_state(checkpoint);
+  restored->advance(2000 * h, 2000);
+  const BodyStates a = reference->states();
+  const BodyStates b = restored->states();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(reference->contact_count(), 0u);
+  EXPECT_EQ(reference->fixed_disc_count(), 12u);
+  for (const auto member : {&BodyStates::x, &BodyStates::y, &BodyStates::angle, &BodyStates::vx,
+                            &BodyStates::vy, &BodyStates::omega}) {
+    EXPECT_EQ(std::memcmp((a.*member).data(), (b.*member).data(), a.size() * sizeof(double)), 0);
+  }
+  EXPECT_EQ(reference->save_state(), restored->save_state());
+}
+
+// The fixed discs hold a disc up: one resting on two fixed discs of radius r
+// touching each other sits at height sqrt(3) r above their centres
+// (equilateral triangle), less the overlap of its weight (< 1 % of r here).
+TEST(RollingResistance, FixedDiscsSupportADisc) {
+  for (const std::string name : {"dem", "box2d"}) {
+    auto engine = make_grain_engine(name, disc_config(0.1, RollingModel::kConstant));
+    engine->add_fixed_disc(-kRadius, kRadius, kRadius);
+    engine->add_fixed_disc(kRadius, kRadius, kRadius);
+    engine->add_disc({.radius = kRadius, .density = kDensity, .x = 0, .y = 3.0 * kRadius});
+    engine->advance(0.2, name == "dem" ? 20000 : 2000);
+    const BodyStates s = engine->states();
+    std::printf("%s: disc on two fixed discs at y = %.6e (expected %.6e)\n", name.c_str(), s.y[0],
+                kRadius + std::sqrt(3.0) * kRadius);
+    EXPECT_EQ(engine->fixed_disc_count(), 2u);
+    EXPECT_EQ(engine->body_count(), 1u);
+    EXPECT_NEAR(s.y[0] / (kRadius + std::sqrt(3.0) * kRadius), 1.0, 0.01);
+    EXPECT_NEAR(s.x[0], 0.0, 1e-3 * kRadius);
+  }
 }
 
 }  // namespace
