@@ -1362,7 +1362,12 @@ double FreeSurfaceLbm<Real>::total_mass() const {
   // result does not depend on the number of threads.
   std::vector<double> tile_sum(tile_liquid_.size(), 0.0);
   const int64_t tiles = static_cast<int64_t>(tile_sum.size());
-#pragma omp parallel for num_threads(threads_) schedule(static)
+  // Same rule as the kernel: a small lattice sums serially (a fork-join of
+  // spinning threads on a loaded machine costs far more than the sum).
+  int64_t liquid_cells = 0;
+  for (const int n : tile_liquid_) liquid_cells += n;
+  const bool parallel = liquid_cells >= config_.parallel_min_cells;
+#pragma omp parallel for num_threads(threads_) schedule(static) if (parallel)
   for (int64_t t = 0; t < tiles; ++t) {
     if (tile_liquid_[t] == 0) continue;
     const int tx = static_cast<int>(t % tiles_x_);
