@@ -380,6 +380,10 @@ void LockstepRun::save_checkpoint(int64_t step, double wall) {
   state.set_probe_columns(probes_->columns());
   for (const auto& value : row_) *state.add_last_row() = value;
   *state.mutable_fluid_diagnostics() = fluid_diagnostics_;
+  if (participants_.fluid && participants_.grain) {
+    *state.mutable_last_forces() = fluid_reply_.step().forces();
+    *state.mutable_last_bodies() = grain_reply_.step().bodies();
+  }
   *state.mutable_grain_diagnostics() = grain_diagnostics_;
   state.mutable_fluid_clock()->set_compute_s(fluid_clock_.compute);
   state.mutable_fluid_clock()->set_total_s(fluid_clock_.total);
@@ -407,6 +411,10 @@ int64_t LockstepRun::resume_from(const ResumePoint& point) {
                                         static_cast<size_t>(state.probe_columns()));
   row_.assign(state.last_row().begin(), state.last_row().end());
   fluid_diagnostics_ = state.fluid_diagnostics();
+  if (participants_.fluid && participants_.grain) {
+    *fluid_reply_.mutable_step()->mutable_forces() = state.last_forces();
+    *grain_reply_.mutable_step()->mutable_bodies() = state.last_bodies();
+  }
   grain_diagnostics_ = state.grain_diagnostics();
   fluid_clock_ = {state.fluid_clock().compute_s(), state.fluid_clock().total_s()};
   grain_clock_ = {state.grain_clock().compute_s(), state.grain_clock().total_s()};

@@ -4,7 +4,8 @@
 # ipc and over tcp loopback: the same cores, the same messages, doubles as
 # IEEE bits on the wire. So does a short dry collapse through the grain
 # service, with each grain engine (probes, final grain states, deposit, .vtp
-# frames).
+# frames), and two grains settling in water through both services, in the
+# serial and the parallel coupling schemes.
 set -u
 source "$(dirname "$0")/cosim_common.bash"
 
@@ -44,4 +45,17 @@ compare_runs dam_break "$scene" "${short_run[@]}"
 compare_runs dry_collapse_dem "$dry_scene" "${short_dry[@]}" --grain-engine dem
 compare_runs dry_collapse_box2d "$dry_scene" "${short_dry[@]}" --grain-engine box2d
 [ -s "$work/dry_collapse_dem_ipc/final_state.csv" ] || fail "dry_collapse: no final_state.csv"
+# Grains in water: two settling discs, coarse and short, in both coupling schemes.
+coupled=(--set grains.grain_file=two_grains.csv --set domain.length=0.012
+  --set "fluid.water[0].x1=0.012" --set fluid.resolution.cells_per_reference=8
+  --set coupling.hydraulic_radius_factor=0.75 --set run.end.seconds=0.01
+  --set outputs.probe_interval.seconds=0.001)
+settling="$root/scenes/settling/settling_grain.pbtxt"
+compare_runs coupled_serial "$settling" "${coupled[@]}" --set coupling.scheme=SERIAL
+compare_runs coupled_parallel "$settling" "${coupled[@]}" --set coupling.scheme=PARALLEL
+if cmp -s "$work/coupled_serial_ipc/probes.csv" "$work/coupled_parallel_ipc/probes.csv"; then
+  fail "the parallel scheme gave the serial scheme's probes: it is not in effect"
+else
+  pass "the parallel scheme differs from the serial one, as it should"
+fi
 finish_test

@@ -189,6 +189,20 @@ TEST(Checkpoint, LbmDamBreakResumesBitIdentically) {
   expect_resume_is_identical(loaded, plan_of(loaded, probe.dt()), "fluid", "lbm");
 }
 
+// Grains in water: the two settling discs of the drafting test, coarse and
+// short. The fluid's checkpoint carries the grain map and the loads of the
+// last two steps (the force is averaged over two), the grain's its engine.
+TEST(Checkpoint, CoupledSettlingResumesBitIdentically) {
+  const auto loaded = cosim::load_scene(
+      kScenes + "settling/settling_grain.pbtxt",
+      {"grains.grain_file=two_grains.csv", "domain.length=0.012", "fluid.water[0].x1=0.012",
+       "fluid.resolution.cells_per_reference=8", "coupling.hydraulic_radius_factor=0.75",
+       "coupling.force=AVERAGE_TWO_STEPS", "run.end.seconds=0.02",
+       "outputs.probe_interval.seconds=0.001", "run.checkpoint_interval.seconds=0.004"});
+  const cosim::FluidServiceCore probe(loaded, "");
+  expect_resume_is_identical(loaded, plan_of(loaded, probe.dt()), "fluid", "coupled");
+}
+
 TEST(Checkpoint, ShallowWaterResumesBitIdentically) {
   const auto loaded = cosim::load_scene(kScenes + "wet_dam_break_shallow_water.pbtxt",
                                         {"run.checkpoint_interval.T=3"});
