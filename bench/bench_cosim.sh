@@ -10,7 +10,8 @@
 #   <case>_<transport>_ratio           wall time multi-process / in-process
 #   <case>_<transport>_us_per_step     (multi-process - in-process) / steps
 # Never fails on timing. BENCH_FLUID_T (default 1, at the scene's default
-# resolution) and BENCH_GRAIN_SECONDS (default 0.05) set the run lengths;
+# resolution), BENCH_GRAIN_SECONDS (default 0.05) and BENCH_COUPLED_T
+# (default 0.05, the spl09 collapse) set the run lengths;
 # BENCH_REPEAT (default 3) keeps the best of several runs of each, which
 # filters out the noise of a shared machine. bench_cosim_messaging measures
 # the messaging alone.
@@ -67,3 +68,8 @@ echo "cores=$(nproc)"
 bench_case fluid_dam_break "$root/scenes/dam_break.pbtxt" --set "run.end.T=${BENCH_FLUID_T:-1}"
 bench_case grain_dry_collapse "$root/scenes/dry_collapse.pbtxt" \
   --set "run.end.seconds=${BENCH_GRAIN_SECONDS:-0.05}"
+# The issue's case: the spl09 collapse at its default resolution, coupled.
+# Outputs off but the probes, so that the time is the coupled steps'.
+bench_case coupled_spl09 "$root/scenes/collapse/spl09.pbtxt" \
+  --set "run.end.T=${BENCH_COUPLED_T:-0.05}" --set run.checkpoint_interval.T=100 \
+  --set outputs.field_interval.T=100
