@@ -52,6 +52,10 @@ RHO_F = 1000.0  # kg/m^3
 NU = 5.3e-6  # m^2/s
 G = 9.81  # m/s^2
 Y0 = 0.026  # initial grain centre height, m (scenes/settling/single_grain.csv)
+HEIGHT = 0.030  # tank height, m
+# The tall tank (--tall): 60 d high, the grain 56 d up, run to TALL_END, so
+# that the fall is long enough to show where the plateau lies.
+TALL_HEIGHT, TALL_Y0, TALL_MACH, TALL_END = 0.060, 0.056, 0.025, 0.4
 C_A = 1.0  # added-mass coefficient of a circular cylinder
 
 # Steady drag of a circular cylinder in unbounded flow (Dennis & Chang 1970;
@@ -61,7 +65,7 @@ CD_TABLE = [(10.0, 2.846), (20.0, 2.045), (40.0, 1.522)]
 PLATEAU_WINDOW_S = 0.04  # the plateau is the last 40 ms of the run
 PLATEAU_DRIFT_LIMIT = 0.01  # a plateau drifts by less than 1% of U_t across it
 
-FIELDS = ["width_d", "cells_per_d", "nx", "ny", "steps", "dt_s", "tau", "end_s", "wall_time_s",
+FIELDS = ["tank", "height_d", "width_d", "cells_per_d", "nx", "ny", "steps", "dt_s", "tau", "end_s", "complete", "wall_time_s",
           "terminal_velocity_m_per_s", "plateau_drift", "final_height_m", "reynolds",
           "galileo", "reference_velocity_m_per_s", "reference_reynolds", "error",
           "newton_tau_s", "t50_sim_s", "t50_model_s", "t50_error", "t90_sim_s",
@@ -97,26 +101,34 @@ def newton_tau(terminal):
     return (RHO_S + C_A * RHO_F) * terminal / ((RHO_S - RHO_F) * G)
 
 
-def run_folder(runs, width, cells):
-    return os.path.join(runs, f"w{width:g}_n{cells:g}")
+def run_folder(runs, width, cells, tall=False):
+    return os.path.join(runs, f"{'tall_' if tall else ''}w{width:g}_n{cells:g}")
 
 
-def run_one(build, runs, width, cells, end):
+def run_one(build, runs, width, cells, end, tall=False):
     orchestrator = os.path.join(build, "orchestrator", "orchestrator")
+    runs = os.path.abspath(runs)  # the grain file path must not resolve against the scene's folder
     length = width * D
+    height, y0 = (TALL_HEIGHT, TALL_Y0) if tall else (HEIGHT, Y0)
     grains = os.path.join(runs, "grain_files")
     os.makedirs(grains, exist_ok=True)
-    grain_file = os.path.join(grains, f"single_grain_w{width:g}.csv")
+    grain_file = os.path.join(grains, f"single_grain_{'tall_' if tall else ''}w{width:g}.csv")
     with open(grain_file, "w") as f:
         f.write("# One glass disc of diameter 1 mm, centred across the tank.\n")
-        f.write(f"id,x,y,r\n0,{length / 2:.9g},{Y0:.9g},{D / 2:.9g}\n")
-    out = run_folder(runs, width, cells)
+        f.write(f"id,x,y,r\n0,{length / 2:.9g},{y0:.9g},{D / 2:.9g}\n")
+    out = run_folder(runs, width, cells, tall)
     command = [orchestrator, "run", SCENE, "--in-process", "--quiet", "--out", out,
                "--set", f"domain.length={length:.9g}",
                "--set", f"fluid.water[0].x1={length:.9g}",
                "--set", f"grains.grain_file={grain_file}",
                "--set", f"fluid.resolution.cells_per_reference={cells:g}",
                "--set", f"run.end.seconds={end:g}"]
+    if tall:
+        # Twice as tall; the Mach number lowered so that the hydrostatic
+        # density variation stays under the guard's 3%.
+        command += ["--set", f"domain.height={height:g}", "--set", f"fluid.h0={height:g}",
+                    "--set", f"fluid.water[0].y1={height:g}",
+                    "--set", f"fluid.resolution.mach={TALL_MACH:g}"]
     print(" ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in command),
           flush=True)
     start = time.time()
@@ -138,12 +150,14 @@ def read_run(folder):
         for row in csv.DictReader(f):
             ts.append(float(row["t"]))
             us.append(-float(row["grains_mean_vy"]))
-    with open(os.path.join(folder, "summary.json")) as f:
-        summary = json.load(f)
+    summary = {}
+    if os.path.exists(os.path.join(folder, "summary.json")):
+        with open(os.path.join(folder, "summary.json")) as f:
+            summary = json.load(f)
     return ts, us, summary
 
 
-def analyse(folder, width, cells):
+def analyse(folder, width, cells, tall=False):
     ts, us, summary = read_run(folder)
     end = ts[-1]
     window = [(t, u) for t, u in zip(ts, us) if t >= end - PLATEAU_WINDOW_S]
@@ -152,7 +166,7 @@ def analyse(folder, width, cells):
     first = sum(u for _, u in window[:third]) / third
     last = sum(u for _, u in window[-third:]) / third
     drift = (last - first) / terminal
-    height = Y0
+    height = TALL_Y0 if tall else Y0
     for i in range(1, len(ts)):
         height -= 0.5 * (us[i] + us[i - 1]) * (ts[i] - ts[i - 1])
     u_ref = reference_velocity()
@@ -163,16 +177,20 @@ def analyse(folder, width, cells):
     t90 = first_crossing(ts, us, 0.9 * terminal)
     lattice = summary.get("lattice", {})
     return {
-        "width_d": width, "cells_per_d": cells, "nx": lattice.get("nx"), "ny": lattice.get("ny"),
+        "tank": "tall" if tall else "standard", "height_d": (TALL_HEIGHT if tall else HEIGHT) / D,
+        "width_d": width, "cells_per_d": cells, "nx": lattice.get("nx", round(width * cells)),
+        "ny": lattice.get("ny", round((TALL_HEIGHT if tall else HEIGHT) / D * cells)),
         "steps": summary.get("steps"), "dt_s": summary.get("dt_s"), "tau": lattice.get("tau"),
-        "end_s": end, "wall_time_s": summary.get("wall_time_s"),
+        "end_s": end, "wall_time_s": summary.get("wall_time_s", float("nan")),
+        "complete": bool(summary),
         "terminal_velocity_m_per_s": terminal, "plateau_drift": drift,
         "final_height_m": height, "reynolds": terminal * D / NU, "galileo": galileo(),
         "reference_velocity_m_per_s": u_ref, "reference_reynolds": u_ref * D / NU,
         "error": (terminal - u_ref) / u_ref, "newton_tau_s": tau,
         "t50_sim_s": t50, "t50_model_s": t50_model, "t50_error": (t50 - t50_model) / t50_model,
         "t90_sim_s": t90, "t90_model_s": t90_model, "t90_error": (t90 - t90_model) / t90_model,
-        "relative_mass_drift": summary.get("conservation", {}).get("relative_mass_drift"),
+        "relative_mass_drift": summary.get("conservation", {}).get("relative_mass_drift",
+                                                                    float("nan")),
         "_t": ts, "_u": us,
     }
 
@@ -204,7 +222,9 @@ def chart(results):
     for r in results:
         ax.plot(r["_t"], r["_u"], styles[r["cells_per_d"]], color=colours[r["width_d"]],
                 lw=widths_of_line[r["cells_per_d"]],
-                label=f"LBM-DEM, {r['width_d']:g} d wide, {r['cells_per_d']:g} cells/d")
+                label=f"LBM-DEM, {r['width_d']:g} d wide"
+                      f"{', 60 d high' if r['tank'] == 'tall' else ''}, {r['cells_per_d']:g} cells/d"
+                      f"{'' if r['complete'] else ' (unfinished)'}")
     best = max(results, key=lambda r: (r["cells_per_d"], r["width_d"]))
     t_model = [i * best["end_s"] / 300 for i in range(301)]
     for r in [best] + [r for r in results if r is not best and r["cells_per_d"] == best["cells_per_d"]]:
@@ -266,11 +286,12 @@ def chart(results):
 
 
 def print_table(results):
-    print("| width (d) | cells/d | lattice | U_t (m/s) | Re | error vs unbounded | plateau drift "
+    print("| tank w x h (d) | cells/d | lattice | t_end (s) | U_t (m/s) | Re | error vs unbounded | plateau drift "
           "| t50 sim / model (ms) | t90 sim / model (ms) | mass drift | wall (s) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
-        print(f"| {r['width_d']:g} | {r['cells_per_d']:g} | {r['nx']} x {r['ny']} "
+        print(f"| {r['width_d']:g} x {r['height_d']:g} | {r['cells_per_d']:g} | {r['nx']} x {r['ny']} "
+              f"| {r['end_s']:.3f}{'' if r['complete'] else ' (unfinished)'} "
               f"| {r['terminal_velocity_m_per_s']:.4f} | {r['reynolds']:.1f} "
               f"| {100 * r['error']:+.1f}% | {100 * r['plateau_drift']:+.2f}% "
               f"| {1e3 * r['t50_sim_s']:.1f} / {1e3 * r['t50_model_s']:.1f} "
@@ -291,6 +312,10 @@ def main():
                                                           os.path.join(ROOT, "build")))
     parser.add_argument("--runs", default=os.path.join(ROOT, "runs", "settling_validation"))
     parser.add_argument("--chart-only", action="store_true")
+    parser.add_argument("--partial", action="store_true",
+                        help="with --chart-only: also analyse runs still going (no summary.json)")
+    parser.add_argument("--tall", action="store_true",
+                        help="also the 20 d wide tank, 60 d high, at 10 cells/d to 0.4 s")
     args = parser.parse_args()
 
     widths = [float(w) for w in args.widths.split(",")]
@@ -298,21 +323,28 @@ def main():
     end = args.end
     if args.quick:
         widths, cells, end = [20.0], [10.0], 0.1
-    cases = [(w, n) for n in cells for w in widths]
+    cases = [(w, n, False) for n in cells for w in widths]
+    if args.tall:
+        cases.append((20.0, 10.0, True))
     started = time.time()
     if not args.chart_only:
         if not os.path.exists(os.path.join(args.build, "orchestrator", "orchestrator")):
             sys.exit("settling_validation: orchestrator not built; run scripts/build")
         # Biggest first, so that the long runs overlap the short ones.
-        order = sorted(cases, key=lambda c: -c[0] * c[1] ** 3)
+        order = sorted(cases, key=lambda c: -c[0] * c[1] ** 3 * (8 if c[2] else 1))
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-            for future in [pool.submit(run_one, args.build, args.runs, w, n, end) for w, n in order]:
+            for future in [pool.submit(run_one, args.build, args.runs, w, n,
+                                       TALL_END if tall else end, tall) for w, n, tall in order]:
                 future.result()
     results = []
-    for w, n in cases:
-        folder = run_folder(args.runs, w, n)
+    for w, n, tall in cases:
+        folder = run_folder(args.runs, w, n, tall)
         if os.path.exists(os.path.join(folder, "summary.json")):
-            results.append(analyse(folder, w, n))
+            results.append(analyse(folder, w, n, tall))
+        elif args.partial and os.path.exists(os.path.join(folder, "probes.csv")):
+            print(f"settling_validation: {folder} is unfinished; its rows so far are used",
+                  file=sys.stderr)
+            results.append(analyse(folder, w, n, tall))
         else:
             print(f"settling_validation: no run in {folder}; left out", file=sys.stderr)
     if not results:
@@ -322,7 +354,7 @@ def main():
     print(f"galileo={galileo():.2f} reference_velocity={reference_velocity():.5f} "
           f"reference_reynolds={reference_velocity() * D / NU:.2f}")
     for r in results:
-        print(f"width_d={r['width_d']:g} cells_per_d={r['cells_per_d']:g} "
+        print(f"tank={r['tank']} width_d={r['width_d']:g} cells_per_d={r['cells_per_d']:g} "
               f"terminal={r['terminal_velocity_m_per_s']:.5f} re={r['reynolds']:.2f} "
               f"error={r['error']:+.4f} drift={r['plateau_drift']:+.4f} "
               f"t50_error={r['t50_error']:+.4f} t90_error={r['t90_error']:+.4f} "
