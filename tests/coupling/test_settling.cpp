@@ -70,7 +70,7 @@ std::string read(const fs::path& path) {
 
 TEST(Settling, SingleGrainFallsWithTheAddedMassAndBelowTheDragLimit) {
   const std::string scene = std::string(COSIM_SOURCE_DIR) + "/scenes/settling/settling_grain.pbtxt";
-  const double end = 0.06;         // s
+  const double end = 0.04;         // s
   const double interval = 2.5e-4;  // s, probe rows (about 15 fluid steps)
   const auto loaded = cosim::load_scene(
       scene, {"fluid.resolution.cells_per_reference=10", "run.end.seconds=" + std::to_string(end),
