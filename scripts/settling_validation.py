@@ -53,9 +53,9 @@ NU = 5.3e-6  # m^2/s
 G = 9.81  # m/s^2
 Y0 = 0.026  # initial grain centre height, m (scenes/settling/single_grain.csv)
 HEIGHT = 0.030  # tank height, m
-# The tall tank (--tall): 60 d high, the grain 56 d up, run to TALL_END, so
+# The tall tank (--tall): 45 d high, the grain 41 d up, run to TALL_END, so
 # that the fall is long enough to show where the plateau lies.
-TALL_HEIGHT, TALL_Y0, TALL_MACH, TALL_END = 0.060, 0.056, 0.025, 0.4
+TALL_HEIGHT, TALL_Y0, TALL_MACH, TALL_END = 0.045, 0.041, 0.030, 0.3
 C_A = 1.0  # added-mass coefficient of a circular cylinder
 
 # Steady drag of a circular cylinder in unbounded flow (Dennis & Chang 1970;
@@ -124,7 +124,7 @@ def run_one(build, runs, width, cells, end, tall=False):
                "--set", f"fluid.resolution.cells_per_reference={cells:g}",
                "--set", f"run.end.seconds={end:g}"]
     if tall:
-        # Twice as tall; the Mach number lowered so that the hydrostatic
+        # Taller; the Mach number lowered so that the hydrostatic
         # density variation stays under the guard's 3%.
         command += ["--set", f"domain.height={height:g}", "--set", f"fluid.h0={height:g}",
                     "--set", f"fluid.water[0].y1={height:g}",
@@ -209,6 +209,7 @@ def chart(results):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     u_ref = reference_velocity()
     widths = sorted({r["width_d"] for r in results})
@@ -256,9 +257,10 @@ def chart(results):
     ax.set_xscale("log")
     ax.set_xticks(widths)
     ax.set_xticklabels([f"{w:g}" for w in widths])
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("tank width / d")
-    ax.set_ylabel("U_t / U_ref (unbounded)")
-    ax.set_title("Wall effect on the terminal velocity")
+    ax.set_ylabel("U_t (mean of the last 40 ms) / U_ref (unbounded)")
+    ax.set_title("Wall effect on the velocity reached (30 d high tank)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -315,7 +317,7 @@ def main():
     parser.add_argument("--partial", action="store_true",
                         help="with --chart-only: also analyse runs still going (no summary.json)")
     parser.add_argument("--tall", action="store_true",
-                        help="also the 20 d wide tank, 60 d high, at 10 cells/d to 0.4 s")
+                        help="also the 20 d wide tank, 45 d high, at 10 cells/d to 0.3 s")
     args = parser.parse_args()
 
     widths = [float(w) for w in args.widths.split(",")]
