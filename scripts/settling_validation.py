@@ -26,9 +26,13 @@ settling_resolution.png (the error against cells per diameter), and prints
 a markdown table for docs/coupling.md.
 
 usage: scripts/settling_validation.py [--quick] [--widths 20,40,80] [--resolutions 10,20]
-                                      [--jobs N] [--build DIR] [--runs DIR] [--chart-only]
+                                      [--tall 20x10,80x10,20x20] [--jobs N] [--build DIR]
+                                      [--runs DIR] [--chart-only [--partial]]
 --quick: one 20 d wide run at 10 cells per diameter to 0.1 s (a smoke run).
 --chart-only: analyse the run folders already in --runs.
+--tall: the same grain 41 d up in a tank 45 d high (Mach 0.030, so that the
+hydrostatic density variation stays under 3%), run to 0.3 s: long enough
+for the plateau, which the 30 d tank does not reach.
 """
 import argparse
 import concurrent.futures
@@ -214,44 +218,55 @@ def chart(results):
     u_ref = reference_velocity()
     widths = sorted({r["width_d"] for r in results})
     cells = sorted({r["cells_per_d"] for r in results})
-    colours = {w: c for w, c in zip(widths, ["tab:blue", "tab:orange", "tab:green", "tab:red"])}
-    styles = {n: s for n, s in zip(cells, ["-", "-", "-", "-"])}
-    widths_of_line = {n: w for n, w in zip(cells, [0.8, 1.5, 2.2, 2.8])}
+    palette = {"standard": ["tab:blue", "tab:orange", "tab:green"],
+               "tall": ["tab:purple", "tab:brown", "tab:red"]}
+    colour = {(tank, w): palette[tank][i % 3] for tank in palette for i, w in enumerate(widths)}
+    line_width = {n: lw for n, lw in zip(cells, [0.8, 1.6, 2.4, 3.0])}
+    tank_label = {"standard": f"{HEIGHT / D:g} d high", "tall": f"{TALL_HEIGHT / D:g} d high"}
 
     # u(t) against the Newton model and the reference drag.
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fig, ax = plt.subplots(figsize=(8, 5.2))
     for r in results:
-        ax.plot(r["_t"], r["_u"], styles[r["cells_per_d"]], color=colours[r["width_d"]],
-                lw=widths_of_line[r["cells_per_d"]],
-                label=f"LBM-DEM, {r['width_d']:g} d wide"
-                      f"{', 60 d high' if r['tank'] == 'tall' else ''}, {r['cells_per_d']:g} cells/d"
-                      f"{'' if r['complete'] else ' (unfinished)'}")
-    best = max(results, key=lambda r: (r["cells_per_d"], r["width_d"]))
-    t_model = [i * best["end_s"] / 300 for i in range(301)]
-    for r in [best] + [r for r in results if r is not best and r["cells_per_d"] == best["cells_per_d"]]:
+        ax.plot(r["_t"], r["_u"], "-", color=colour[(r["tank"], r["width_d"])],
+                lw=line_width[r["cells_per_d"]],
+                label=f"LBM-DEM, {r['width_d']:g} d wide, {tank_label[r['tank']]}, "
+                      f"{r['cells_per_d']:g} cells/d{'' if r['complete'] else ' (unfinished)'}")
+    # The Newton model for the runs that reach a plateau (else the finest, widest).
+    modelled = [r for r in results if abs(r["plateau_drift"]) < PLATEAU_DRIFT_LIMIT]
+    if not modelled:
+        modelled = [max(results, key=lambda r: (r["cells_per_d"], r["width_d"]))]
+    end = max(r["end_s"] for r in results)
+    t_model = [i * end / 400 for i in range(401)]
+    for r in modelled:
         tau = r["newton_tau_s"]
         ax.plot(t_model, [r["terminal_velocity_m_per_s"] * math.tanh(t / tau) for t in t_model],
-                "--", color=colours[r["width_d"]], lw=1,
-                label=f"Newton model, C_a = 1, k from U_t ({r['width_d']:g} d)")
+                "--", color=colour[(r["tank"], r["width_d"])], lw=1,
+                label=f"Newton model, C_a = 1, k from U_t ({r['width_d']:g} d wide, "
+                      f"{tank_label[r['tank']]}, {r['cells_per_d']:g} cells/d)")
     ax.axhline(u_ref, color="k", ls=":", lw=1.2,
                label=f"unbounded steady drag, U = {u_ref:.4f} m/s (Re {u_ref * D / NU:.1f})")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("settling velocity u (m/s)")
     ax.set_title(f"Single disc settling, Ga = {galileo():.1f}")
-    ax.set_xlim(0, best["end_s"])
+    ax.set_xlim(0, end)
     ax.set_ylim(0, 1.15 * u_ref)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=6.5, loc="lower right")
     fig.tight_layout()
     fig.savefig(os.path.join(FIGURES, "settling_velocity.png"), dpi=120)
     plt.close(fig)
 
     # Width trend.
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    for n in cells:
-        rs = sorted([r for r in results if r["cells_per_d"] == n], key=lambda r: r["width_d"])
-        ax.plot([r["width_d"] for r in rs], [r["terminal_velocity_m_per_s"] / u_ref for r in rs],
-                "o-", label=f"{n:g} cells/d")
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for tank in ["standard", "tall"]:
+        for n in cells:
+            rs = sorted([r for r in results if r["cells_per_d"] == n and r["tank"] == tank],
+                        key=lambda r: r["width_d"])
+            if rs:
+                ax.plot([r["width_d"] for r in rs],
+                        [r["terminal_velocity_m_per_s"] / u_ref for r in rs],
+                        "o-" if tank == "standard" else "s--",
+                        label=f"{n:g} cells/d, {tank_label[tank]}, to {rs[0]['end_s']:.2g} s")
     ax.axhspan(0.95, 1.05, color="tab:green", alpha=0.12, label="within 5% of unbounded drag")
     ax.axhline(1.0, color="k", ls=":", lw=1)
     ax.set_xscale("log")
@@ -260,28 +275,32 @@ def chart(results):
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("tank width / d")
     ax.set_ylabel("U_t (mean of the last 40 ms) / U_ref (unbounded)")
-    ax.set_title("Wall effect on the velocity reached (30 d high tank)")
+    ax.set_title("Wall effect on the settling velocity")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7.5)
     fig.tight_layout()
     fig.savefig(os.path.join(FIGURES, "settling_width_trend.png"), dpi=120)
     plt.close(fig)
 
     # Convergence with resolution.
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    for w in widths:
-        rs = sorted([r for r in results if r["width_d"] == w], key=lambda r: r["cells_per_d"])
-        ax.plot([r["cells_per_d"] for r in rs], [100 * r["error"] for r in rs], "o-",
-                color=colours[w], label=f"{w:g} d wide")
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for tank in ["standard", "tall"]:
+        for w in widths:
+            rs = sorted([r for r in results if r["width_d"] == w and r["tank"] == tank],
+                        key=lambda r: r["cells_per_d"])
+            if rs:
+                ax.plot([r["cells_per_d"] for r in rs], [100 * r["error"] for r in rs],
+                        "o-" if tank == "standard" else "s--", color=colour[(tank, w)],
+                        label=f"{w:g} d wide, {tank_label[tank]}, to {rs[0]['end_s']:.2g} s")
     ax.axhspan(-5, 5, color="tab:green", alpha=0.12, label="±5%")
     ax.axhline(0, color="k", ls=":", lw=1)
     ax.set_xticks(cells)
     ax.set_xticklabels([f"{n:g}" for n in cells])
     ax.set_xlabel("cells per diameter")
     ax.set_ylabel("(U_t - U_ref) / U_ref (%)")
-    ax.set_title("Terminal velocity error against resolution")
+    ax.set_title("Settling velocity error against resolution")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7.5)
     fig.tight_layout()
     fig.savefig(os.path.join(FIGURES, "settling_resolution.png"), dpi=120)
     plt.close(fig)
@@ -316,8 +335,9 @@ def main():
     parser.add_argument("--chart-only", action="store_true")
     parser.add_argument("--partial", action="store_true",
                         help="with --chart-only: also analyse runs still going (no summary.json)")
-    parser.add_argument("--tall", action="store_true",
-                        help="also the 20 d wide tank, 45 d high, at 10 cells/d to 0.3 s")
+    parser.add_argument("--tall", default="",
+                        help="also runs in the tank 45 d high, to 0.3 s: WIDTHxCELLS,... "
+                             "(e.g. 20x10,80x10,20x20)")
     args = parser.parse_args()
 
     widths = [float(w) for w in args.widths.split(",")]
@@ -326,8 +346,9 @@ def main():
     if args.quick:
         widths, cells, end = [20.0], [10.0], 0.1
     cases = [(w, n, False) for n in cells for w in widths]
-    if args.tall:
-        cases.append((20.0, 10.0, True))
+    for case in filter(None, args.tall.split(",")):
+        w, n = case.split("x")
+        cases.append((float(w), float(n), True))
     started = time.time()
     if not args.chart_only:
         if not os.path.exists(os.path.join(args.build, "orchestrator", "orchestrator")):
