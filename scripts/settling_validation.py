@@ -28,7 +28,8 @@ a markdown table for docs/coupling.md.
 usage: scripts/settling_validation.py [--quick] [--widths 20,40,80] [--resolutions 10,20]
                                       [--tall 20x10,80x10,20x20] [--jobs N] [--build DIR]
                                       [--runs DIR] [--chart-only [--partial]]
---quick: one 20 d wide run at 10 cells per diameter to 0.1 s (a smoke run).
+--quick: one 20 d wide run at 10 cells per diameter to 0.1 s (a smoke run, in
+its own folder; it prints the table and leaves docs/figures alone).
 --chart-only: analyse the run folders already in --runs.
 --tall: the same grain 41 d up in a tank 45 d high (Mach 0.030, so that the
 hydrostatic density variation stays under 3%), run to 0.3 s: long enough
@@ -344,7 +345,10 @@ def main():
     cells = [float(n) for n in args.resolutions.split(",")]
     end = args.end
     if args.quick:
+        # A smoke run: its own folder, and the figures in docs/ left alone.
         widths, cells, end = [20.0], [10.0], 0.1
+        args.runs = args.runs.rstrip("/") + "_quick"
+        args.tall = ""
     cases = [(w, n, False) for n in cells for w in widths]
     for case in filter(None, args.tall.split(",")):
         w, n = case.split("x")
@@ -372,8 +376,9 @@ def main():
             print(f"settling_validation: no run in {folder}; left out", file=sys.stderr)
     if not results:
         sys.exit("settling_validation: nothing to analyse")
-    write_csv(results)
-    chart(results)
+    if not args.quick:
+        write_csv(results)
+        chart(results)
     print(f"galileo={galileo():.2f} reference_velocity={reference_velocity():.5f} "
           f"reference_reynolds={reference_velocity() * D / NU:.2f}")
     for r in results:
