@@ -12,11 +12,14 @@ Options:
                    the scenes use 8)
   --end-T T        end of the collapses (T = t sqrt(g/h0); the scenes end at 4)
   --samples LIST   which samples, e.g. 05,09 (default 05,06,07,08,09)
-  --quick          coarse and short (a smoke run: resolution 4, end T = 1, no dam break
+  --quick          coarse and short (a smoke run: resolution 5, the coarsest the kappa floor takes, end T = 1, no dam break
                    unless --dam-break)
   --out DIR        the run folders (default runs/paper)
   --docs DIR       where paper/ and paper.md go (default docs/)
   --reuse          keep a run whose summary.json says completed with the same settings
+  --set path=value an extra override for every collapse scene (repeatable)
+  --compare DIR    the run folders of another `paper` run (say at another resolution): the
+                   report sets its wave amplitudes beside these
   --check          exit 1 when a check of the issue fails (wave amplitude grows with the
                    column height, abscissae of max and min differ, mass drift < 1e-10)
 
@@ -45,6 +48,13 @@ ALL_SAMPLES = ["05", "06", "07", "08", "09"]
 # The times the collapse scenes write profiles and snapshots at.
 SCENE_TIMES = [0, 0.04, 0.08, 0.5, 1, 2, 4]
 DAM_TIMES = [0, 0.88, 1.57]
+# The extremes of h/h0 are taken over x <= X_WINDOW h0: the free-slip right wall
+# (at 8 h0) starts a small disturbance of its own (about 1% of h0 at T = 0.5,
+# before the collapse's wave arrives; docs/paper.md), which would otherwise be
+# the minimum.
+X_WINDOW = 6.0
+# Figure 5 shows the left part of the tank (the snapshots span 8 h0).
+SNAPSHOT_CROP = 2.0 / 8.0
 MASS_TOLERANCE = 1e-10  # issue 8: water mass conserved within 1e-10 relative
 
 
@@ -59,9 +69,13 @@ def parse_args():
     p.add_argument("--docs", default=os.path.join(ROOT, "docs"))
     p.add_argument("--reuse", action="store_true")
     p.add_argument("--check", action="store_true")
+    p.add_argument("--compare", default=None, metavar="DIR",
+                   help="another paper run folder (other resolution): amplitudes side by side in the report")
+    p.add_argument("--set", action="append", default=[], metavar="path=value",
+                   help="an extra override for the collapse scenes (e.g. a shorter domain in the test)")
     a = p.parse_args()
     if a.quick:
-        a.resolution = a.resolution if a.resolution is not None else 4
+        a.resolution = a.resolution if a.resolution is not None else 5  # 4 breaks the kappa floor
         a.end_T = a.end_T if a.end_T is not None else 1.0
     a.resolution = a.resolution if a.resolution is not None else 8
     a.end_T = a.end_T if a.end_T is not None else 4.0
@@ -141,14 +155,16 @@ def hc_over_h0(sample):
 
 
 def profile_extremes(x, h, h0):
-    """min and max of h/h0 and their abscissae x/h0."""
-    H = [v / h0 for v in h]
+    """min and max of h/h0 over x <= X_WINDOW h0, and their abscissae x/h0."""
+    keep = [i for i in range(len(x)) if x[i] <= X_WINDOW * h0]
+    x = [x[i] for i in keep]
+    H = [h[i] / h0 for i in keep]
     imax = max(range(len(H)), key=lambda i: H[i])
     imin = min(range(len(H)), key=lambda i: H[i])
     return {"max": H[imax], "x_max": x[imax] / h0, "min": H[imin], "x_min": x[imin] / h0}
 
 
-def snapshot_grid(runs, labels, times, path, title):
+def snapshot_grid(runs, labels, times, path, title, crop=1.0):
     """Rows of run snapshots (the PNGs the runs wrote) at the given times."""
     fig, axes = plt.subplots(len(runs), len(times), figsize=(3.2 * len(times), 1.6 * len(runs) + 0.6), squeeze=False)
     for r, (run, label) in enumerate(zip(runs, labels)):
@@ -158,7 +174,8 @@ def snapshot_grid(runs, labels, times, path, title):
             ax.set_yticks([])
             png = os.path.join(run, "snapshots", f"snapshot_T{fmt_T(T)}.png")
             if os.path.exists(png):
-                ax.imshow(mpimg.imread(png))
+                img = mpimg.imread(png)
+                ax.imshow(img[:, : max(1, int(img.shape[1] * crop))])
             else:
                 ax.text(0.5, 0.5, "not written", ha="center", va="center", transform=ax.transAxes)
             if r == 0:
@@ -208,7 +225,7 @@ def main():
                 dam["front"].append((probes["T"][i], probes["front_Z"][i]))
 
     # ---- The collapses ----------------------------------------------------
-    sets = collapse_overrides(a.resolution, a.end_T)
+    sets = collapse_overrides(a.resolution, a.end_T) + a.set
     runs = {}
     for s in a.samples:
         out = os.path.join(a.out, f"spl{s}")
@@ -224,11 +241,11 @@ def main():
     fig5 = [s for s in ("05", "09") if s in runs] or list(runs)[:2]
     snapshot_grid([runs[s]["out"] for s in fig5], [f"spl{s}\nhc/h0={runs[s]['hc']:.3f}" for s in fig5],
                   [T for T in times if T <= 0.08], os.path.join(paper_dir, "fig5_snapshots_paper_times.png"),
-                  "Collapse at the paper's times (Figure 5 analogue)")
+                  "Collapse at the paper's times (Figure 5 analogue; x < 2 h0)", SNAPSHOT_CROP)
     if len([T for T in times if T > 0.08]):
         snapshot_grid([runs[s]["out"] for s in fig5], [f"spl{s}\nhc/h0={runs[s]['hc']:.3f}" for s in fig5],
                       [T for T in times if T > 0.08], os.path.join(paper_dir, "fig5_snapshots_later.png"),
-                      "Collapse at later times")
+                      "Collapse at later times (x < 2 h0)", SNAPSHOT_CROP)
 
     # Figure 6 left: h/h0 for every sample, one chart per time.
     extremes = {}  # (sample, T) -> dict
@@ -283,12 +300,14 @@ def main():
     plt.close(fig)
 
     # ---- Checks (issue 8) -------------------------------------------------
-    # The wave amplitude is max h/h0 - min h/h0 over the whole profile.
+    # The wave amplitude is max h/h0 - min h/h0 over x <= X_WINDOW h0.
     checks = []
     order = sorted(a.samples, key=lambda s: runs[s]["hc"])
     for T in later:
         if T < 0.5 or not all((s, T) in extremes for s in order):
             continue
+        if len(order) < 2:
+            break
         amp = [extremes[(s, T)]["max"] - extremes[(s, T)]["min"] for s in order]
         mono = all(amp[i + 1] > amp[i] for i in range(len(amp) - 1))
         checks.append((f"T = {fmt_T(T)}: amplitude max-min of h/h0 grows with hc/h0 "
@@ -328,6 +347,7 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
       "real services (`scripts/cosim run`, not `--in-process`). Regenerate with the command line below; "
       "every number here comes from the run folders it names.\n")
     cmd = f"scripts/cosim paper --resolution {a.resolution:g} --end-T {a.end_T:g} --samples {','.join(a.samples)}"
+    cmd += "".join(f" --set {s}" for s in a.set)
     w(f"This report: `{cmd}`{' --quick' if a.quick else ''}, runs in `{os.path.relpath(a.out, ROOT)}`. "
       f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes' own value is 8), "
       f"collapses run to **T = {a.end_T:g}** (the scenes end at 4).\n")
@@ -388,7 +408,8 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     for T in later:
         w(f"![h/h0 at T = {fmt_T(T)}](paper/fig6_left_T{fmt_T(T)}.png)\n")
     w("![min and max of h/h0 against hc/h0](paper/fig6_right.png)\n")
-    w("Table behind Figure 6 (extremes over the whole profile, x from the left wall):\n")
+    w(f"Table behind Figure 6 (extremes over x <= {X_WINDOW:g} h0, x from the left wall; the right wall's own "
+      "disturbance is left out, see *Right wall* below):\n")
     w("| T | sample | hc/h0 | max h/h0 | x_max/h0 | min h/h0 | x_min/h0 | amplitude max-min |")
     w("|---|---|---|---|---|---|---|---|")
     for T in later:
@@ -400,7 +421,7 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     w("\nGauge time series (x = 2 h0 and 4 h0): ![gauges](paper/gauges.png)\n")
 
     w("## Checks of the issue\n")
-    w("The wave amplitude is max(h/h0) - min(h/h0) over the whole profile at the time named. "
+    w(f"The wave amplitude is max(h/h0) - min(h/h0) over x <= {X_WINDOW:g} h0 at the time named. "
       "Mass: summary.json conservation.relative_mass_drift, tolerance 1e-10 (issue 8).\n")
     for text, ok in checks:
         w(f"- {'PASS' if ok else 'FAIL'}: {text}")
@@ -416,9 +437,30 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
       f"{fall * 1e6:.1f} micrometres, {fall / d:.3f} of a 1 mm diameter, well under a tenth. Yet the paper's "
       "Figures 5 and 6 show a collapse under way and a wave of visible amplitude at T = 0.08. Either the "
       "paper's T is not t sqrt(g/h0) with t in seconds (a time in lattice units, or a different reference "
-      "length or time, would fit), or its figures are at later times than stated. Our runs at the stated "
-      "times show the column essentially at rest and the surface within a fraction of a percent of h0; the "
-      "wave the paper describes appears here at T of order 0.5 to 1.\n")
+      "length or time, would fit), or its figures are at later times than stated. The table below gives "
+      "what our runs show at the stated times and later.\n")
+
+    w("What the runs show at each time (grains_front: the rightmost grain edge, from probes.csv; "
+      "max |h/h0 - 1| over the profile):\n")
+    w("| T | sample | grain front x/h0 | grain front moved (mm) | max abs(h/h0 - 1) |")
+    w("|---|---|---|---|---|")
+    dev08 = []
+    for T in [0.04] + later:
+        for sname in a.samples:
+            prof = read_profile(runs[sname]["out"], T)
+            p = read_csv(os.path.join(runs[sname]["out"], "probes.csv"))
+            if prof is None or "grains_front" not in p:
+                continue
+            i = min(range(len(p["T"])), key=lambda k: abs(p["T"][k] - T))
+            dev = max(abs(v / h0 - 1) for v in prof[1])
+            if abs(T - 0.08) < 1e-9:
+                dev08.append(dev)
+            w(f"| {fmt_T(T)} | spl{sname} | {p['grains_front'][i] / h0:.4f} | "
+              f"{(p['grains_front'][i] - p['grains_front'][0]) * 1000:.3f} | {dev:.2e} |")
+    if dev08:
+        w(f"\nAt T = 0.08 the largest deviation of the surface from h0 over the samples run is "
+          f"{max(dev08):.2e} h0, i.e. {max(dev08) * h0 * 1e6:.1f} micrometres.\n")
+    w("")
 
     w("## What matches the paper and what does not\n")
     w("- Matches: the dam-break front runs behind the Ritter front, as in experiments (Figure 2).")
@@ -428,6 +470,41 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
       "at T = 0.08 here is flat; the paper's amplitudes cannot be compared number for number.")
     w("- The paper gives no grain or fluid properties; ours are glass discs (2500 kg/m^3, d = 0.8-1.2 mm) in water "
       "(nu = 1e-6 m^2/s) with TRT and Smagorinsky at the physical viscosity (scenes/collapse/*.pbtxt).\n")
+
+    if a.compare:
+        w("## Resolution comparison\n")
+        w(f"The same samples from `{os.path.relpath(a.compare, ROOT)}` beside this report's runs: wave amplitude "
+          f"max-min of h/h0 over x <= {X_WINDOW:g} h0.\n")
+        other_cells = None
+        w("| T | sample | cells/d here | amplitude here | cells/d there | amplitude there |")
+        w("|---|---|---|---|---|---|")
+        for T in later:
+            for sname in a.samples:
+                o = os.path.join(a.compare, f"spl{sname}")
+                prof = read_profile(o, T) if os.path.isdir(o) else None
+                e = extremes.get((sname, T))
+                if prof is None or e is None:
+                    continue
+                other_cells = 0.001 / json.load(open(os.path.join(o, "summary.json")))["lattice"]["dx_m"]
+                eo = profile_extremes(prof[0], prof[1], h0)
+                w(f"| {fmt_T(T)} | spl{sname} | {a.resolution:g} | {e['max'] - e['min']:.5f} | {other_cells:.3g} | "
+                  f"{eo['max'] - eo['min']:.5f} |")
+        w("")
+
+    w("## Right wall\n")
+    w("The free-slip right wall at x = 8 h0 makes a disturbance of its own before the collapse's wave reaches it "
+      "(right-most profile cell, h/h0):\n")
+    w("| sample | " + " | ".join(f"T = {fmt_T(T)}" for T in [0] + later) + " |")
+    w("|---|" + "---|" * (1 + len(later)))
+    for sname in a.samples:
+        vals = []
+        for T in [0] + later:
+            prof = read_profile(runs[sname]["out"], T)
+            vals.append(f"{prof[1][-1] / h0:.4f}" if prof else "-")
+        w(f"| spl{sname} | " + " | ".join(vals) + " |")
+    w("\nIt travels left at about sqrt(g h0), one h0 per unit of T, and so enters the window x <= 6 h0 near "
+      "T = 2: the extremes at T >= 2 may include it. A fault of the free-surface LBM at a free-slip wall "
+      "(to be looked at in the fluid engine; not changed here).\n")
 
     w("## Resolution\n")
     w(f"This report was made at {a.resolution:g} cells per mean diameter. The hydraulic-radius factor kappa and the "

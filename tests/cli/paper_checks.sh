@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Issue 8's checks at reduced resolution, through `scripts/cosim paper` and so
+# through the real services: collapses of spl05, spl07 and spl09 at 5 cells per
+# mean grain diameter (the coarsest the kappa floor accepts) to T = 1, in a
+# tank cut to 4.5 h0 (the wave, at about sqrt(g h0), travels about one h0 per
+# unit of T: the right wall does not reach the profile by T = 1).
+# paper.py --check fails when, at T = 0.5 and T = 1:
+#   - the wave amplitude, max(h/h0) - min(h/h0) over the profile, does not grow
+#     strictly with hc/h0 (0.516 < 0.713 < 0.914);
+#   - the abscissae of the maximum and the minimum of h coincide;
+#   - |summary.json conservation.relative_mass_drift| >= 1e-10 (issue 8).
+# The full five-sample check at the scenes' resolution is `scripts/cosim paper
+# --check` (docs/paper.md lists its checks).
+set -u
+source "$(dirname "$0")/cosim_common.bash"
+export OMP_NUM_THREADS=2
+
+out="$work/paper"
+if "$launcher" paper --quick --samples 05,07,09 --end-T 1 --check \
+  --set domain.length=0.1854 --set fluid.water.x1=0.1854 \
+  --out "$out/runs" --docs "$out/docs" >"$out.log" 2>&1; then
+  pass "paper --quick --check: $(grep -c '^ok ' "$out.log") checks hold"
+else
+  fail "paper --quick --check: $(grep -E '^FAIL|error|failed' "$out.log" | head -5)"
+fi
+grep -E '^(ok|FAIL) ' "$out.log"
+
+# The checks counted: monotonic amplitude at T = 0.5 and 1, three abscissa pairs
+# at each, three mass drifts (11 in all); a run that checked nothing is a failure.
+count=$(grep -cE '^(ok|FAIL) ' "$out.log")
+[ "$count" -eq 11 ] && pass "11 checks made" || fail "expected 11 checks, made $count"
+
+for file in paper.md paper/fig6_right.png paper/fig6_left_T1.png paper/fig5_snapshots_paper_times.png \
+  paper/gauges.png; do
+  [ -s "$out/docs/$file" ] && pass "wrote $file" || fail "no $file"
+done
+# The report's run table has a row per sample, with its mass drift.
+rows=$(grep -cE '^\| spl0[579] \| 0\.[0-9]+ \|' "$out/docs/paper.md")
+[ "$rows" -eq 3 ] && pass "run table has 3 rows" || fail "run table has $rows rows, expected 3"
+finish_test
