@@ -18,6 +18,8 @@ Options:
   --docs DIR       where paper/ and paper.md go (default docs/)
   --reuse          keep a run whose summary.json says completed with the same settings
   --set path=value an extra override for every collapse scene (repeatable)
+  --window X       the extremes of h/h0 are taken over x <= X h0 (default 6; the right wall
+                   makes a disturbance of its own, see docs/paper.md)
   --compare DIR    the run folders of another `paper` run (say at another resolution): the
                    report sets its wave amplitudes beside these
   --check          exit 1 when a check of the issue fails (wave amplitude grows with the
@@ -59,6 +61,7 @@ MASS_TOLERANCE = 1e-10  # issue 8: water mass conserved within 1e-10 relative
 
 
 def parse_args():
+    global X_WINDOW
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--resolution", type=float, default=None)
     p.add_argument("--end-T", type=float, default=None)
@@ -69,6 +72,8 @@ def parse_args():
     p.add_argument("--docs", default=os.path.join(ROOT, "docs"))
     p.add_argument("--reuse", action="store_true")
     p.add_argument("--check", action="store_true")
+    p.add_argument("--window", type=float, default=X_WINDOW,
+                   help="extremes of h/h0 over x <= WINDOW h0 (default %(default)g)")
     p.add_argument("--compare", default=None, metavar="DIR",
                    help="another paper run folder (other resolution): amplitudes side by side in the report")
     p.add_argument("--set", action="append", default=[], metavar="path=value",
@@ -84,6 +89,7 @@ def parse_args():
         if s not in ALL_SAMPLES:
             sys.exit(f"paper: --samples: unknown sample {s} (choose among {','.join(ALL_SAMPLES)})")
     a.run_dam_break = (not a.quick) or a.dam_break
+    X_WINDOW = a.window
     return a
 
 
@@ -428,22 +434,33 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     w("")
 
     w("## The paper's time scale\n")
-    d = 1.0e-3
+    d = 1.0e-3  # the mean grain diameter
     g = 9.81
+    rho_s, rho_f = 2500.0, 1000.0  # the scenes' glass and water
     t08 = 0.08 * math.sqrt(h0 / g)
-    fall = 0.5 * g * t08 * t08
-    w(f"With T = t sqrt(g/h0) and h0 = {h0 * 1000:g} mm, T = 0.08 is t = {t08 * 1000:.2f} ms. A grain falling "
-      f"from rest under full gravity (an upper bound: buoyancy and drag only slow it) moves g t^2/2 = "
-      f"{fall * 1e6:.1f} micrometres, {fall / d:.3f} of a 1 mm diameter, well under a tenth. Yet the paper's "
-      "Figures 5 and 6 show a collapse under way and a wave of visible amplitude at T = 0.08. Either the "
-      "paper's T is not t sqrt(g/h0) with t in seconds (a time in lattice units, or a different reference "
-      "length or time, would fit), or its figures are at later times than stated. The table below gives "
-      "what our runs show at the stated times and later.\n")
+    falls = [("in vacuum, g", g),
+             ("with buoyancy, (1 - rho_f/rho_s) g", (1 - rho_f / rho_s) * g),
+             ("with buoyancy and a disc's added mass (C_a = 1), (rho_s - rho_f)/(rho_s + rho_f) g",
+              (rho_s - rho_f) / (rho_s + rho_f) * g)]
+    w(f"With T = t sqrt(g/h0) and h0 = {h0 * 1000:g} mm, T = 0.08 is t = {t08 * 1000:.2f} ms. A grain starting from "
+      "rest moves at most a t^2/2 by then (drag only slows it further):\n")
+    w("| acceleration | a t^2/2 at T = 0.08 | in mean diameters |\n|---|---|---|")
+    for label, acc in falls:
+        w(f"| {label} | {0.5 * acc * t08 * t08 * 1e6:.1f} micrometres | {0.5 * acc * t08 * t08 / d:.3f} |")
+    w("\nA glass grain in water thus falls well under a tenth of its diameter by T = 0.08 (only in vacuum would it "
+      "reach 0.13 d). The paper nonetheless shows, at T = 0.08, the collapse under way (Figure 5) and a wave whose "
+      "extremes it charts against the column height (Figure 6). Either its T is not t sqrt(g/h0) with t in "
+      "seconds (a time in lattice units, or another reference length, would fit), or its figures are at later "
+      "times than stated. Our runs at the stated times (table below): the base of the column, pushed by the "
+      "weight of the column above it and by the release of the compaction's contact overlaps, spreads by a few "
+      "tenths of a millimetre, but the free surface within x <= 6 h0 moves by a fraction of a lattice cell. "
+      "The wave of the paper's figures appears here at T of order 0.5 to 1.\n")
 
-    w("What the runs show at each time (grains_front: the rightmost grain edge, from probes.csv; "
-      "max |h/h0 - 1| over the profile):\n")
-    w("| T | sample | grain front x/h0 | grain front moved (mm) | max abs(h/h0 - 1) |")
-    w("|---|---|---|---|---|")
+    w(f"What the runs show at each time (granular front: the grains_front probe, the far edge of the deposit; "
+      f"max |h/h0 - 1| over x <= {X_WINDOW:g} h0, in h0 and in lattice cells):\n")
+    w("| T | sample | granular front x/h0 | front moved (mm) | max abs(h/h0 - 1) | in cells |")
+    w("|---|---|---|---|---|---|")
+    dx = runs[a.samples[0]]["summary"]["lattice"]["dx_m"]
     dev08 = []
     for T in [0.04] + later:
         for sname in a.samples:
@@ -452,22 +469,33 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
             if prof is None or "grains_front" not in p:
                 continue
             i = min(range(len(p["T"])), key=lambda k: abs(p["T"][k] - T))
-            dev = max(abs(v / h0 - 1) for v in prof[1])
+            dev = max(abs(hv / h0 - 1) for xv, hv in zip(*prof) if xv <= X_WINDOW * h0)
             if abs(T - 0.08) < 1e-9:
                 dev08.append(dev)
             w(f"| {fmt_T(T)} | spl{sname} | {p['grains_front'][i] / h0:.4f} | "
-              f"{(p['grains_front'][i] - p['grains_front'][0]) * 1000:.3f} | {dev:.2e} |")
+              f"{(p['grains_front'][i] - p['grains_front'][0]) * 1000:.3f} | {dev:.2e} | "
+              f"{dev * h0 / dx:.3f} |")
     if dev08:
         w(f"\nAt T = 0.08 the largest deviation of the surface from h0 over the samples run is "
-          f"{max(dev08):.2e} h0, i.e. {max(dev08) * h0 * 1e6:.1f} micrometres.\n")
+          f"{max(dev08):.2e} h0, i.e. {max(dev08) * h0 * 1e6:.1f} micrometres, {max(dev08) * h0 / dx:.2f} of a "
+          f"lattice cell.\n")
+        ss = sorted([sn for sn in a.samples if (sn, 0.08) in extremes], key=lambda sn: runs[sn]["hc"])
+        amp08 = [extremes[(sn, 0.08)]["max"] - extremes[(sn, 0.08)]["min"] for sn in ss]
+        if len(amp08) > 1:
+            grows = all(amp08[i + 1] > amp08[i] for i in range(len(amp08) - 1))
+            w(f"The amplitude at T = 0.08 ({', '.join(f'{v:.1e}' for v in amp08)}) "
+              f"{'does' if grows else 'does not'} grow with hc/h0, as the paper says, but it is sub-cell: "
+              "a statement about the fill fractions of the interface cells, not a resolved wave.\n")
     w("")
 
     w("## What matches the paper and what does not\n")
     w("- Matches: the dam-break front runs behind the Ritter front, as in experiments (Figure 2).")
     w("- Matches (at the developed times): the wave amplitude grows with the column height, and the maximum and "
       "minimum of the water depth are not at the same abscissa (see the checks above for which times hold).")
-    w("- Does not match: at the paper's own T = 0.08 nothing has collapsed yet (time scale note above), so Figure 6 "
-      "at T = 0.08 here is flat; the paper's amplitudes cannot be compared number for number.")
+    w("- Does not match: at the paper's own T = 0.08 the column has barely started (its base spreads by a few tenths "
+      "of a millimetre, its top falls less than a tenth of a diameter) and the surface moves by a fraction of a "
+      "cell (time scale note above), so Figure 6 at T = 0.08 here is flat to the eye; the paper's amplitudes "
+      "cannot be compared number for number, and the paper gives none in a table.")
     w("- The paper gives no grain or fluid properties; ours are glass discs (2500 kg/m^3, d = 0.8-1.2 mm) in water "
       "(nu = 1e-6 m^2/s) with TRT and Smagorinsky at the physical viscosity (scenes/collapse/*.pbtxt).\n")
 
@@ -509,10 +537,13 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     w("## Resolution\n")
     w(f"This report was made at {a.resolution:g} cells per mean diameter. The hydraulic-radius factor kappa and the "
       "rasterised discs change with the resolution, so the wave amplitude does too; the amplitudes above are not "
-      "converged values. The scenes' 8 cells per diameter costs about 11 steps/s for spl09 on the shared machine.\n")
+      "converged values (see the *Resolution comparison* when the report has one).\n")
 
     w("## Closing note\n")
-    w(f"`{cmd}` took {total_wall:.0f} s of wall time in all (runs and figures).")
+    run_wall = sum(r["wall"] for r in runs.values()) + (dam["wall"] if dam else 0)
+    w(f"`{cmd}`: the runs took {run_wall:.0f} s of wall time (the sum of each run's wall time above, "
+      f"{len(runs)} collapses{' and the dam break' if dam else ''}, one after another on the shared 2-core "
+      f"machine); this invocation took {total_wall:.0f} s{' (it reused completed runs: --reuse)' if a.reuse else ''}.")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
 

@@ -2,8 +2,12 @@
 # Issue 8's checks at reduced resolution, through `scripts/cosim paper` and so
 # through the real services: collapses of spl05, spl07 and spl09 at 5 cells per
 # mean grain diameter (the coarsest the kappa floor accepts) to T = 1, in a
-# tank cut to 4.5 h0 (the wave, at about sqrt(g h0), travels about one h0 per
-# unit of T: the right wall does not reach the profile by T = 1).
+# tank cut to 3.5 h0 long and 1.2 h0 high (the surface stays below 1.03 h0).
+# The wave and the right wall's own disturbance (docs/paper.md) travel at about
+# sqrt(g h0), one h0 per unit of T: by T = 1 the wall's reaches 2.5 h0, so the
+# extremes are taken over x <= 2 h0 (the paper run's maxima lie near 1 h0, its
+# minima above the column, x < 0.2 h0). The x = 4 h0 gauge is moved into the
+# tank (x = 0.13 m); the test does not read the gauges.
 # paper.py --check fails when, at T = 0.5 and T = 1:
 #   - the wave amplitude, max(h/h0) - min(h/h0) over the profile, does not grow
 #     strictly with hc/h0 (0.516 < 0.713 < 0.914);
@@ -17,7 +21,8 @@ export OMP_NUM_THREADS=2
 
 out="$work/paper"
 if "$launcher" paper --quick --samples 05,07,09 --end-T 1 --check \
-  --set domain.length=0.1854 --set fluid.water.x1=0.1854 \
+  --window 2 --set domain.length=0.1442 --set fluid.water[0].x1=0.1442 --set domain.height=0.0494 \
+  --set "outputs.probes[1].x=0.13" \
   --out "$out/runs" --docs "$out/docs" >"$out.log" 2>&1; then
   pass "paper --quick --check: $(grep -c '^ok ' "$out.log") checks hold"
 else
@@ -35,6 +40,6 @@ for file in paper.md paper/fig6_right.png paper/fig6_left_T1.png paper/fig5_snap
   [ -s "$out/docs/$file" ] && pass "wrote $file" || fail "no $file"
 done
 # The report's run table has a row per sample, with its mass drift.
-rows=$(grep -cE '^\| spl0[579] \| 0\.[0-9]+ \|' "$out/docs/paper.md")
+rows=$(grep -cE '^\| spl0[579] \| 0\.[0-9]+ \|' "$out/docs/paper.md" 2>/dev/null || true)
 [ "$rows" -eq 3 ] && pass "run table has 3 rows" || fail "run table has $rows rows, expected 3"
 finish_test
