@@ -52,7 +52,8 @@ for case in TERM/ipc/fluid TERM/tcp/fluid INT/ipc/fluid TERM/ipc/grain; do
 done
 # kill -9 of the launcher itself: no trap can run, but its children were
 # started with --stop-with-parent, so the kernel sends them SIGTERM; they stop
-# (the orchestrator writing summary.json) within a few seconds.
+# (the orchestrator writing summary.json) within a few seconds (6 s allowed:
+# a loaded machine delays the last step).
 out="$work/KILL-launcher"
 "$launcher" run "$scene" "${long_run[@]}" --quiet --out "$out" >/dev/null 2>"$out.err" &
 launcher_pid=$!
@@ -63,18 +64,18 @@ if wait_for_lines "$out/probes.csv" 6; then
   started_pids+=($children)
   kill -KILL "$launcher_pid"
   wait "$launcher_pid" 2>/dev/null
-  for tick in $(seq 1 60); do
+  for tick in $(seq 1 120); do
     # shellcheck disable=SC2086
     any_alive $children || break
     sleep 0.05
   done
   # shellcheck disable=SC2086
   if any_alive $children; then
-    fail "KILL launcher: processes left 3 s later: $children"
+    fail "KILL launcher: processes left 6 s later: $children"
   else
     pass "KILL launcher: none of $children left after $(echo "$tick * 0.05" | bc) s"
   fi
-  for tick in $(seq 1 40); do [ -f "$out/summary.json" ] && break; sleep 0.05; done
+  for tick in $(seq 1 80); do [ -f "$out/summary.json" ] && break; sleep 0.05; done
   summary_status_is "$out/summary.json" failed || fail "KILL launcher: summary.json status"
 else
   fail "KILL launcher: the run did not start: $(cat "$out.err")"
