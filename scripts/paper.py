@@ -380,8 +380,8 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     w(f"This report: `{cmd}`{' --quick' if a.quick else ''}, runs in `{os.path.relpath(a.out, ROOT)}`. "
       f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes' own value is 8), "
       f"collapses run to **T = {a.end_T:g}** (the scenes end at 1.5).\n")
-    if a.resolution != 8 or a.end_T != 4:
-        w("The scenes' full setting (8 cells per diameter to T = 4) was not run for this report; "
+    if a.resolution != 8 or a.end_T != 1.5:
+        w("The scenes' own setting (8 cells per diameter to T = 1.5) was not what this report ran; "
           "results depend on resolution (see *Resolution* below).\n")
 
     w("## Figure 2 analogue: dam break on a dry bed\n")
