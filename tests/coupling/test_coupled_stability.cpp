@@ -1,0 +1,126 @@
+// Issue 9, the coupled stability map (docs/stability.md, "Coupled map";
+// scripts/coupled_stability_map.py): two discs settling in
+// scenes/settling/settling_grain.pbtxt made small and short, in process
+// through the lockstep orchestrator. One point the map shows unstable and one
+// it shows stable are rerun here and their outcome asserted with the map's
+// own criteria:
+// - unstable: run_scene returns kExitRunFailure, or the peak fluid speed
+//   exceeds 5 times the bound sqrt(2 E_k / m) on the largest grain speed;
+// - stable: the run completes, the fluid stays below that bound, and the
+//   last-row settling velocity matches the map's committed value within 10%
+//   (the map's accuracy tolerance).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lockstep.h"
+#include "scene_loader.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadius = 0.0005;  // m, scenes/settling/two_grains.csv
+
+struct Outcome {
+  int exit_code = -1;
+  size_t rows = 0;
+  double vmax_peak = 0;    // m/s, fluid
+  double speed_bound = 0;  // m/s, sqrt(2 E_k / m), peak over rows
+  double vy_end = 0;       // m/s, mean grain velocity, last row
+};
+
+Outcome run_point(double density, int substeps, const std::string& force, double end_seconds) {
+  const std::string scene = std::string(COSIM_SOURCE_DIR) + "/scenes/settling/settling_grain.pbtxt";
+  const auto loaded = cosim::load_scene(
+      scene, {"grains.grain_file=two_grains.csv", "domain.length=0.012", "fluid.water[0].x1=0.012",
+              "fluid.resolution.cells_per_reference=8", "coupling.hydraulic_radius_factor=0.75",
+              "run.end.seconds=" + std::to_string(end_seconds),
+              "grains.material.density=" + std::to_string(density),
+              "coupling.substeps=" + std::to_string(substeps), "coupling.force=" + force});
+  const fs::path folder =
+      fs::temp_directory_path() / ("cosim_coupled_stability_" + std::to_string(int(density)) + "_" +
+                                   std::to_string(substeps) + "_" + force);
+  fs::remove_all(folder);
+  cosim::RunOptions options{folder.string(), false};
+  auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
+  Outcome outcome;
+  outcome.exit_code = cosim::run_scene(loaded, participants, options);
+
+  std::ifstream probes(folder / "probes.csv");
+  std::string line;
+  if (!std::getline(probes, line)) return outcome;
+  int vmax_column = -1, energy_column = -1, vy_column = -1;
+  {
+    std::stringstream header(line);
+    std::string name;
+    for (int i = 0; std::getline(header, name, ','); ++i) {
+      if (name == "vmax") vmax_column = i;
+      if (name == "grains_kinetic_energy") energy_column = i;
+      if (name == "grains_mean_vy") vy_column = i;
+    }
+  }
+  EXPECT_GE(vmax_column, 0);
+  EXPECT_GE(energy_column, 0);
+  EXPECT_GE(vy_column, 0);
+  const double mass = density * kPi * kRadius * kRadius;  // kg/m, one disc
+  while (std::getline(probes, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (int i = 0; std::getline(row, cell, ','); ++i) {
+      const double value = std::stod(cell);
+      if (i == vmax_column) outcome.vmax_peak = std::max(outcome.vmax_peak, value);
+      if (i == energy_column)
+        outcome.speed_bound =
+            std::max(outcome.speed_bound, std::sqrt(2 * std::max(value, 0.0) / mass));
+      if (i == vy_column) outcome.vy_end = value;
+    }
+    ++outcome.rows;
+  }
+  fs::remove_all(folder);
+  return outcome;
+}
+
+}  // namespace
+
+namespace {
+
+// Map point rho_s/rho_f = 1.01, 10 sub-steps, HOLD: unstable (the detector
+// stops it at step 65, t = 1.4 ms, Mach 0.54). The run would last 0.03 s;
+// 5 ms is plenty for the detector and keeps the test short either way.
+TEST(CoupledStability, LightGrainsWithTheForceHeldBlowUp) {
+  const Outcome o = run_point(1010, 10, "HOLD", 0.005);
+  const bool unstable = o.exit_code == cosim::kExitRunFailure || o.vmax_peak > 5 * o.speed_bound;
+  EXPECT_TRUE(unstable) << "exit " << o.exit_code << ", vmax " << o.vmax_peak << " m/s, bound "
+                        << o.speed_bound << " m/s";
+  EXPECT_EQ(o.exit_code, cosim::kExitRunFailure);
+  std::printf("hold_1010: exit=%d rows=%zu vmax_peak=%.4g speed_bound=%.4g\n", o.exit_code, o.rows,
+              o.vmax_peak, o.speed_bound);
+}
+
+// Map point rho_s/rho_f = 1.01, 10 sub-steps, AVERAGE_TWO_STEPS: stable. The
+// same light grains, the force averaged over two LBM steps, to the map's
+// 0.03 s: no detector stop, the fluid no faster than the grains (peak vmax
+// 2.1 mm/s against a bound of 3.1 mm/s in the map), and the last-row mean
+// velocity within 10% of the map's reference (50 sub-steps, the same
+// treatment): 6.324e-4 m/s, docs/figures/stability_coupled.csv.
+TEST(CoupledStability, LightGrainsWithTheTwoStepMeanStayStable) {
+  const Outcome o = run_point(1010, 10, "AVERAGE_TWO_STEPS", 0.03);
+  ASSERT_EQ(o.exit_code, cosim::kExitDone);
+  EXPECT_GT(o.rows, 50u);
+  EXPECT_GT(o.speed_bound, 0.0);
+  EXPECT_LE(o.vmax_peak, 5 * o.speed_bound);
+  const double vy_reference = 6.324e-4;  // m/s, the map's 50 sub-step run
+  EXPECT_NEAR(o.vy_end, vy_reference, 0.10 * std::abs(vy_reference));
+  std::printf("average_1010: exit=%d rows=%zu vmax_peak=%.4g speed_bound=%.4g vy_end=%.5g\n",
+              o.exit_code, o.rows, o.vmax_peak, o.speed_bound, o.vy_end);
+}
+
+}  // namespace
