@@ -256,6 +256,25 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
                  fmt("%.0f", t.min_fluid_gap_cells) +
                  " are needed so that the pore water percolates. Fix: lower kappa or refine.");
     }
+    if (d.lattice && scene.coupling().force() == scene::HOLD && scene.has_fluid()) {
+      const double ratio = scene.grains().material().density() / scene.fluid().density();
+      const double radius_cells = d.hydraulic_radius_factor * d.smallest_radius / d.lattice->dx;
+      const bool light = ratio < t.hold_density_ratio_warning * (1 - 1e-12);
+      const bool small = ratio < t.hold_small_disc_density_ratio_warning &&
+                         radius_cells < t.hold_hydraulic_radius_cells_warning;
+      if (light || small) {
+        warn("coupling.force",
+             fmt("HOLD with a density ratio rho_s/rho_f = %.3g", ratio) +
+                 fmt(" and %.2g cells of hydraulic radius", radius_cells) +
+                 fmt(": the coupled stability map blows up below a ratio of %.2g",
+                     t.hold_small_disc_density_ratio_warning) +
+                 fmt(" at 3 cells of hydraulic radius, and below %.2g at up to 6 cells (1.01 at "
+                     "7.5)",
+                     t.hold_density_ratio_warning) +
+                 ". Fix: coupling.force AVERAGE_TWO_STEPS (stable at every mapped point)"
+                 " (docs/stability.md).");
+      }
+    }
     if (d.lattice && d.hydraulic_radius_factor < 0.5) {
       refuse("fluid.resolution.cells_per_reference",
              fmt("the grains are resolved too coarsely: kappa would be %.3g",

@@ -178,9 +178,9 @@ def plot(points):
     axes[0].set_ylabel("DEM sub-steps per LBM step")
     handles = [plt.Line2D([], [], ls="", marker=MARKERS[k], color=COLOURS[k], label=k)
                for k in ["stable", "inaccurate", "unstable", "refused"]]
-    axes[1].legend(handles=handles, loc="upper right")
+    fig.legend(handles=handles, loc="lower center", ncol=4)
     fig.suptitle("Coupled map: two settling discs, 8 cells/d, kappa 0.75, 0.03 s")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(PNG, dpi=110)
     print("wrote", os.path.relpath(PNG, ROOT))
 
