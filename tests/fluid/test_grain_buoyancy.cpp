@@ -32,19 +32,8 @@ BuoyancyResult fixed_disc_in_tank(double radius, CollisionKind op, double offset
   const int nx = static_cast<int>(std::ceil(6 * radius));
   const int depth = static_cast<int>(std::ceil(8 * radius));
   const int ny = depth + 4;
-  LbmConfig config;
-  config.nx = nx;
-  config.ny = ny;
-  config.tau = 0.8;
-  config.collision = op;
-  config.gravity = 0.01 / (3.0 * depth);  // 3 g h = 1%
-  config.left = config.right = config.bottom = config.top = BoundaryKind::kFreeSlip;
-  config.threads = 1;
-  auto engine = make_lbm_engine(config, StoragePrecision::kDouble);
-  std::vector<double> fill(static_cast<size_t>(nx) * ny, 0.0);
-  for (int y = 0; y < depth; ++y)
-    for (int x = 0; x < nx; ++x) fill[static_cast<size_t>(y) * nx + x] = 1.0;
-  engine->initialise(fill, {});
+  auto engine = lbm_test::still_tank(nx, ny, depth, 0.8, op);
+  const LbmConfig& config = engine->config();
   GrainDisc disc;
   // Off the cell grid, so that the staircase is not symmetric.
   disc.x = 0.5 * nx + offset;

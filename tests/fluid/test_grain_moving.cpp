@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "free_surface_lbm.h"
+#include "test_lbm_support.h"
 
 namespace cosim::fluid {
 namespace {
@@ -91,19 +92,7 @@ TEST(GrainMoving, DiscPushedIntoATankRaisesTheSurfaceByItsVolume) {
   // 24 cells per diameter, in a tank 12 r wide and 5 r deep.
   const int nx = 144, depth = 60, ny = depth + 32;
   const double radius = 12.0;
-  LbmConfig config;
-  config.nx = nx;
-  config.ny = ny;
-  config.tau = 0.7;
-  config.collision = CollisionKind::kTrt;
-  config.gravity = 0.01 / (3.0 * depth);
-  config.left = config.right = config.bottom = config.top = BoundaryKind::kFreeSlip;
-  config.threads = 1;
-  auto engine = make_lbm_engine(config, StoragePrecision::kDouble);
-  std::vector<double> fill(static_cast<size_t>(nx) * ny, 0.0);
-  for (int y = 0; y < depth; ++y)
-    for (int x = 0; x < nx; ++x) fill[static_cast<size_t>(y) * nx + x] = 1.0;
-  engine->initialise(fill, {});
+  auto engine = lbm_test::still_tank(nx, ny, depth, 0.7, CollisionKind::kTrt);
   // The disc starts in the air just above the surface and is pushed down at
   // a slow, constant speed until its top is 1.5 R under the still level.
   GrainDisc disc;

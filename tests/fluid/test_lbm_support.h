@@ -4,8 +4,11 @@
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "free_surface_lbm.h"
 #include "scene.pb.h"
 #include "units.h"
 
@@ -41,6 +44,27 @@ fluid {
          precision + R"(
 }
 )";
+}
+
+// A closed tank with free-slip walls and bed, still water `depth` cells deep
+// under gas up to ny, initialised hydrostatically; gravity keeps the
+// hydrostatic density variation 3 g h at 1%. One thread.
+inline std::unique_ptr<LbmEngine> still_tank(int nx, int ny, int depth, double tau,
+                                             CollisionKind op) {
+  LbmConfig config;
+  config.nx = nx;
+  config.ny = ny;
+  config.tau = tau;
+  config.collision = op;
+  config.gravity = 0.01 / (3.0 * depth);
+  config.left = config.right = config.bottom = config.top = BoundaryKind::kFreeSlip;
+  config.threads = 1;
+  auto engine = make_lbm_engine(config, StoragePrecision::kDouble);
+  std::vector<double> fill(static_cast<size_t>(nx) * ny, 0.0);
+  for (int y = 0; y < depth; ++y)
+    for (int x = 0; x < nx; ++x) fill[static_cast<size_t>(y) * nx + x] = 1.0;
+  engine->initialise(fill, {});
+  return engine;
 }
 
 }  // namespace cosim::fluid::lbm_test
