@@ -8,6 +8,22 @@
 
 namespace cosim {
 
+wire::ServiceState service_state_header(const std::string& role, const std::string& digest,
+                                        const std::string& engine, int64_t step,
+                                        int64_t requested_step) {
+  if (requested_step != step) {
+    throw RunFailure("checkpoint of step " + std::to_string(requested_step) +
+                     " requested after step " + std::to_string(step));
+  }
+  wire::ServiceState state;
+  state.set_format(wire::CHECKPOINT_FORMAT_CURRENT);
+  state.set_role(role);
+  state.set_scene_digest(digest);
+  state.set_engine(engine);
+  state.set_step(step);
+  return state;
+}
+
 uint64_t write_service_state(const std::string& path, const wire::ServiceState& state) {
   std::string bytes;
   if (!state.SerializeToString(&bytes)) throw RunFailure(path + ": cannot encode the checkpoint");

@@ -14,6 +14,12 @@ namespace cosim {
 
 // Writes the state to path atomically (temporary file, then rename).
 // Returns the bytes written; throws RunFailure naming the path on failure.
+// The header every service state starts with, after checking that the
+// checkpoint asked for is of the step the service has completed.
+wire::ServiceState service_state_header(const std::string& role, const std::string& digest,
+                                        const std::string& engine, int64_t step,
+                                        int64_t requested_step);
+
 uint64_t write_service_state(const std::string& path, const wire::ServiceState& state);
 
 // Reads the state at path and checks that it is a state of this role, scene

@@ -161,6 +161,7 @@ class FreeSurfaceLbm final : public LbmEngine {
   void sync_periodic_ghosts(int b);
   void refresh_flags(size_t c);
   void refresh_all_flags();
+  void refresh_changed_flags();
   void set_kind(size_t c, uint8_t new_kind);
 
   template <CollisionKind Op, bool Smag>
@@ -499,6 +500,18 @@ void FreeSurfaceLbm<Real>::refresh_flags(size_t c) {
     if (fluid == 0 && interface == 0) node |= kIsolatedBit;
   }
   node_[c] = node;
+}
+
+// Flags in the 3x3 neighbourhood of every cell whose kind changed.
+template <typename Real>
+void FreeSurfaceLbm<Real>::refresh_changed_flags() {
+  for (const size_t c : changed_) {
+    for (int i = 0; i < kQ; ++i) {
+      const int64_t n = resolve(c + offset_[i]);
+      if (n >= 0) refresh_flags(static_cast<size_t>(n));
+    }
+  }
+  changed_.clear();
 }
 
 template <typename Real>
@@ -1020,14 +1033,7 @@ void FreeSurfaceLbm<Real>::convert_cells() {
   for (const size_t c : to_gas) scratch_[c] = 0;
   for (const size_t z : created) scratch_[z] = 0;
 
-  // Flags in the 3x3 neighbourhood of every changed cell.
-  for (const size_t c : changed_) {
-    for (int i = 0; i < kQ; ++i) {
-      const int64_t n = resolve(c + offset_[i]);
-      if (n >= 0) refresh_flags(static_cast<size_t>(n));
-    }
-  }
-  changed_.clear();
+  refresh_changed_flags();
 }
 
 template <typename Real>
@@ -1335,13 +1341,7 @@ void FreeSurfaceLbm<Real>::set_grains(const std::vector<GrainDisc>& grains,
   }
   for (const size_t c : next_grain_cells_) previous_owner_[c] = -1;
 
-  for (const size_t c : changed_) {
-    for (int i = 0; i < kQ; ++i) {
-      const int64_t n = resolve(c + offset_[i]);
-      if (n >= 0) refresh_flags(static_cast<size_t>(n));
-    }
-  }
-  changed_.clear();
+  refresh_changed_flags();
 }
 
 template <typename Real>

@@ -205,16 +205,7 @@ void FluidServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
 
 void FluidServiceCore::checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply) {
   if (failed_) throw RunFailure("the fluid model failed earlier: no checkpoint");
-  if (request.step() != step_) {
-    throw RunFailure("checkpoint of step " + std::to_string(request.step()) +
-                     " requested after step " + std::to_string(step_));
-  }
-  wire::ServiceState state;
-  state.set_format(wire::CHECKPOINT_FORMAT_CURRENT);
-  state.set_role("fluid");
-  state.set_scene_digest(digest_);
-  state.set_engine(engine_);
-  state.set_step(step_);
+  wire::ServiceState state = service_state_header("fluid", digest_, engine_, step_, request.step());
   state.set_engine_state(model_->save_state());
   state.set_initial_mass(model_->diagnostics().initial_mass);
   save_series(series_.get(), state);

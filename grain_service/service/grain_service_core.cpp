@@ -276,16 +276,8 @@ void GrainServiceCore::finish(wire::FinishReply& reply) {
 
 void GrainServiceCore::checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply) {
   if (failed_) throw RunFailure("the grain engine failed earlier: no checkpoint");
-  if (request.step() != step_) {
-    throw RunFailure("checkpoint of step " + std::to_string(request.step()) +
-                     " requested after step " + std::to_string(step_));
-  }
-  wire::ServiceState state;
-  state.set_format(wire::CHECKPOINT_FORMAT_CURRENT);
-  state.set_role("grain");
-  state.set_scene_digest(digest_);
-  state.set_engine(setup_.engine_name);
-  state.set_step(step_);
+  wire::ServiceState state =
+      service_state_header("grain", digest_, setup_.engine_name, step_, request.step());
   state.set_engine_state(setup_.engine->save_state());
   state.set_gate_released(has_gate_ && setup_.gate_wall < 0);
   state.mutable_front_times()->Add(front_times_.begin(), front_times_.end());
