@@ -74,7 +74,8 @@ FIELDS = ["tank", "height_d", "width_d", "cells_per_d", "nx", "ny", "steps", "dt
           "terminal_velocity_m_per_s", "plateau_drift", "final_height_m", "reynolds",
           "galileo", "reference_velocity_m_per_s", "reference_reynolds", "error",
           "newton_tau_s", "t50_sim_s", "t50_model_s", "t50_error", "t90_sim_s",
-          "t90_model_s", "t90_error", "relative_mass_drift"]
+          "t90_model_s", "t90_error", "correlation_t50_s", "correlation_t50_error",
+          "correlation_t90_s", "correlation_t90_error", "relative_mass_drift"]
 
 
 def drag_coefficient(re):
@@ -104,6 +105,36 @@ def galileo():
 def newton_tau(terminal):
     """Time scale of u = U_t tanh(t/tau): tau = (m + C_a m_f) U_t / W_b (per unit length)."""
     return (RHO_S + C_A * RHO_F) * terminal / ((RHO_S - RHO_F) * G)
+
+
+def correlation_model(terminal, end, steps=20000):
+    """Newton's law with the steady drag correlation instead of f = -k u^2:
+    (m + C_a m_f) du/dt = W_b - 0.5 rho_f u^2 d C_D(u d / nu) s, with C_D(Re)
+    from CD_TABLE and s = (U_ref / U_t)^2 C_D(Re_ref) / C_D(Re_t) scaling the
+    drag so that the model ends at the simulated U_t (the walls' share of the
+    drag is taken as a constant factor). Returns (t, u) sampled by RK4."""
+    u_ref = reference_velocity()
+    scale = ((u_ref / terminal) ** 2 * drag_coefficient(u_ref * D / NU)
+             / drag_coefficient(terminal * D / NU))
+    mass = (RHO_S + C_A * RHO_F) * math.pi * D * D / 4
+    weight = (RHO_S - RHO_F) * G * math.pi * D * D / 4
+
+    def accel(u):
+        if u <= 0:
+            return weight / mass
+        return (weight - 0.5 * RHO_F * u * u * D * drag_coefficient(u * D / NU) * scale) / mass
+
+    dt = end / steps
+    ts, us, u = [0.0], [0.0], 0.0
+    for i in range(steps):
+        k1 = accel(u)
+        k2 = accel(u + 0.5 * dt * k1)
+        k3 = accel(u + 0.5 * dt * k2)
+        k4 = accel(u + dt * k3)
+        u += dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6
+        ts.append((i + 1) * dt)
+        us.append(u)
+    return ts, us
 
 
 def run_folder(runs, width, cells, tall=False):
@@ -180,6 +211,9 @@ def analyse(folder, width, cells, tall=False):
     t90_model = tau * math.atanh(0.9)
     t50 = first_crossing(ts, us, 0.5 * terminal)
     t90 = first_crossing(ts, us, 0.9 * terminal)
+    corr_t, corr_u = correlation_model(terminal, 3 * end)
+    corr_t50 = first_crossing(corr_t, corr_u, 0.5 * terminal)
+    corr_t90 = first_crossing(corr_t, corr_u, 0.9 * terminal)
     lattice = summary.get("lattice", {})
     return {
         "tank": "tall" if tall else "standard", "height_d": (TALL_HEIGHT if tall else HEIGHT) / D,
@@ -194,10 +228,48 @@ def analyse(folder, width, cells, tall=False):
         "error": (terminal - u_ref) / u_ref, "newton_tau_s": tau,
         "t50_sim_s": t50, "t50_model_s": t50_model, "t50_error": (t50 - t50_model) / t50_model,
         "t90_sim_s": t90, "t90_model_s": t90_model, "t90_error": (t90 - t90_model) / t90_model,
+        "correlation_t50_s": corr_t50, "correlation_t50_error": (t50 - corr_t50) / corr_t50,
+        "correlation_t90_s": corr_t90, "correlation_t90_error": (t90 - corr_t90) / corr_t90,
+        "_model_t": corr_t, "_model_u": corr_u,
         "relative_mass_drift": summary.get("conservation", {}).get("relative_mass_drift",
                                                                     float("nan")),
         "_t": ts, "_u": us,
     }
+
+
+def kept_rows(results):
+    """The rows of the committed CSV for runs not analysed now, so that one
+    long run can be added without re-running the rest (their u(t) curves are
+    not in the CSV, so the velocity chart shows only the runs analysed now)."""
+    if not os.path.exists(CSV_PATH):
+        return []
+    present = {(r["tank"], r["width_d"], r["cells_per_d"]) for r in results}
+    kept = []
+    with open(CSV_PATH) as f:
+        for row in csv.DictReader(f):
+            r = {}
+            for k, v in row.items():
+                if k in ("tank",):
+                    r[k] = v
+                elif k == "complete":
+                    r[k] = v == "True"
+                else:
+                    try:
+                        r[k] = float(v)
+                    except (TypeError, ValueError):
+                        r[k] = v
+            for k in ("nx", "ny", "steps"):
+                if isinstance(r.get(k), float):
+                    r[k] = int(r[k])
+            if (r["tank"], r["width_d"], r["cells_per_d"]) in present:
+                continue
+            corr_t, corr_u = correlation_model(r["terminal_velocity_m_per_s"], 3 * r["end_s"])
+            for level, name in ((0.5, "t50"), (0.9, "t90")):
+                model = first_crossing(corr_t, corr_u, level * r["terminal_velocity_m_per_s"])
+                r[f"correlation_{name}_s"] = model
+                r[f"correlation_{name}_error"] = (r[f"{name}_sim_s"] - model) / model
+            kept.append(r)
+    return kept
 
 
 def write_csv(results):
@@ -227,15 +299,16 @@ def chart(results):
 
     # u(t) against the Newton model and the reference drag.
     fig, ax = plt.subplots(figsize=(8, 5.2))
-    for r in results:
+    for r in (r for r in results if r.get("_t")):
         ax.plot(r["_t"], r["_u"], "-", color=colour[(r["tank"], r["width_d"])],
                 lw=line_width[r["cells_per_d"]],
                 label=f"LBM-DEM, {r['width_d']:g} d wide, {tank_label[r['tank']]}, "
                       f"{r['cells_per_d']:g} cells/d{'' if r['complete'] else ' (unfinished)'}")
     # The Newton model for the runs that reach a plateau (else the finest, widest).
-    modelled = [r for r in results if abs(r["plateau_drift"]) < PLATEAU_DRIFT_LIMIT]
-    if not modelled:
-        modelled = [max(results, key=lambda r: (r["cells_per_d"], r["width_d"]))]
+    curves = [r for r in results if r.get("_t")]
+    modelled = [r for r in curves if abs(r["plateau_drift"]) < PLATEAU_DRIFT_LIMIT]
+    if not modelled and curves:
+        modelled = [max(curves, key=lambda r: (r["cells_per_d"], r["width_d"]))]
     end = max(r["end_s"] for r in results)
     t_model = [i * end / 400 for i in range(401)]
     for r in modelled:
@@ -244,6 +317,11 @@ def chart(results):
                 "--", color=colour[(r["tank"], r["width_d"])], lw=1,
                 label=f"Newton model, C_a = 1, k from U_t ({r['width_d']:g} d wide, "
                       f"{tank_label[r['tank']]}, {r['cells_per_d']:g} cells/d)")
+        if r.get("_model_t"):
+            ax.plot(r["_model_t"], r["_model_u"], "-.", color=colour[(r["tank"], r["width_d"])],
+                    lw=1, label=f"Newton model, C_a = 1, drag correlation C_D(Re) scaled to U_t "
+                                f"({r['width_d']:g} d wide, {tank_label[r['tank']]}, "
+                                f"{r['cells_per_d']:g} cells/d)")
     ax.axhline(u_ref, color="k", ls=":", lw=1.2,
                label=f"unbounded steady drag, U = {u_ref:.4f} m/s (Re {u_ref * D / NU:.1f})")
     ax.set_xlabel("t (s)")
@@ -309,8 +387,9 @@ def chart(results):
 
 def print_table(results):
     print("| tank w x h (d) | cells/d | lattice | t_end (s) | U_t (m/s) | Re | error vs unbounded | plateau drift "
-          "| t50 sim / model (ms) | t90 sim / model (ms) | mass drift | wall (s) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| t50 sim / model (ms) | t90 sim / model (ms) | t50, t90 vs correlation model "
+          "| mass drift | wall (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         print(f"| {r['width_d']:g} x {r['height_d']:g} | {r['cells_per_d']:g} | {r['nx']} x {r['ny']} "
               f"| {r['end_s']:.3f}{'' if r['complete'] else ' (unfinished)'} "
@@ -320,6 +399,7 @@ def print_table(results):
               f"({100 * r['t50_error']:+.1f}%) "
               f"| {1e3 * r['t90_sim_s']:.1f} / {1e3 * r['t90_model_s']:.1f} "
               f"({100 * r['t90_error']:+.1f}%) "
+              f"| {100 * r['correlation_t50_error']:+.1f}%, {100 * r['correlation_t90_error']:+.1f}% "
               f"| {r['relative_mass_drift']:.1e} | {r['wall_time_s']:.0f} |")
 
 
@@ -341,7 +421,7 @@ def main():
                              "(e.g. 20x10,80x10,20x20)")
     args = parser.parse_args()
 
-    widths = [float(w) for w in args.widths.split(",")]
+    widths = [float(w) for w in filter(None, args.widths.split(","))]
     cells = [float(n) for n in args.resolutions.split(",")]
     end = args.end
     if args.quick:
@@ -377,6 +457,8 @@ def main():
     if not results:
         sys.exit("settling_validation: nothing to analyse")
     if not args.quick:
+        results = kept_rows(results) + results
+        results.sort(key=lambda r: (r["tank"] != "standard", r["cells_per_d"], r["width_d"]))
         write_csv(results)
         chart(results)
     print(f"galileo={galileo():.2f} reference_velocity={reference_velocity():.5f} "
