@@ -278,14 +278,18 @@ LoadedScene parse_scene(const std::string& path, const std::vector<std::string>&
 }
 
 LoadedScene load_scene(const std::string& path, const std::vector<std::string>& overrides,
-                       std::vector<std::string>* warnings) {
+                       std::vector<std::string>* warnings, GuardPolicy policy) {
   LoadedScene loaded = parse_scene(path, overrides);
   validate_scene(loaded);
   const GuardReport guard = run_stability_guard(loaded);
   if (warnings != nullptr) {
     for (const auto& w : guard.warnings) warnings->push_back(w);
   }
-  if (!guard.errors.empty()) {
+  if (!guard.errors.empty() && policy == GuardPolicy::kWarn) {
+    if (warnings != nullptr) {
+      for (const auto& e : guard.errors) warnings->push_back("allowed by --allow-unstable: " + e);
+    }
+  } else if (!guard.errors.empty()) {
     std::string message = "scene refused by the stability guard:";
     for (const auto& e : guard.errors) message += "\n  " + e;
     throw BadInput(message);

@@ -29,10 +29,16 @@ struct LoadedScene {
   std::vector<std::string> overrides;  // as applied, "path=value"
 };
 
+// What the stability guard's refusals do. kWarn is for mapping where the
+// methods fail (`--allow-unstable`): the refusals become warnings and the
+// run goes ahead, stopped by the runtime detector if it blows up.
+enum class GuardPolicy { kRefuse, kWarn };
+
 // Parses, applies overrides ("field.path=value"), validates and runs the
 // stability guard. Warnings go to `warnings`. Throws BadInput.
 LoadedScene load_scene(const std::string& path, const std::vector<std::string>& overrides,
-                       std::vector<std::string>* warnings = nullptr);
+                       std::vector<std::string>* warnings = nullptr,
+                       GuardPolicy policy = GuardPolicy::kRefuse);
 
 // Parses and applies overrides only (no validation); for tools and tests.
 LoadedScene parse_scene(const std::string& path, const std::vector<std::string>& overrides);

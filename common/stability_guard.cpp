@@ -259,20 +259,20 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
     if (d.lattice && scene.coupling().force() == scene::HOLD && scene.has_fluid()) {
       const double ratio = scene.grains().material().density() / scene.fluid().density();
       const double radius_cells = d.hydraulic_radius_factor * d.smallest_radius / d.lattice->dx;
-      const bool light = ratio < t.hold_density_ratio_warning * (1 - 1e-12);
-      const bool small = ratio < t.hold_small_disc_density_ratio_warning &&
-                         radius_cells < t.hold_hydraulic_radius_cells_warning;
+      const bool light = ratio < t.hold_density_ratio_error * (1 - 1e-12);
+      const bool small = ratio < t.hold_small_disc_density_ratio_error &&
+                         radius_cells < t.hold_hydraulic_radius_cells_error;
       if (light || small) {
-        warn("coupling.force",
-             fmt("HOLD with a density ratio rho_s/rho_f = %.3g", ratio) +
-                 fmt(" and %.2g cells of hydraulic radius", radius_cells) +
-                 fmt(": the coupled stability map blows up below a ratio of %.2g",
-                     t.hold_small_disc_density_ratio_warning) +
-                 fmt(" at 3 cells of hydraulic radius, and below %.2g at up to 6 cells (1.01 at "
-                     "7.5)",
-                     t.hold_density_ratio_warning) +
-                 ". Fix: coupling.force AVERAGE_TWO_STEPS (stable at every mapped point)"
-                 " (docs/stability.md).");
+        refuse(
+            "coupling.force",
+            fmt("HOLD with a density ratio rho_s/rho_f = %.3g", ratio) +
+                fmt(" and %.2g cells of hydraulic radius", radius_cells) +
+                fmt(": the coupled stability map blows up below a ratio of %.2g",
+                    t.hold_small_disc_density_ratio_error) +
+                fmt(" under %.2g cells of hydraulic radius", t.hold_hydraulic_radius_cells_error) +
+                fmt(", and one-off runs below %.2g at up to 6 cells", t.hold_density_ratio_error) +
+                ". Fix: coupling.force AVERAGE_TWO_STEPS (stable at every mapped point)"
+                " (docs/stability.md).");
       }
     }
     if (d.lattice && d.hydraulic_radius_factor < 0.5) {

@@ -58,17 +58,17 @@ struct GuardThresholds {
   double dem_dt_fraction_error = 0.3;
   // Coupling, force held over the DEM sub-steps (coupling.force HOLD): the
   // coupled map (two settling discs, 3 cells of hydraulic radius) blows up at
-  // every density ratio rho_s/rho_f from 0.3 to 2.5 and every sub-step count
-  // the DEM guard lets run (5 to 50; 2.5 at 5 sub-steps ends 31% off), and is
-  // stable at 5; AVERAGE_TWO_STEPS is stable at every mapped point. One-off
-  // runs: at 2.5 HOLD holds from 4.5 cells of hydraulic radius; at 1.2 it
-  // blows up at 4.5 and 6 cells too (stable at 7.5 and 9); at 1.01 the fluid
-  // runs 30 times faster than the grains at 7.5 cells. Warnings, not
-  // refusals (one resolution mapped): below the first ratio at any
-  // resolution, below the second under the hydraulic radius.
-  double hold_density_ratio_warning = 2.5;
-  double hold_small_disc_density_ratio_warning = 5.0;
-  double hold_hydraulic_radius_cells_warning = 4.5;
+  // every density ratio rho_s/rho_f from 0.3 to 1.5 and every sub-step count
+  // the DEM guard lets run (5 to 50), at 2.5 from 10 sub-steps (5 ends 31%
+  // off), and is stable at 5; AVERAGE_TWO_STEPS is stable at every mapped
+  // point. One-off runs: at 2.5 HOLD holds from 4.5 cells of hydraulic
+  // radius; at 1.2 it blows up at 4.5 and 6 cells too (stable at 7.5 and 9);
+  // at 1.01 the fluid runs 30 times faster than the grains at 7.5 cells.
+  // Refused below the first ratio at any resolution, and below the second
+  // under the hydraulic radius: that covers every unstable point of the map.
+  double hold_density_ratio_error = 2.5;
+  double hold_small_disc_density_ratio_error = 5.0;
+  double hold_hydraulic_radius_cells_error = 4.5;
   // Fluid nodes (cell widths) between two touching grains after the
   // hydraulic-radius reduction; 2D pores do not percolate below this.
   double min_fluid_gap_cells = 2.0;

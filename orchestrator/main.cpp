@@ -30,6 +30,7 @@ constexpr const char* kUsage = R"(usage:
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
                         [--monitor E] [--monitor-remote] [--monitor-key FILE] [--resume DIR]
+                        [--allow-unstable]
   orchestrator services SCENE [--set path=value]...
 
 check     validates a scene and prints the derived lattice, DEM and memory figures.
@@ -47,6 +48,9 @@ services  prints the services the scene needs, one a line: fluid, grain.
                        overrides; probes.csv and the field series continue, summary.json
                        covers the whole run (docs/checkpoints.md)
 --quiet                no progress display
+--allow-unstable       run a scene the stability guard refuses (its refusals become
+                       warnings; the runtime detector still stops a blow-up): for mapping
+                       where the methods fail, as scripts/coupled_stability_map.py does
 --stop-with-parent     end the run (as on SIGTERM) when the parent process ends
 --monitor E            publish live frames on ZeroMQ endpoint E (also on when the scene
                        has a monitoring block; default tcp://127.0.0.1:5570); watch with
@@ -70,6 +74,7 @@ struct CommandLine {
   std::string grain_endpoint;
   bool in_process = false;
   bool quiet = false;
+  bool allow_unstable = false;
   std::string monitor_endpoint;
   bool monitor_remote = false;
   bool stop_with_parent = false;
@@ -111,6 +116,8 @@ CommandLine parse_command_line(int argc, char** argv) {
           "--fluid-endpoint and --grain-endpoint");
     } else if (a == "--quiet") {
       cl.quiet = true;
+    } else if (a == "--allow-unstable") {
+      cl.allow_unstable = true;
     } else if (a == "--monitor") {
       cl.monitor_endpoint = value("--monitor");
     } else if (a == "--stop-with-parent") {
@@ -212,7 +219,9 @@ int main(int argc, char** argv) {
       return cosim::kExitDone;
     }
     std::vector<std::string> warnings;
-    const cosim::LoadedScene loaded = cosim::load_scene(cl.scene, cl.overrides, &warnings);
+    const cosim::LoadedScene loaded = cosim::load_scene(
+        cl.scene, cl.overrides, &warnings,
+        cl.allow_unstable ? cosim::GuardPolicy::kWarn : cosim::GuardPolicy::kRefuse);
     if (cl.command == "services") {
       // For the launcher, which runs the scene next: the warnings come then.
       if (loaded.scene.has_fluid()) std::printf("fluid\n");

@@ -74,7 +74,10 @@ def run_point(build, density, substeps, force):
     folder = tempfile.mkdtemp(prefix="cosim_coupled_map_")
     overrides = BASE + ["grains.material.density=%g" % density,
                         "coupling.substeps=%d" % substeps, "coupling.force=%s" % force]
-    command = [orchestrator, "run", SCENE, "--in-process", "--quiet", "--out", folder]
+    # The guard refuses HOLD where this map showed it unstable: the map itself
+    # must still run those points to show where they fail.
+    command = [orchestrator, "run", SCENE, "--in-process", "--quiet", "--allow-unstable",
+               "--out", folder]
     for o in overrides:
         command += ["--set", o]
     result = subprocess.run(command, capture_output=True, text=True)

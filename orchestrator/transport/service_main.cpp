@@ -22,6 +22,7 @@ struct ServiceCommandLine {
   std::string endpoint;
   std::vector<std::string> overrides;
   bool stop_with_parent = false;
+  bool allow_unstable = false;
 };
 
 void print_usage(const std::string& program) {
@@ -38,6 +39,7 @@ void print_usage(const std::string& program) {
       "                      address; tcp://:PORT binds %s). The heartbeat goes to\n"
       "                      ipc://PATH.heartbeat or to PORT+1.\n"
       "--stop-with-parent    stop (as on SIGTERM) when the parent process ends\n"
+      "--allow-unstable      as the orchestrator's: the stability guard only warns\n"
       "\n"
       "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT.\n"
       "Exit codes: 0 done, 2 bad input, 3 failure.\n",
@@ -68,6 +70,8 @@ ServiceCommandLine parse(int argc, char** argv) {
       cl.endpoint = value("--endpoint");
     } else if (a == "--stop-with-parent") {
       cl.stop_with_parent = true;
+    } else if (a == "--allow-unstable") {
+      cl.allow_unstable = true;
     } else {
       throw BadInput("unexpected argument " + a + " (see --help)");
     }
@@ -94,7 +98,9 @@ int service_main(int argc, char** argv, const std::string& role, const CoreFacto
     }
     // Warnings are the orchestrator's to print: it loads the same scene.
     std::vector<std::string> warnings;
-    const LoadedScene loaded = load_scene(cl.scene, cl.overrides, &warnings);
+    const LoadedScene loaded =
+        load_scene(cl.scene, cl.overrides, &warnings,
+                   cl.allow_unstable ? GuardPolicy::kWarn : GuardPolicy::kRefuse);
     // The orchestrator's Hello names the run folder before anything is written.
     std::unique_ptr<ServiceCore> core;
     ServeOptions options;

@@ -40,11 +40,13 @@ struct Outcome {
 Outcome run_point(double density, int substeps, const std::string& force, double end_seconds) {
   const std::string scene = std::string(COSIM_SOURCE_DIR) + "/scenes/settling/settling_grain.pbtxt";
   const auto loaded = cosim::load_scene(
-      scene, {"grains.grain_file=two_grains.csv", "domain.length=0.012", "fluid.water[0].x1=0.012",
-              "fluid.resolution.cells_per_reference=8", "coupling.hydraulic_radius_factor=0.75",
-              "run.end.seconds=" + std::to_string(end_seconds),
-              "grains.material.density=" + std::to_string(density),
-              "coupling.substeps=" + std::to_string(substeps), "coupling.force=" + force});
+      scene,
+      {"grains.grain_file=two_grains.csv", "domain.length=0.012", "fluid.water[0].x1=0.012",
+       "fluid.resolution.cells_per_reference=8", "coupling.hydraulic_radius_factor=0.75",
+       "run.end.seconds=" + std::to_string(end_seconds),
+       "grains.material.density=" + std::to_string(density),
+       "coupling.substeps=" + std::to_string(substeps), "coupling.force=" + force},
+      nullptr, cosim::GuardPolicy::kWarn);  // the guard refuses HOLD here: the map's point
   const fs::path folder =
       fs::temp_directory_path() / ("cosim_coupled_stability_" + std::to_string(int(density)) + "_" +
                                    std::to_string(substeps) + "_" + force);
