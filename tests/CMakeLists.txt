@@ -39,12 +39,18 @@ foreach(source ${TEST_SOURCES})
   endif()
 endforeach()
 
-# Shell-level tests (bad-scene corpus, launcher) live in tests/cli.
+# Shell-level tests (bad-scene corpus, launcher) live in tests/cli; *_long.sh
+# ones carry the label "long".
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli_${name} COMMAND bash ${script} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-  set_tests_properties(cli_${name} PROPERTIES LABELS cli TIMEOUT 600)
+  if(name MATCHES "_long$")
+    # Left out of the README's test command (ctest -LE long), like test_*_long.cpp.
+    set_tests_properties(cli_${name} PROPERTIES LABELS "cli;long" TIMEOUT 3600)
+  else()
+    set_tests_properties(cli_${name} PROPERTIES LABELS cli TIMEOUT 600)
+  endif()
 endforeach()
 # The browser test exits 77 only when Chromium cannot run on the machine.
 if(TEST cli_monitor_web)
