@@ -724,29 +724,24 @@ void FreeSurfaceLbm<Real>::update_cell(size_t c, TileOutput& out) {
     const bool no_fluid = (node & kNoFluidNeighboursBit) != 0;
     const bool no_gas = (node & kNoGasNeighboursBit) != 0;
     // Thuerey (2007): besides the hysteresis thresholds, lonely interface
-    // cells are emptied (no fluid neighbour, under 10%) or filled (no gas
-    // neighbour, over 90%) so that no stray interface layer survives.
+    // cells are emptied (no fluid neighbour, under 10%) so that no stray
+    // interface layer survives.
     // A one-cell droplet is below the lattice's resolution: every incoming
     // distribution is rebuilt from the atmosphere, nothing damps it, and at
     // tau near 1/2 its density oscillation grows until it blows up. It turns
     // to gas, and its mass goes to the ledger (it has no interface neighbour
     // to receive it) to be placed with the next conversion.
-    // An interface cell with no gas neighbour, whose interface neighbours
-    // have none either, lies inside the liquid (left behind where a grain
-    // passed, for instance). It takes no atmospheric link, so its fluid is
-    // already full; only its mass says otherwise, and that missing mass
-    // would stay as a phantom bubble that floats the surface. It becomes
-    // fluid at any fill, the deficit going to the ledger.
-    bool enclosed = false;
-    if (no_gas && !no_fluid && mass <= 0.9 * m.rho) {
-      enclosed = true;
-      for (int i = 1; i < kQ && enclosed; ++i) {
-        const uint8_t n = node_[c + offset_[i]];
-        if ((n & kKindMask) == kNodeInterface && !(n & kNoGasNeighboursBit)) enclosed = false;
-      }
-    }
+    // An interface cell with no gas neighbour but a fluid one lies inside the
+    // liquid: under a surface smeared over two layers of interface cells, or
+    // left behind where a grain went through the surface. It takes no
+    // atmospheric link, so its fluid is already full; only its mass says
+    // otherwise, and that missing mass would stay as empty volume that floats
+    // the surface (+1.7% to +2.8% of a disc's volume pushed into a tank,
+    // tests/fluid/test_grain_moving.cpp). It becomes fluid at any fill (Thuerey
+    // fills such cells from 90%), the deficit going to the ledger.
+    const bool enclosed = no_gas && !no_fluid;
     const bool isolated = (node & kIsolatedBit) != 0;
-    if (mass > (1.0 + h) * m.rho || (no_gas && !no_fluid && mass > 0.9 * m.rho) || enclosed)
+    if (mass > (1.0 + h) * m.rho || enclosed)
       out.to_fluid.push_back(static_cast<int64_t>(c));
     else if (isolated || mass < -h * m.rho || (no_fluid && !no_gas && mass < 0.1 * m.rho))
       out.to_gas.push_back(static_cast<int64_t>(c));
@@ -1347,13 +1342,10 @@ void FreeSurfaceLbm<Real>::set_grains(const std::vector<GrainDisc>& grains,
 template <typename Real>
 double FreeSurfaceLbm<Real>::surface_height(int column) const {
   const int x = std::clamp(column, 0, nx_ - 1);
-  for (int y = ny_ - 1; y >= 0; --y) {
+  return column_height_function(ny_, [&](int y) {
     const size_t c = index(x, y);
-    const uint8_t k = kind(c);
-    if (k == kNodeFluid) return y + 1.0;
-    if (k == kNodeInterface) return y + std::clamp(fill_[cur_][c], 0.0, 1.0);
-  }
-  return 0.0;
+    return std::pair{static_cast<CellType>(kind(c)), static_cast<double>(fill_[cur_][c])};
+  });
 }
 
 template <typename Real>

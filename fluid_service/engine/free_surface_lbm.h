@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cosim::fluid {
@@ -24,6 +25,34 @@ enum class CellType : uint8_t {
   kObstacle = 3,  // resting no-slip solid inside the domain
   kGrain = 4,     // inside a moving grain (see LbmEngine::set_grains)
 };
+
+// Free-surface elevation of one column of cells, in cells, as a height
+// function: summed from the bed up to the highest fluid or interface cell,
+// fluid, grain and obstacle cells count full, interface cells their fill
+// fraction and gas cells nothing. Where the surface is one layer of
+// interface cells this is that cell's y plus its fill; where a disturbed
+// surface is smeared over two layers, or holds a sub-cell gas pocket, only
+// the liquid is counted (taking the top cell's y would count the partly
+// filled and empty cells under it as water). cell_at(y) returns the pair
+// (CellType, fill fraction) of the column's cell at height y.
+template <class CellAt>
+double column_height_function(int ny, const CellAt& cell_at) {
+  int top = -1;
+  for (int y = ny - 1; y >= 0 && top < 0; --y) {
+    const CellType t = cell_at(y).first;
+    if (t == CellType::kFluid || t == CellType::kInterface) top = y;
+  }
+  double h = 0;
+  for (int y = 0; y <= top; ++y) {
+    const auto [t, fill] = cell_at(y);
+    if (t == CellType::kInterface) {
+      h += fill < 0 ? 0.0 : (fill > 1 ? 1.0 : fill);
+    } else if (t != CellType::kGas) {
+      h += 1;
+    }
+  }
+  return h;
+}
 
 enum class CollisionKind { kBgk, kTrt };
 // How links that end inside a grain are closed: Ladd's bounce-back with the
@@ -147,8 +176,7 @@ class LbmEngine {
   // Galilean-invariant correction, plus the momentum of covered and
   // refilled cells). Zero before the first step.
   virtual const std::vector<GrainLoad>& grain_loads() const = 0;
-  // Free-surface elevation in a column of cells: the top of the highest
-  // fluid cell, or the highest interface cell's y plus its fill fraction.
+  // Free-surface elevation in a column of cells (column_height_function).
   virtual double surface_height(int column) const = 0;
   // Mass that moving walls (grain links) put into the fluid so far; the
   // ledger takes it back, so total_mass() is unaffected.

@@ -456,12 +456,10 @@ std::vector<double> initial_fill_from_scene(const scene::Scene& scene, const Lat
 
 double column_surface_height(const std::vector<double>& fill, const std::vector<CellType>& types,
                              int nx, int ny, int column) {
-  for (int y = ny - 1; y >= 0; --y) {
+  return column_height_function(ny, [&](int y) {
     const size_t k = static_cast<size_t>(y) * nx + column;
-    if (types[k] == CellType::kFluid) return y + 1.0;
-    if (types[k] == CellType::kInterface) return y + std::clamp(fill[k], 0.0, 1.0);
-  }
-  return 0.0;
+    return std::pair{types[k], fill[k]};
+  });
 }
 
 std::unique_ptr<FluidModel> make_lbm_model(const scene::Scene& scene, const LatticeUnits& units) {

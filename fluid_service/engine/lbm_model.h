@@ -16,8 +16,8 @@ LbmConfig lbm_config_from_scene(const scene::Scene& scene, const LatticeUnits& u
 // covered by the scene's water boxes, clipped to 1.
 std::vector<double> initial_fill_from_scene(const scene::Scene& scene, const LatticeUnits& units);
 
-// Free-surface elevation above the bed of one column, in cells: cells below
-// the topmost liquid cell count as full, the topmost adds its fill fraction.
+// Free-surface elevation above the bed of one column, in cells
+// (column_height_function of free_surface_lbm.h).
 double column_surface_height(const std::vector<double>& fill, const std::vector<CellType>& types,
                              int nx, int ny, int column);
 

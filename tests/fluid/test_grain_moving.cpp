@@ -139,13 +139,13 @@ TEST(GrainMoving, DiscPushedIntoATankRaisesTheSurfaceByItsVolume) {
       steps, rise, expected, grain_cells, nx, 100 * (rise / expected - 1), drift,
       engine->mass_ledger(), engine->grain_wall_mass());
   // Issue 5 validation 4 asks for the rise within 2%, and mass within 1e-10
-  // relative. Measured: +1.8% here; +1.7% to +2.8% at r = 8 cells for entry
-  // speeds 0.002 to 0.008 cells per step. The excess is volume the free
-  // surface leaves empty where the disc went through it (partly filled
-  // interface cells under the top layer), never below zero; the bound is 3%
-  // so that the test does not ride on that scatter.
+  // relative. Measured: +0.89% here; -0.05% and +0.22% at r = 8 cells for
+  // entry speeds 0.004 and 0.008 cells per step, +1.64% at r = 12 and 0.008.
+  // (Before interface cells without a gas neighbour were turned to fluid at
+  // any fill, the empty volume they held where the disc went through the
+  // surface floated it by +1.7% to +2.8%.)
   EXPECT_GT(rise / expected, 1.0 - 0.02);
-  EXPECT_LT(rise / expected, 1.0 + 0.03);
+  EXPECT_LT(rise / expected, 1.0 + 0.02);
   EXPECT_LT(std::abs(drift), 1e-10);
 }
 
