@@ -93,6 +93,42 @@ void check_walls(Problems& problems, const scene::Domain& domain) {
   }
 }
 
+// The wave must stay a small, single-valued displacement of each box's top:
+// a trough reaching the box's floor would cut the water in two, a crest above
+// the domain would be clipped.
+void check_surface_wave(Problems& problems, const scene::Scene& scene) {
+  const auto& fluid = scene.fluid();
+  const auto& wave = fluid.surface_wave();
+  if (fluid.model() == scene::SHALLOW_WATER) {
+    problems.add("fluid.surface_wave",
+                 "is an LBM initial condition; the shallow-water model "
+                 "starts from the water boxes only");
+  }
+  problems.require_positive("fluid.surface_wave.wavelength", wave.wavelength(), "m");
+  if (!(wave.amplitude() >= 0)) {
+    problems.add("fluid.surface_wave.amplitude",
+                 "amplitude " + Problems::format(wave.amplitude()) + " m must be >= 0");
+    return;
+  }
+  for (int i = 0; i < fluid.water_size(); ++i) {
+    const auto& box = fluid.water(i);
+    const double depth = box.y1() - box.y0();
+    if (wave.amplitude() >= depth) {
+      problems.add("fluid.surface_wave.amplitude",
+                   "amplitude " + Problems::format(wave.amplitude()) +
+                       " m is not below the depth " + Problems::format(depth) +
+                       " m of fluid.water[" + std::to_string(i) +
+                       "]: the trough would reach its floor");
+    }
+    if (box.y1() + wave.amplitude() > scene.domain().height() * (1 + 1e-12)) {
+      problems.add("fluid.surface_wave.amplitude",
+                   "crest " + Problems::format(box.y1() + wave.amplitude()) + " m of fluid.water[" +
+                       std::to_string(i) + "] is above the domain height " +
+                       Problems::format(scene.domain().height()) + " m");
+    }
+  }
+}
+
 void check_fluid(Problems& problems, const scene::Scene& scene) {
   const auto& fluid = scene.fluid();
   const auto& domain = scene.domain();
@@ -121,6 +157,7 @@ void check_fluid(Problems& problems, const scene::Scene& scene) {
                                       Problems::format(domain.height()) + " m");
     }
   }
+  if (fluid.has_surface_wave()) check_surface_wave(problems, scene);
   const auto& res = fluid.resolution();
   if (fluid.model() == scene::SHALLOW_WATER) {
     if (fluid.shallow_water_cells() < 2) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 #include "bad_input.h"
@@ -432,18 +433,26 @@ LbmConfig lbm_config_from_scene(const scene::Scene& scene, const LatticeUnits& u
 std::vector<double> initial_fill_from_scene(const scene::Scene& scene, const LatticeUnits& units) {
   const int nx = units.nx, ny = units.ny;
   std::vector<double> fill(static_cast<size_t>(nx) * ny, 0.0);
+  const bool wave = scene.fluid().has_surface_wave();
+  const double wave_amplitude = wave ? scene.fluid().surface_wave().amplitude() / units.dx : 0.0;
+  const double wave_number =
+      wave ? 2.0 * std::numbers::pi * units.dx / scene.fluid().surface_wave().wavelength() : 0.0;
   for (const auto& box : scene.fluid().water()) {
     // Box edges in cells; each cell gets the area it shares with the box.
     const double x0 = box.x0() / units.dx, x1 = box.x1() / units.dx;
-    const double y0 = box.y0() / units.dx, y1 = box.y1() / units.dx;
+    const double y0 = box.y0() / units.dx, box_top = box.y1() / units.dx;
     const int ix0 = std::max(0, static_cast<int>(std::floor(x0)));
     const int ix1 = std::min(nx, static_cast<int>(std::ceil(x1)));
     const int iy0 = std::max(0, static_cast<int>(std::floor(y0)));
-    const int iy1 = std::min(ny, static_cast<int>(std::ceil(y1)));
+    // The wave's crest is the box's highest row.
+    const int iy1 = std::min(ny, static_cast<int>(std::ceil(box_top + wave_amplitude)));
     for (int y = iy0; y < iy1; ++y) {
-      const double cover_y = std::min(y1, y + 1.0) - std::max(y0, static_cast<double>(y));
-      if (cover_y <= 0) continue;
       for (int x = ix0; x < ix1; ++x) {
+        // The surface is taken at the column's centre: a column's water is
+        // then its mean depth to second order in k dx.
+        const double y1 = box_top + wave_amplitude * std::cos(wave_number * (x + 0.5));
+        const double cover_y = std::min(y1, y + 1.0) - std::max(y0, static_cast<double>(y));
+        if (cover_y <= 0) continue;
         const double cover_x = std::min(x1, x + 1.0) - std::max(x0, static_cast<double>(x));
         if (cover_x <= 0) continue;
         double& f = fill[static_cast<size_t>(y) * nx + x];
