@@ -161,14 +161,36 @@ KINDS = {
 
 # ------------------------------------------------------------------ the grid
 
+def bad_input(message):
+    """A bad sweep file or command line: exit code 2, as the launcher's."""
+    print(f"error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def load_sweep(path, quick):
-    with open(path) as f:
-        sweep = json.load(f)
+    try:
+        with open(path) as f:
+            sweep = json.load(f)
+    except json.JSONDecodeError as e:
+        bad_input(f"{path}:{e.lineno}: {e.msg}")
+    for field in ("case", "scene", "kind", "axes", "grid"):
+        if field not in sweep:
+            bad_input(f"{path}: {field}: missing")
+    if sweep["kind"] not in KINDS:
+        bad_input(f"{path}: kind: {sweep['kind']} is not one of {', '.join(KINDS)}")
+    if "resolution" not in sweep["axes"]:
+        bad_input(f"{path}: axes.resolution: missing (every sweep varies the resolution)")
     if quick and "quick" in sweep:
         sweep.update(sweep["quick"])
     for name, axis in sweep["axes"].items():
-        if axis["base"] not in axis["values"]:
-            sys.exit(f"sweep: {path}: axes.{name}.base: {axis['base']} is not among its values")
+        if axis.get("base") not in axis.get("values", {}):
+            bad_input(f"{path}: axes.{name}.base: {axis.get('base')} is not among its values")
+    for i, block in enumerate(sweep["grid"]):
+        for name, labels in block.items():
+            if name not in sweep["axes"]:
+                bad_input(f"{path}: grid[{i}].{name}: no such axis")
+            if labels != "*" and any(l not in sweep["axes"][name]["values"] for l in labels):
+                bad_input(f"{path}: grid[{i}].{name}: {labels} names a value the axis does not have")
     return sweep
 
 
@@ -180,8 +202,6 @@ def grid_points(sweep):
         names = list(block)
         choices = []
         for name in names:
-            if name not in axes:
-                sys.exit(f"sweep: grid names an unknown axis {name}")
             labels = list(axes[name]["values"]) if block[name] == "*" else block[name]
             choices.append(labels)
         for combo in itertools.product(*choices):
@@ -302,9 +322,7 @@ def fill_errors(sweep, rows, reference_key):
 def run_sweep(args):
     sweep = load_sweep(args.sweep_file, args.quick)
     case = sweep["case"]
-    kind = KINDS.get(sweep["kind"])
-    if kind is None:
-        sys.exit(f"sweep: {args.sweep_file}: kind {sweep['kind']} is not one of {', '.join(KINDS)}")
+    kind = KINDS[sweep["kind"]]
     figures = os.path.abspath(args.out) if args.out else FIGURES
     runs = os.path.join(figures, "runs", case) if args.out else os.path.join(ROOT, "runs", "sweep", case)
     os.makedirs(runs, exist_ok=True)
@@ -603,8 +621,8 @@ def main():
     p.add_argument("--only", default=None, help="run only grid points whose overrides contain this")
     args = p.parse_args()
     if not os.path.exists(args.sweep_file):
-        print(f"error: {args.sweep_file}: no such sweep file", file=sys.stderr)
-        sys.exit(2)
+        bad_input(f"{args.sweep_file}: no such sweep file")
+    load_sweep(args.sweep_file, args.quick)  # a bad file is refused before any build
     if "COSIM_APP" not in os.environ:
         # One build here, none per run.
         subprocess.check_call([os.path.join(ROOT, "scripts", "build")])

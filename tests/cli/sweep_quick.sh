@@ -6,7 +6,8 @@
 # ok, the period within 2% of omega^2 = g k tanh(k h) (Lamb 1932, art. 228;
 # the tolerance of tests/fluid/test_lbm_standing_wave.cpp) at every point,
 # the CPU time growing from the coarsest to the finest point, and the chart
-# and accuracy_choices.csv written with their schema.
+# and accuracy_choices.csv written with their schema; a bad sweep file is
+# refused with exit code 2.
 # Not asserted: that the error falls with resolution. It does not here: the
 # full sweep (docs/speed-accuracy.md) measures 0.3% to 0.6% at every level
 # from 8 to 48 cells per depth, a floor set by the viscosity (+0.18%, Lamb
@@ -55,5 +56,14 @@ PY
   pass "CSV schema, 3 rows within 2% of the dispersion relation, cpu grows with resolution, chart and choices written"
 else
   fail "sweep outputs (see above)"
+fi
+# A bad sweep file is refused with exit code 2, naming the file and the field.
+printf '{"case": "x", "scene": "scenes/standing_wave.pbtxt", "kind": "standing_wave",\n "axes": {"resolution": {"base": "8", "values": {"8": []}}},\n "grid": [{"operator": "*"}]}\n' >"$work/bad_sweep.json"
+"$launcher" sweep "$work/bad_sweep.json" --out "$work/bad" >"$work/bad.log" 2>&1
+code=$?
+if [ "$code" -eq 2 ] && grep -qF "bad_sweep.json: grid[0].operator: no such axis" "$work/bad.log"; then
+  pass "a bad sweep file is refused (exit 2, file and field named)"
+else
+  fail "bad sweep file: exit $code: $(cat "$work/bad.log")"
 fi
 finish_test
