@@ -170,9 +170,16 @@ void apply_override(scene::Scene& scene, const std::string& assignment) {
     if (field->is_repeated()) {
       const int size = reflection->FieldSize(*message, field);
       if (seg.index < 0) throw BadInput(context + ": '" + seg.name + "' is a list; give an index");
-      if (seg.index >= size) {
+      // One past the end appends an entry, so that a parametric run can add a
+      // probe or a water box to a scene; further --set lines then fill it in.
+      const bool append =
+          seg.index == size && field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && !last;
+      if (append) {
+        reflection->AddMessage(message, field);
+      } else if (seg.index >= size) {
         throw BadInput(context + ": index " + std::to_string(seg.index) + " out of range for '" +
-                       seg.name + "' (" + std::to_string(size) + " entries)");
+                       seg.name + "' (" + std::to_string(size) + " entries; index " +
+                       std::to_string(size) + " appends one)");
       }
     } else if (seg.index >= 0) {
       throw BadInput(context + ": '" + seg.name + "' is not a list");

@@ -37,7 +37,10 @@ run       runs a scene and writes its outputs into DIR (default runs/<scene name
 services  prints the services the scene needs, one a line: fluid, grain.
 
 --set path=value       override any scalar field, e.g. --set fluid.resolution.mach=0.05
-                       or --set outputs.probes[0].x=0.2; enum values by name.
+                       or --set outputs.probes[0].x=0.2; enum values by name. An index
+                       one past the end of a list appends an entry (--set
+                       outputs.probes[4].name=gauge8 adds a fifth probe; further --set
+                       lines on [4] fill it in).
 --grain-engine NAME    same as --set grains.engine=NAME
 --fluid-endpoint E     where the fluid service listens (ipc://PATH or tcp://HOST:PORT)
 --grain-endpoint E     where the grain service listens

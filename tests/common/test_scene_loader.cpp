@@ -59,8 +59,30 @@ TEST(SceneLoader, BadOverridesNameTheProblem) {
             }).find("an integer"),
             std::string::npos);
   EXPECT_NE(
-      error_of([&] { cosim::apply_override(scene, "outputs.probes[0].x=1"); }).find("out of range"),
+      error_of([&] { cosim::apply_override(scene, "outputs.probes[1].x=1"); }).find("out of range"),
       std::string::npos);
+}
+
+// An index one past the end appends an entry (a gauge added to a scene for a
+// parametric run); the next lines fill it in; two past the end is an error.
+TEST(SceneLoader, OverrideOnePastTheEndAppendsAListEntry) {
+  auto loaded = cosim::parse_scene_text(
+      kScene, "s.pbtxt",
+      {"outputs.probes[2].name=c", "outputs.probes[2].kind=WATER_DEPTH", "outputs.probes[2].x=0.18",
+       "fluid.water[1].x0=0.15", "fluid.water[1].x1=0.2", "fluid.water[1].y1=0.01"});
+  ASSERT_EQ(loaded.scene.outputs().probes_size(), 3);
+  EXPECT_EQ(loaded.scene.outputs().probes(2).name(), "c");
+  EXPECT_EQ(loaded.scene.outputs().probes(2).kind(), cosim::scene::WATER_DEPTH);
+  EXPECT_DOUBLE_EQ(loaded.scene.outputs().probes(2).x(), 0.18);
+  EXPECT_DOUBLE_EQ(loaded.scene.outputs().probes(1).x(), 0.1);
+  ASSERT_EQ(loaded.scene.fluid().water_size(), 2);
+  EXPECT_DOUBLE_EQ(loaded.scene.fluid().water(1).x1(), 0.2);
+  cosim::scene::Scene scene;
+  EXPECT_NE(error_of([&] {
+              cosim::apply_override(scene, "outputs.probes[1].x=1");
+            }).find("index 0 appends one"),
+            std::string::npos);
+  EXPECT_EQ(scene.outputs().probes_size(), 0);
 }
 
 TEST(SceneLoader, SemanticErrorsNameTheLineOfTheField) {

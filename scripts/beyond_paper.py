@@ -1,0 +1,675 @@
+#!/usr/bin/python3
+"""Issue 8, "Beyond the paper": `scripts/cosim paper --beyond`.
+
+Runs the underwater collapses through the real services (scripts/cosim run,
+not --in-process), at a reduced resolution, and writes DOCS/paper/beyond/
+(charts and CSV files) and the section DOCS/paper/beyond.md:
+
+  gauges   the five samples (DEM) in a tank GAUGE_LENGTH h0 long, to --gauge-end-T,
+           with wave gauges at x = 2, 4 and 8 h0 (the 8 h0 gauge is added to the
+           scenes' two with --set outputs.probes[4]...: one past the end appends);
+  froude   leading-wave amplitude against hc/h0 and against the Froude number of
+           the granular front (from the same runs);
+  engines  the five samples with Box2D beside the DEM (short tank, --short-end-T);
+  kappa    spl09 at three hydraulic-radius factors (at --kappa-resolution: at 5
+           cells per diameter the kappa floor and the two-cell gap leave no room);
+  aspect   spl07 and two columns of the same 316 grains at aspect ratio 1 and 4;
+  gsd      spl07 and two columns of the same height with narrower and wider
+           beta distributions (a = b = 8 and a = b = 0.5 instead of 2).
+
+Definitions (also written into the report):
+  leading-wave amplitude A2 = max over T of h/h0 - 1 at the gauge x = 2 h0 (the
+           crest of the first wave as it passes the gauge);
+  front speed: the local least-squares slope of grains_front/h0 against T over a
+           window of FRONT_WINDOW_T, its peak over the run: the Froude number
+           Fr = U_front/sqrt(g h0) (T = t sqrt(g/h0), so d(x/h0)/dT is U/sqrt(g h0)).
+
+Options:
+  --out DIR          run folders (default runs/beyond)
+  --docs DIR         where paper/beyond/ and paper/beyond.md go (default docs/)
+  --reuse            keep runs whose summary.json and overrides match
+  --only LIST        groups to run and report, e.g. gauges,engines (default all)
+  --resolution N     cells per mean diameter (default 5)
+  --gauge-end-T T    end of the gauge runs (default 10)
+  --gauge-length L   tank length of the gauge runs in h0 (default 16)
+  --short-end-T T    end of the short runs (engines, aspect, gsd, kappa; default 4)
+  --short-length L   tank length of the short runs in h0 (default 6)
+  --kappa LIST       hydraulic-radius factors (default 0.5,0.6,0.69)
+  --kappa-resolution N  cells per diameter of the kappa runs (default 8)
+  --make-samples     regenerate the four further samples with grain_make_samples first
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+LAUNCHER = os.path.join(ROOT, "scripts", "cosim")
+H0 = 0.0412  # m, every collapse scene's fluid.h0
+GRAVITY = 9.81
+SAMPLES = ["05", "06", "07", "08", "09"]
+# In the order they run: the short runs first, the long gauge runs last.
+GROUPS = ["amplitude", "engines", "aspect", "gsd", "kappa", "gauges"]
+FRONT_WINDOW_T = 0.1
+COARSE_KAPPA = 0.5
+# The scenes' profile and snapshot lists have six entries each (T = 0 ... 1.5);
+# these runs move them to times that suit a longer run.
+PROFILE_TIMES = [0, 0.5, 1, 2, 4, 10]
+# The further samples (scenes/samples/, scenes/collapse/): name -> how it was
+# made (grain_make_samples arguments) and what it varies.
+FURTHER = {
+    "spl07_a1": {"args": ["--count", "316", "--aspect", "1"], "group": "aspect"},
+    "spl07_a4": {"args": ["--count", "316", "--aspect", "4"], "group": "aspect"},
+    "spl07_gsd_narrow": {"args": ["--count", "311", "--beta-a", "8", "--beta-b", "8", "--height", "0.02937"],
+                         "group": "gsd"},
+    "spl07_gsd_wide": {"args": ["--count", "328", "--beta-a", "0.5", "--beta-b", "0.5", "--height", "0.02937"],
+                       "group": "gsd"},
+}
+SPL07_SEED = "20070103"  # spl07's own seed: the aspect-ratio columns hold its very diameters
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", default=os.path.join(ROOT, "runs", "beyond"))
+    p.add_argument("--docs", default=os.path.join(ROOT, "docs"))
+    p.add_argument("--reuse", action="store_true")
+    p.add_argument("--only", default=",".join(GROUPS))
+    p.add_argument("--resolution", type=float, default=5)
+    p.add_argument("--gauge-end-T", type=float, default=10)
+    p.add_argument("--gauge-length", type=float, default=10)
+    p.add_argument("--gauge-samples", default="05,07,09")
+    p.add_argument("--short-end-T", type=float, default=3.5)
+    p.add_argument("--short-length", type=float, default=5)
+    p.add_argument("--kappa-end-T", type=float, default=1.5)
+    p.add_argument("--kappa-length", type=float, default=4)
+    p.add_argument("--kappa", default="0.5,0.6,0.69")
+    p.add_argument("--kappa-resolution", type=float, default=8)
+    p.add_argument("--make-samples", action="store_true")
+    a = p.parse_args()
+    a.only = [g.strip() for g in a.only.split(",") if g.strip()]
+    for g in a.only:
+        if g not in GROUPS:
+            sys.exit(f"beyond: --only: unknown group {g} (choose among {','.join(GROUPS)})")
+    a.kappa = [float(k) for k in a.kappa.split(",")]
+    a.gauge_samples = [x.strip().replace("spl", "") for x in a.gauge_samples.split(",")]
+    return a
+
+
+# ---- running ---------------------------------------------------------------
+
+
+def run_scene(scene, out, sets, reuse):
+    """Runs SCENE through the services into OUT. Returns a dict with the
+    summary, the wall and CPU seconds (the launcher and every service it
+    started), and the exit code (0, or 3 for a run failure)."""
+    summary_path = os.path.join(out, "summary.json")
+    stamp = os.path.join(out, "beyond_run.json")
+    if reuse and os.path.exists(summary_path) and os.path.exists(stamp):
+        info = json.load(open(stamp))
+        if info.get("sets") == sets and info.get("scene") == os.path.relpath(scene, ROOT):
+            print(f"beyond: reusing {os.path.relpath(out, ROOT)}", flush=True)
+            info["summary"] = json.load(open(summary_path))
+            return info
+    cmd = [LAUNCHER, "run", scene, "--out", out, "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    print("beyond: " + " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd), flush=True)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.monotonic()
+    code = subprocess.call(cmd, env=dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "1")))
+    wall = time.monotonic() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    if code != 0 and (code != 3 or not os.path.exists(summary_path)):
+        sys.exit(f"beyond: {scene} failed (exit {code}); see {out}")
+    summary = json.load(open(summary_path))
+    info = {"scene": os.path.relpath(scene, ROOT), "sets": sets, "wall_s": wall, "cpu_s": cpu, "exit": code}
+    json.dump(info, open(stamp, "w"), indent=1)
+    info["summary"] = summary
+    state = "done" if code == 0 else f"FAILED (exit 3): {summary.get('failure', '?')}"
+    print(f"beyond: {os.path.basename(out)} {state}; T = {summary.get('T_end', 0):.3f}, "
+          f"{wall:.0f} s wall, {cpu:.0f} s CPU", flush=True)
+    return info
+
+
+def output_times(end_T):
+    """--set lines that put the six profiles and snapshots at PROFILE_TIMES, the
+    ones past the end onto the end."""
+    sets = []
+    for i, T in enumerate(PROFILE_TIMES):
+        T = min(T, end_T)
+        sets += [f"outputs.profiles[{i}].T={T:g}", f"outputs.snapshots[{i}].T={T:g}"]
+    return sets
+
+
+def tank_sets(resolution, length_h0, end_T):
+    """A tank LENGTH_H0 long (the water box follows the domain), the end, fields
+    and checkpoints only at the end, and the gauges: the scenes' x = 2 h0 one
+    (probe 0), the x = 4 h0 one (probe 1) when the tank holds it, and further
+    gauges at 1 h0 and (in a tank longer than 8 h0) 8 h0 appended as probes 4
+    and 5."""
+    length = length_h0 * H0
+    sets = [f"fluid.resolution.cells_per_reference={resolution:g}", f"run.end.T={end_T:g}",
+            f"domain.length={length:.6g}", f"fluid.water[0].x1={length:.6g}",
+            f"outputs.field_interval.T={end_T:g}", f"run.checkpoint_interval.T={end_T:g}"]
+    sets += output_times(end_T)
+    sets += ["outputs.probes[4].name=gauge1", "outputs.probes[4].kind=WATER_DEPTH", f"outputs.probes[4].x={H0:.6g}"]
+    if length_h0 > 8:
+        sets += ["outputs.probes[5].name=gauge8", "outputs.probes[5].kind=WATER_DEPTH",
+                 f"outputs.probes[5].x={8 * H0:.6g}"]
+    if length_h0 <= 4:
+        sets.append(f"outputs.probes[1].x={(length_h0 - 0.5) * H0:.6g}")
+    return sets
+
+
+# ---- reading ---------------------------------------------------------------
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+
+
+def sample_header(name):
+    """The key=value words of a sample file's comment lines."""
+    values = {}
+    with open(os.path.join(ROOT, "scenes", "samples", f"{name}.csv")) as f:
+        for line in f:
+            if not line.startswith("#"):
+                break
+            for word in line.split():
+                if "=" in word:
+                    k, v = word.split("=", 1)
+                    try:
+                        values[k] = float(v)
+                    except ValueError:
+                        values[k] = v
+    return values
+
+
+def sample_diameters(name):
+    with open(os.path.join(ROOT, "scenes", "samples", f"{name}.csv")) as f:
+        rows = [line for line in f if not line.startswith("#")]
+    data = list(csv.DictReader(rows))
+    return [2 * float(r["r"]) for r in data]
+
+
+def front_speed(T, front):
+    """Peak of the local least-squares slope of front/h0 against T over a window of
+    FRONT_WINDOW_T (a moving linear fit: the probe's front jumps by a grain when a
+    grain joins or leaves the pile's edge). Returns (Fr, T at the peak)."""
+    if len(T) < 3:
+        return float("nan"), float("nan")
+    dT = (T[-1] - T[0]) / (len(T) - 1)
+    half = max(1, int(round(FRONT_WINDOW_T / dT / 2)))
+    best, best_T = -float("inf"), float("nan")
+    for i in range(half, len(T) - half):
+        ts = T[i - half:i + half + 1]
+        xs = [f / H0 for f in front[i - half:i + half + 1]]
+        tm, xm = sum(ts) / len(ts), sum(xs) / len(xs)
+        den = sum((t - tm) ** 2 for t in ts)
+        slope = sum((t - tm) * (x - xm) for t, x in zip(ts, xs)) / den
+        if slope > best:
+            best, best_T = slope, T[i]
+    return best, best_T
+
+
+def metrics(info):
+    """The numbers each chart needs, from a run folder."""
+    out = os.path.dirname(info["summary_path"]) if "summary_path" in info else info["out"]
+    p = read_csv(os.path.join(out, "probes.csv"))
+    s = info["summary"]
+    m = {"status": s.get("status", "?"), "T_end": s.get("T_end", float("nan")),
+         "wall_s": info["wall_s"], "cpu_s": info["cpu_s"],
+         "mass_drift": s.get("conservation", {}).get("relative_mass_drift", float("nan")),
+         "kappa": float(s.get("fluid", {}).get("hydraulic_radius_factor", "nan")),
+         "nx": s["lattice"]["nx"], "ny": s["lattice"]["ny"], "steps": s.get("steps", 0)}
+    for g in ("gauge1", "gauge2", "gauge4", "gauge8"):
+        col = f"{g}_H"
+        if col in p:
+            i = max(range(len(p[col])), key=lambda k: p[col][k])
+            j = min(range(len(p[col])), key=lambda k: p[col][k])
+            m[f"{g}_crest"] = p[col][i] - 1
+            m[f"{g}_crest_T"] = p["T"][i]
+            m[f"{g}_trough"] = p[col][j] - 1
+            m[f"{g}_trough_T"] = p["T"][j]
+    m["froude"], m["froude_T"] = front_speed(p["T"], p["grains_front"])
+    m["front_end_h0"] = p["grains_front"][-1] / H0
+    m["probes"] = p
+    return m
+
+
+# ---- the groups ------------------------------------------------------------
+
+
+def scene_path(name):
+    return os.path.join(ROOT, "scenes", "collapse", f"{name}.pbtxt")
+
+
+def run_group(a, group):
+    """Runs one group; returns {label: (info + metrics)}."""
+    results = {}
+
+    def one(label, scene_name, sets):
+        out = os.path.join(a.out, group, label)
+        info = run_scene(scene_path(scene_name), out, sets, a.reuse)
+        info["out"] = out
+        info.update(metrics(info))
+        info["scene_name"] = scene_name
+        results[label] = info
+
+    # One kappa for every run at the reduced resolution: the floor 0.5, which the
+    # wide distribution's smallest grains (r = 0.400 mm, 2 cells) need and every
+    # other sample accepts, so that the samples differ in their grains only.
+    coarse = [f"coupling.hydraulic_radius_factor={COARSE_KAPPA:g}"]
+    short = tank_sets(a.resolution, a.short_length, a.short_end_T) + coarse
+    if group == "gauges":
+        sets = tank_sets(a.resolution, a.gauge_length, a.gauge_end_T) + coarse
+        for s in a.gauge_samples:
+            one(f"spl{s}", f"spl{s}", sets)
+    elif group == "amplitude":
+        for s in SAMPLES:
+            one(f"spl{s}_dem", f"spl{s}", short + ["grains.engine=dem"])
+    elif group == "engines":
+        for s in SAMPLES:
+            one(f"spl{s}_box2d", f"spl{s}", short + ["grains.engine=box2d"])
+    elif group == "kappa":
+        sets = tank_sets(a.kappa_resolution, a.kappa_length, a.kappa_end_T)
+        for k in a.kappa:
+            one(f"spl09_kappa{k:g}", "spl09", sets + [f"coupling.hydraulic_radius_factor={k:g}"])
+    elif group in ("aspect", "gsd"):
+        sets = short
+        for name, spec in FURTHER.items():
+            if spec["group"] == group:
+                one(name, name, sets)
+    return results
+
+
+def make_samples():
+    tool = os.path.join(os.environ.get("COSIM_BUILD_DIR", os.path.join(ROOT, "build")), "grain_service",
+                        "grain_make_samples")
+    log = []
+    for name, spec in FURTHER.items():
+        cmd = [tool, "--name", name, "--seed", SPL07_SEED, "--out-dir", os.path.join(ROOT, "scenes", "samples")]
+        cmd += spec["args"]
+        print("beyond: " + " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd), flush=True)
+        text = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+        print(text, end="", flush=True)
+        log.append(f"# {' '.join(cmd[1:])}\n{text}")
+    with open(os.path.join(ROOT, "scenes", "samples", "further_samples_report.txt"), "w") as f:
+        f.write("".join(log).replace(ROOT + "/", ""))
+
+
+# ---- charts and tables -----------------------------------------------------
+
+
+def save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_csv(path, fields, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(fields)
+        for r in rows:
+            w.writerow([(f"{v:.6g}" if isinstance(v, float) else v) for v in r])
+
+
+def hc_of(name):
+    return sample_header(name)["hc_over_h0"]
+
+
+def f4(v):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4f}"
+
+
+def chart_gauges(res, folder):
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7), sharex=True)
+    rows = []
+    for k, (label, r) in enumerate(sorted(res.items())):
+        p = r["probes"]
+        for ax, g in zip(axes, ("gauge2", "gauge4", "gauge8")):
+            if f"{g}_H" in p:
+                ax.plot(p["T"], [h - 1 for h in p[f"{g}_H"]], color=f"C{k}", lw=0.9,
+                        label=f"{label} (hc/h0 = {hc_of(r['scene_name']):.3f})")
+        for i, T in enumerate(p["T"]):
+            rows.append([label, T] + [p.get(f"{g}_H", [float("nan")] * len(p["T"]))[i]
+                                      for g in ("gauge1", "gauge2", "gauge4", "gauge8")])
+    for ax, x in zip(axes, (2, 4, 8)):
+        ax.axhline(0, color="0.6", lw=0.6)
+        ax.set_ylabel(f"h/h0 - 1 at x = {x} h0")
+    axes[0].legend(fontsize=7, ncol=2)
+    axes[-1].set_xlabel("T = t sqrt(g/h0)")
+    axes[0].set_title("Wave gauges (DEM, 5 cells per mean diameter)")
+    save(fig, os.path.join(folder, "gauges.png"))
+    write_csv(os.path.join(folder, "gauges.csv"), ["run", "T", "gauge1_H", "gauge2_H", "gauge4_H", "gauge8_H"], rows)
+
+
+def chart_amplitude(res, folder):
+    runs = sorted(res.items(), key=lambda kv: hc_of(kv[1]["scene_name"]))
+    hc = [hc_of(r["scene_name"]) for _, r in runs]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for g, style in (("gauge2", "o-"), ("gauge4", "s--"), ("gauge8", "^:")):
+        ys = [r.get(f"{g}_crest", float("nan")) for _, r in runs]
+        axes[0].plot(hc, ys, style, label=f"crest at x = {g[5:]} h0")
+        axes[1].plot([r["froude"] for _, r in runs], ys, style, label=f"crest at x = {g[5:]} h0")
+    axes[0].set_xlabel("hc/h0")
+    axes[1].set_xlabel("Fr = peak front speed / sqrt(g h0)")
+    for ax in axes:
+        ax.set_ylabel("leading-wave amplitude (h/h0 - 1)")
+        ax.legend(fontsize=8)
+    for (label, r), x, y in zip(runs, [r["froude"] for _, r in runs], [r.get("gauge2_crest") for _, r in runs]):
+        axes[1].annotate(label, (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    axes[0].set_title("Against the column height")
+    axes[1].set_title("Against the granular front's Froude number")
+    save(fig, os.path.join(folder, "amplitude.png"))
+    write_csv(os.path.join(folder, "amplitude.csv"),
+              ["run", "hc_over_h0", "froude", "froude_T", "crest_2h0", "crest_2h0_T", "crest_4h0", "crest_4h0_T",
+               "crest_8h0", "crest_8h0_T", "trough_2h0", "front_end_h0", "T_end", "status"],
+              [[label, hc_of(r["scene_name"]), r["froude"], r["froude_T"], r.get("gauge2_crest"),
+                r.get("gauge2_crest_T"), r.get("gauge4_crest"), r.get("gauge4_crest_T"), r.get("gauge8_crest"),
+                r.get("gauge8_crest_T"), r.get("gauge2_trough"), r["front_end_h0"], r["T_end"], r["status"]]
+               for label, r in runs])
+
+
+def chart_engines(res, gauges, folder):
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    rows = []
+    dem = {r["scene_name"]: r for r in gauges.values()}
+    box = {r["scene_name"]: r for label, r in res.items() if label.endswith("_box2d")}
+    dem_short = {r["scene_name"]: r for label, r in res.items() if label.endswith("_dem")}
+    for name, series, style in (("DEM (gauge runs)", dem, "o-"), ("Box2D", box, "s--"),
+                                ("DEM (short tank)", dem_short, "D")):
+        names = sorted(series, key=hc_of)
+        if not names:
+            continue
+        axes[0].plot([hc_of(n) for n in names], [series[n].get("gauge2_crest") for n in names], style, label=name)
+        axes[1].plot([hc_of(n) for n in names], [series[n]["froude"] for n in names], style, label=name)
+        for n in names:
+            r = series[n]
+            rows.append([name, n, hc_of(n), r.get("gauge2_crest"), r.get("gauge2_crest_T"), r["froude"],
+                         r["froude_T"], r["front_end_h0"], r["T_end"], r["status"]])
+    axes[0].set_ylabel("leading-wave amplitude at x = 2 h0 (h/h0 - 1)")
+    axes[1].set_ylabel("Fr of the granular front")
+    for ax in axes:
+        ax.set_xlabel("hc/h0")
+        ax.legend(fontsize=8)
+    axes[0].set_title("Both grain engines: wave")
+    axes[1].set_title("Both grain engines: granular front")
+    save(fig, os.path.join(folder, "engines.png"))
+    write_csv(os.path.join(folder, "engines.csv"),
+              ["engine", "sample", "hc_over_h0", "crest_2h0", "crest_2h0_T", "froude", "froude_T", "front_end_h0",
+               "T_end", "status"], rows)
+    return rows
+
+
+def chart_kappa(res, folder):
+    runs = sorted(res.values(), key=lambda r: r["kappa"])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for r in runs:
+        p = r["probes"]
+        axes[0].plot(p["T"], [h - 1 for h in p["gauge1_H"]], lw=0.9, label=f"kappa = {r['kappa']:.4g}")
+    axes[0].set_xlabel("T")
+    axes[0].set_ylabel("h/h0 - 1 at x = 1 h0")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("spl09: gauge at x = 1 h0")
+    ks = [r["kappa"] for r in runs]
+    for g, style in (("gauge1", "o-"), ("gauge2", "s--")):
+        axes[1].plot(ks, [r.get(f"{g}_crest") for r in runs], style, label=f"crest at x = {g[5:]} h0 (by T end)")
+    axes[1].plot(ks, [-r.get("gauge1_trough") for r in runs], "v:", label="trough depth at x = 1 h0")
+    axes[1].set_xlabel("hydraulic-radius factor kappa")
+    axes[1].set_ylabel("|h/h0 - 1|")
+    axes[1].legend(fontsize=8)
+    axes[1].set_title("spl09: amplitude against kappa")
+    save(fig, os.path.join(folder, "kappa.png"))
+    write_csv(os.path.join(folder, "kappa.csv"),
+              ["run", "kappa", "crest_1h0", "crest_1h0_T", "crest_2h0", "crest_2h0_T", "trough_1h0", "froude",
+               "front_end_h0", "T_end", "status"],
+              [[os.path.basename(r["out"]), r["kappa"], r.get("gauge1_crest"), r.get("gauge1_crest_T"),
+                r.get("gauge2_crest"), r.get("gauge2_crest_T"), r.get("gauge1_trough"), r["froude"],
+                r["front_end_h0"], r["T_end"], r["status"]] for r in runs])
+    return runs
+
+
+def chart_further(res, reference, folder, group):
+    """aspect or gsd: spl07 (reference) beside its two variants."""
+    runs = dict(res)
+    if reference is not None:
+        runs["spl07"] = reference
+    if group == "aspect":
+        key = {n: sample_header(r["scene_name"])["height_m"] / sample_header(r["scene_name"])["width_m"]
+               for n, r in runs.items()}
+        xlabel = "aspect ratio a = hc/L (316 grains each)"
+        title = "Column aspect ratio"
+    else:
+        def cv(name):
+            d = sample_diameters(name)
+            area = [x * x for x in d]
+            mean = sum(x * w for x, w in zip(d, area)) / sum(area)
+            return math.sqrt(sum(w * (x - mean) ** 2 for x, w in zip(d, area)) / sum(area)) / mean
+        key = {n: cv(r["scene_name"]) for n, r in runs.items()}
+        xlabel = "spread of the diameters by area, sd(d)/mean(d)"
+        title = "Grain-size distribution (beta a = b; hc = 29.4 mm)"
+    order = sorted(runs, key=lambda n: key[n])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for n in order:
+        p = runs[n]["probes"]
+        axes[0].plot(p["T"], [h - 1 for h in p["gauge2_H"]], lw=0.9, label=f"{n} ({key[n]:.3g})")
+    axes[0].set_xlabel("T")
+    axes[0].set_ylabel("h/h0 - 1 at x = 2 h0")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title(title + ": gauge at x = 2 h0")
+    axes[1].plot([key[n] for n in order], [runs[n].get("gauge2_crest") for n in order], "o-", label="crest at 2 h0")
+    axes[1].plot([key[n] for n in order], [-runs[n].get("gauge1_trough", float("nan")) for n in order], "v:",
+                 label="trough depth at 1 h0")
+    ax2 = axes[1].twinx()
+    ax2.plot([key[n] for n in order], [runs[n]["froude"] for n in order], "s--", color="C3", label="front Fr")
+    ax2.set_ylabel("Fr of the granular front", color="C3")
+    axes[1].set_xlabel(xlabel)
+    axes[1].set_ylabel("|h/h0 - 1|")
+    axes[1].legend(fontsize=8, loc="upper left")
+    axes[1].set_title(title)
+    save(fig, os.path.join(folder, f"{group}.png"))
+    rows = []
+    for n in order:
+        r = runs[n]
+        h = sample_header(r["scene_name"])
+        rows.append([n, key[n], int(h.get("count", 0)) if "count" in h else len(sample_diameters(r["scene_name"])),
+                     h["width_m"], h["height_m"], h["hc_over_h0"], h.get("packing_fraction"), r.get("gauge2_crest"),
+                     r.get("gauge2_crest_T"), r.get("gauge1_trough"), r["froude"], r["froude_T"], r["front_end_h0"],
+                     r["T_end"], r["status"], r["out"]])
+    write_csv(os.path.join(folder, f"{group}.csv"),
+              ["run", "x_value", "grains", "width_m", "hc_m", "hc_over_h0", "packing_fraction", "crest_2h0",
+               "crest_2h0_T", "trough_1h0", "froude", "froude_T", "front_end_h0", "T_end", "status", "folder"],
+              [r[:-1] for r in rows])
+    return rows, xlabel
+
+
+# ---- the report ------------------------------------------------------------
+
+
+def write_report(a, path, results, cmd, total_cpu, total_wall):
+    L = []
+    w = L.append
+    gauges = results.get("gauges", {})
+    w("# Beyond the paper (issue 8)\n")
+    w(f"Written by `{cmd}` (scripts/beyond_paper.py) from runs through the real services "
+      f"(`scripts/cosim run`, not `--in-process`), in `{os.path.relpath(a.out, ROOT)}`. Charts and the CSV files "
+      "behind them: `docs/paper/beyond/`.\n")
+    w(f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes use 8; the hydraulic-radius "
+      f"runs use {a.kappa_resolution:g}, see below). At 5 cells the default kappa is the floor, 0.5, against "
+      "0.69 at 8 cells. These are not converged numbers: docs/paper.md found the wave amplitudes at 6 and 8 "
+      "cells per diameter 1 to 16 % apart (max - min of h/h0 at T = 0.5 and 1), and 5 cells is coarser "
+      "still (the paper-resolution comparison is in *Resolution* below). Trends between runs at one "
+      "resolution are what these charts show.\n")
+    w("Definitions:\n")
+    w("- **Leading-wave amplitude** A(x) = max over T of h/h0 - 1 at a gauge at x (the crest of the first wave "
+      "as it passes; the probes are written every 0.01 in T). The charts use x = 2 h0 unless they say so.")
+    w(f"- **Granular front speed**: the pile front (`grains_front` in probes.csv: the right-most extent of the "
+      f"grains connected to the left wall through contacts) over h0, against T; its slope by a moving linear "
+      f"least-squares fit over a window of {FRONT_WINDOW_T:g} in T; the peak of that slope over the run. As "
+      "T = t sqrt(g/h0), d(x/h0)/dT = U/sqrt(g h0): the peak slope is the front's **Froude number** Fr.")
+    w("- hc/h0: from the sample file (grain area over width and packing fraction, docs/grains.md).\n")
+
+    def run_table(res, title):
+        w(f"Runs ({title}):\n")
+        w("| run | nx x ny | steps | T end | status | wall (s) | CPU (s) | mass drift |")
+        w("|---|---|---|---|---|---|---|---|")
+        for label, r in sorted(res.items()):
+            w(f"| {label} | {r['nx']} x {r['ny']} | {r['steps']} | {r['T_end']:.3f} | {r['status']} | "
+              f"{r['wall_s']:.0f} | {r['cpu_s']:.0f} | {r['mass_drift']:.2e} |")
+        for label, r in sorted(res.items()):
+            if r["status"] != "completed":
+                w(f"\n**{label} did not complete**: {r['summary'].get('failure', '?')}")
+        w("")
+
+    if gauges:
+        w("## 1. Wave gauges at x = 2, 4 and 8 h0\n")
+        w(f"The five samples with the DEM in a tank {a.gauge_length:g} h0 long (the scenes' is 8 h0; `--set "
+          "domain.length`, `fluid.water[0].x1`), to T = " f"{a.gauge_end_T:g}, gauges at 1, 2, 4 and 8 h0 (1 and 8 "
+          "appended to the scene's probe list with `--set outputs.probes[4].name=...`: an index one past the end "
+          "appends an entry).\n")
+        w("![gauges](beyond/gauges.png)\n")
+        run_table(gauges, "gauges")
+        w("Crest and trough at each gauge (h/h0 - 1, and the T it occurs at); series in `gauges.csv`:\n")
+        w("| run | hc/h0 | crest 2 h0 (T) | crest 4 h0 (T) | crest 8 h0 (T) | trough 2 h0 (T) | trough 8 h0 (T) |")
+        w("|---|---|---|---|---|---|---|")
+        for label, r in sorted(gauges.items()):
+            def ct(g, kind):
+                v = r.get(f"{g}_{kind}")
+                return "-" if v is None else f"{v:+.4f} ({r[f'{g}_{kind}_T']:.2f})"
+            w(f"| {label} | {hc_of(r['scene_name']):.4f} | {ct('gauge2', 'crest')} | {ct('gauge4', 'crest')} | "
+              f"{ct('gauge8', 'crest')} | {ct('gauge2', 'trough')} | {ct('gauge8', 'trough')} |")
+        w("")
+        w("## 2. Leading-wave amplitude against hc/h0 and against the front's Froude number\n")
+        w("![amplitude](beyond/amplitude.png)\n")
+        w("| run | hc/h0 | Fr (peak at T) | A(2 h0) | A(4 h0) | A(8 h0) | front at the end (x/h0) |")
+        w("|---|---|---|---|---|---|---|")
+        for label, r in sorted(gauges.items(), key=lambda kv: hc_of(kv[1]["scene_name"])):
+            w(f"| {label} | {hc_of(r['scene_name']):.4f} | {r['froude']:.4f} ({r['froude_T']:.2f}) | "
+              f"{f4(r.get('gauge2_crest'))} | {f4(r.get('gauge4_crest'))} | {f4(r.get('gauge8_crest'))} | "
+              f"{r['front_end_h0']:.3f} |")
+        w("")
+        w(NOTES.get("amplitude", ""))
+
+    if "engines" in results:
+        res = results["engines"]
+        w("## 3. Both grain engines\n")
+        w(f"Box2D (`--grain-engine box2d`) for the five samples in a shorter tank ({a.short_length:g} h0, to T = "
+          f"{a.short_end_T:g}), beside the DEM's gauge runs; spl07 with the DEM in the short tank as well, to show "
+          "that the tank length does not change A(2 h0) (the wave reaches the short tank's wall only after "
+          "its crest has passed 2 h0).\n")
+        w("![engines](beyond/engines.png)\n")
+        run_table(res, "Box2D and the short-tank DEM")
+        w("| engine | sample | hc/h0 | A(2 h0) (T) | Fr (T) | front at the end (x/h0) | T end |")
+        w("|---|---|---|---|---|---|---|")
+        for row in results["engines_rows"]:
+            w(f"| {row[0]} | {row[1]} | {row[2]:.4f} | {f4(row[3])} ({f4(row[4])}) | {f4(row[5])} ({f4(row[6])}) | "
+              f"{row[7]:.3f} | {row[8]:.2f} |")
+        w("")
+        w(NOTES.get("engines", ""))
+
+    if "kappa" in results:
+        runs = results["kappa_runs"]
+        w("## 4. The hydraulic-radius factor kappa\n")
+        kappas = ", ".join(f"{r['kappa']:.4g}" for r in runs)
+        w(f"spl09 at kappa = {kappas} "
+          f"(`--set coupling.hydraulic_radius_factor=K`), at **{a.kappa_resolution:g} cells per diameter**, in the "
+          f"{a.short_length:g} h0 tank to T = {min(a.short_end_T, 1.5):g}.\n")
+        w(NOTES.get("kappa_choice", ""))
+        w("![kappa](beyond/kappa.png)\n")
+        run_table(results["kappa"], "kappa")
+        w("| kappa | crest at 1 h0 (T) | trough at 1 h0 | crest at 2 h0 (T) | Fr | front at the end (x/h0) |")
+        w("|---|---|---|---|---|---|")
+        for r in runs:
+            w(f"| {r['kappa']:.4g} | {f4(r.get('gauge1_crest'))} ({f4(r.get('gauge1_crest_T'))}) | "
+              f"{f4(r.get('gauge1_trough'))} | {f4(r.get('gauge2_crest'))} ({f4(r.get('gauge2_crest_T'))}) | "
+              f"{r['froude']:.4f} | {r['front_end_h0']:.3f} |")
+        w("")
+        w(NOTES.get("kappa", ""))
+
+    for group, heading in (("aspect", "5a. Further work: the column aspect ratio"),
+                           ("gsd", "5b. Further work: the grain-size distribution")):
+        if group not in results:
+            continue
+        rows, xlabel = results[f"{group}_rows"]
+        w(f"## {heading}\n")
+        w(NOTES.get(group + "_setup", ""))
+        w(f"![{group}](beyond/{group}.png)\n")
+        run_table(results[group], group)
+        w(f"| run | {xlabel} | grains | width (mm) | hc (mm) | hc/h0 | packing fraction | A(2 h0) (T) | "
+          "trough at 1 h0 | Fr (T) | front at the end (x/h0) |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            w(f"| {r[0]} | {r[1]:.4f} | {r[2]} | {r[3] * 1e3:.2f} | {r[4] * 1e3:.2f} | {r[5]:.4f} | "
+              f"{f4(r[6])} | {f4(r[7])} ({f4(r[8])}) | {f4(r[9])} | {f4(r[10])} ({f4(r[11])}) | {r[12]:.3f} |")
+        w("")
+        w(NOTES.get(group, ""))
+
+    w("## Resolution\n")
+    w(NOTES.get("resolution", ""))
+    w("## Cost\n")
+    w(f"`{cmd}`: {total_cpu / 60:.1f} CPU-minutes for the runs it made in this invocation, "
+      f"{total_wall / 60:.1f} minutes of wall time (one run at a time, on the shared 2-core machine). "
+      f"The CPU and wall time of every run are in the run tables above "
+      f"(sum over all runs shown: {sum(r['cpu_s'] for g in GROUPS for r in results.get(g, {}).values()) / 60:.1f} "
+      "CPU-minutes).\n")
+    with open(path, "w") as f:
+        f.write("\n".join(L) + "\n")
+
+
+# Text that reads the numbers (filled in once the runs were seen; the tables
+# above it are regenerated from the runs every time).
+NOTES = {}
+
+
+def main():
+    a = parse_args()
+    folder = os.path.join(a.docs, "paper", "beyond")
+    os.makedirs(folder, exist_ok=True)
+    os.makedirs(a.out, exist_ok=True)
+    start = time.monotonic()
+    cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if a.make_samples:
+        make_samples()
+    results = {}
+    for group in GROUPS:
+        if group in a.only:
+            results[group] = run_group(a, group)
+    # The charts that need another group's runs read them from the run folders
+    # when that group was not run now (--reuse keeps them).
+    if "gauges" in results:
+        chart_gauges(results["gauges"], folder)
+    if "amplitude" in results:
+        chart_amplitude(results["amplitude"], folder)
+    if "engines" in results:
+        results["engines_rows"] = chart_engines(results["engines"], results.get("amplitude", {}), folder)
+    if "kappa" in results:
+        results["kappa_runs"] = chart_kappa(results["kappa"], folder)
+    reference = results.get("amplitude", {}).get("spl07_dem")
+    for group in ("aspect", "gsd"):
+        if group in results:
+            results[f"{group}_rows"] = chart_further(results[group], reference, folder, group)
+    cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    total_cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
+    cmd = "scripts/cosim paper --beyond" + "".join(f" {x}" for x in sys.argv[1:])
+    write_report(a, os.path.join(a.docs, "paper", "beyond.md"), results, cmd, total_cpu, time.monotonic() - start)
+    print(f"beyond: wrote {os.path.relpath(folder, ROOT)}/ and docs/paper/beyond.md", flush=True)
+
+
+if __name__ == "__main__":
+    main()
