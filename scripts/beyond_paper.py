@@ -61,7 +61,7 @@ GRAVITY = 9.81
 SAMPLES = ["05", "06", "07", "08", "09"]
 # In the order they run: the short runs first, the long gauge runs last.
 GROUPS = ["amplitude", "engines", "aspect", "gsd", "kappa", "gauges"]
-FRONT_WINDOW_T = 0.1
+FRONT_WINDOW_T = 0.5  # the front jumps by a grain now and then: a window of several jumps
 COARSE_KAPPA = 0.5
 # The scenes' profile and snapshot lists have six entries each (T = 0 ... 1.5);
 # these runs move them to times that suit a longer run.

@@ -52,7 +52,8 @@ void print_help() {
       "in a column W m wide (default %g), diameters from beta(A, B) by area in [D_min, D_max] m\n"
       "(defaults as above). --aspect R keeps N and adjusts the width until hc/W = R;\n"
       "--height H keeps W and adjusts N until hc is H m (N starts from --count). Both stop\n"
-      "within 0.5 %% or after %d compactions and print each trial.\n",
+      "within 0.5 %% or after %d compactions (then keeping the closest, with a warning) and\n"
+      "print each trial.\n",
       kColumnWidth, kMaxTrials);
 }
 
@@ -64,29 +65,46 @@ int make_custom_sample(const std::string& out_dir, const std::string& name,
                        double target_height) {
   cosim::grain::CompactionSettings settings;
   cosim::grain::GrainSample sample;
+  cosim::grain::ColumnSpecification kept = column;  // the trial closest to the target
+  double kept_miss = 0;
   std::printf("trial,count,width_m,hc_m,aspect_hc_over_width,packing_fraction\n");
   for (int trial = 1;; ++trial) {
+    cosim::grain::GrainSample trial_sample;
     try {
-      sample = cosim::grain::generate_sample(column, settings);
+      trial_sample = cosim::grain::generate_sample(column, settings);
     } catch (const std::exception& error) {
       std::fprintf(stderr, "grain_make_samples: %s: %s\n", name.c_str(), error.what());
       return 3;
     }
-    std::printf("%d,%d,%.6f,%.6f,%.4f,%.4f\n", trial, column.count, column.width, sample.height,
-                sample.height / column.width, sample.packing_fraction);
+    const auto& t = trial_sample;
+    std::printf("%d,%d,%.6f,%.6f,%.4f,%.4f\n", trial, column.count, column.width, t.height,
+                t.height / column.width, t.packing_fraction);
     double miss = 0;
+    if (target_aspect > 0) miss = t.height / column.width / target_aspect - 1.0;
+    if (target_height > 0) miss = t.height / target_height - 1.0;
+    if (trial == 1 || std::abs(miss) < std::abs(kept_miss)) {
+      sample = trial_sample;
+      kept = column;
+      kept_miss = miss;
+    }
     if (target_aspect > 0) {
-      miss = sample.height / column.width / target_aspect - 1.0;
       // At a fixed grain area and packing fraction hc*W is fixed, so hc/W ~ 1/W^2.
       column.width *= std::sqrt(1.0 + miss);
     } else if (target_height > 0) {
-      miss = sample.height / target_height - 1.0;
       const int count = static_cast<int>(std::lround(column.count / (1.0 + miss)));
       if (count == column.count) miss = 0;  // the nearest count: one grain is the resolution
       column.count = count;
     }
-    if (std::abs(miss) < 0.005 || trial == kMaxTrials) break;
+    if (std::abs(miss) < 0.005) break;
+    if (trial == kMaxTrials) {
+      std::fprintf(stderr,
+                   "grain_make_samples: %s: warning: %d compactions did not come within 0.5 %% "
+                   "of the target; keeping the closest (%+.2f %%)\n",
+                   name.c_str(), kMaxTrials, 100 * kept_miss);
+      break;
+    }
   }
+  column = kept;
   const auto& d = column.distribution;
   char comment[640];
   std::snprintf(comment, sizeof comment,
