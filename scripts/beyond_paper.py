@@ -37,6 +37,7 @@ Options:
   --kappa LIST       hydraulic-radius factors (default 0.5,0.6,0.69)
   --kappa-resolution N  cells per diameter of the kappa runs (default 8)
   --make-samples     regenerate the four further samples with grain_make_samples first
+  --report-only      run nothing: charts and report from the runs already in --out
 """
 
 import argparse
@@ -88,7 +89,7 @@ def parse_args():
     p.add_argument("--resolution", type=float, default=5)
     p.add_argument("--gauge-end-T", type=float, default=10)
     p.add_argument("--gauge-length", type=float, default=10)
-    p.add_argument("--gauge-samples", default="05,07,09")
+    p.add_argument("--gauge-samples", default="09,05")
     p.add_argument("--short-end-T", type=float, default=3.5)
     p.add_argument("--short-length", type=float, default=5)
     p.add_argument("--kappa-end-T", type=float, default=1.5)
@@ -96,6 +97,8 @@ def parse_args():
     p.add_argument("--kappa", default="0.5,0.6,0.69")
     p.add_argument("--kappa-resolution", type=float, default=8)
     p.add_argument("--make-samples", action="store_true")
+    p.add_argument("--report-only", action="store_true",
+                   help="run nothing: charts and report from the runs already in --out")
     a = p.parse_args()
     a.only = [g.strip() for g in a.only.split(",") if g.strip()]
     for g in a.only:
@@ -246,6 +249,10 @@ def metrics(info):
             m[f"{g}_trough"] = p[col][j] - 1
             m[f"{g}_trough_T"] = p["T"][j]
     m["froude"], m["froude_T"] = front_speed(p["T"], p["grains_front"])
+    # A cross-check that no single jump of the front can set: its mean speed
+    # over the first two units of T (the wave's crest passes 1 h0 near T = 1 to 1.6).
+    k2 = min(range(len(p["T"])), key=lambda k: abs(p["T"][k] - 2.0))
+    m["froude_mean"] = (p["grains_front"][k2] - p["grains_front"][0]) / H0 / p["T"][k2] if p["T"][k2] > 0 else float("nan")
     m["front_end_h0"] = p["grains_front"][-1] / H0
     m["probes"] = p
     return m
@@ -264,7 +271,12 @@ def run_group(a, group):
 
     def one(label, scene_name, sets):
         out = os.path.join(a.out, group, label)
-        info = run_scene(scene_path(scene_name), out, sets, a.reuse)
+        if a.report_only:
+            stamp = os.path.join(out, "beyond_run.json")
+            if not os.path.exists(stamp) or json.load(open(stamp)).get("sets") != sets:
+                print(f"beyond: --report-only: no run {os.path.relpath(out, ROOT)} with these settings", flush=True)
+                return
+        info = run_scene(scene_path(scene_name), out, sets, a.reuse or a.report_only)
         info["out"] = out
         info.update(metrics(info))
         info["scene_name"] = scene_name
@@ -337,6 +349,10 @@ def f4(v):
     return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4f}"
 
 
+def f2(v):
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.2f}"
+
+
 def chart_gauges(res, folder):
     fig, axes = plt.subplots(3, 1, figsize=(7.5, 7), sharex=True)
     rows = []
@@ -363,47 +379,58 @@ def chart_amplitude(res, folder):
     runs = sorted(res.items(), key=lambda kv: hc_of(kv[1]["scene_name"]))
     hc = [hc_of(r["scene_name"]) for _, r in runs]
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for g, style in (("gauge2", "o-"), ("gauge4", "s--"), ("gauge8", "^:")):
+    # The short tank's 4 h0 gauge is one h0 from the wall and sees the wave only
+    # after the run's end: the charts use the gauges at 1 and 2 h0.
+    for g, style, color in (("gauge2", "o", "C0"), ("gauge1", "s", "C1")):
         ys = [r.get(f"{g}_crest", float("nan")) for _, r in runs]
-        axes[0].plot(hc, ys, style, label=f"crest at x = {g[5:]} h0")
-        axes[1].plot([r["froude"] for _, r in runs], ys, style, label=f"crest at x = {g[5:]} h0")
+        axes[0].plot(hc, ys, style + "-", color=color, label=f"crest at x = {g[5:]} h0")
+        axes[1].plot([r["froude"] for _, r in runs], ys, style, color=color, label=f"crest at x = {g[5:]} h0 (peak Fr)")
+        axes[1].plot([r["froude_mean"] for _, r in runs], ys, style, color=color, mfc="none",
+                     label=f"crest at x = {g[5:]} h0 (mean Fr over T < 2)")
     axes[0].set_xlabel("hc/h0")
     axes[1].set_xlabel("Fr = peak front speed / sqrt(g h0)")
     for ax in axes:
         ax.set_ylabel("leading-wave amplitude (h/h0 - 1)")
         ax.legend(fontsize=8)
-    for (label, r), x, y in zip(runs, [r["froude"] for _, r in runs], [r.get("gauge2_crest") for _, r in runs]):
-        axes[1].annotate(label, (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    for label, r in runs:
+        axes[1].annotate(label.split("_")[0], (r["froude"], r.get("gauge2_crest")), fontsize=7, xytext=(3, 3),
+                         textcoords="offset points")
     axes[0].set_title("Against the column height")
     axes[1].set_title("Against the granular front's Froude number")
     save(fig, os.path.join(folder, "amplitude.png"))
     write_csv(os.path.join(folder, "amplitude.csv"),
-              ["run", "hc_over_h0", "froude", "froude_T", "crest_2h0", "crest_2h0_T", "crest_4h0", "crest_4h0_T",
+              ["run", "hc_over_h0", "froude", "froude_T", "froude_mean_T0_2", "crest_1h0", "crest_1h0_T", "crest_2h0", "crest_2h0_T", "crest_4h0", "crest_4h0_T",
                "crest_8h0", "crest_8h0_T", "trough_2h0", "front_end_h0", "T_end", "status"],
-              [[label, hc_of(r["scene_name"]), r["froude"], r["froude_T"], r.get("gauge2_crest"),
+              [[label, hc_of(r["scene_name"]), r["froude"], r["froude_T"], r["froude_mean"], r.get("gauge1_crest"),
+                r.get("gauge1_crest_T"), r.get("gauge2_crest"),
                 r.get("gauge2_crest_T"), r.get("gauge4_crest"), r.get("gauge4_crest_T"), r.get("gauge8_crest"),
                 r.get("gauge8_crest_T"), r.get("gauge2_trough"), r["front_end_h0"], r["T_end"], r["status"]]
                for label, r in runs])
 
 
-def chart_engines(res, gauges, folder):
+def chart_engines(res, dem_runs, folder):
+    """Box2D (RES) beside the DEM (DEM_RUNS, the amplitude group: same tank, same end)."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     rows = []
-    dem = {r["scene_name"]: r for r in gauges.values()}
-    box = {r["scene_name"]: r for label, r in res.items() if label.endswith("_box2d")}
-    dem_short = {r["scene_name"]: r for label, r in res.items() if label.endswith("_dem")}
-    for name, series, style in (("DEM (gauge runs)", dem, "o-"), ("Box2D", box, "s--"),
-                                ("DEM (short tank)", dem_short, "D")):
+    dem = {r["scene_name"]: r for r in dem_runs.values()}
+    box = {r["scene_name"]: r for r in res.values()}
+    for name, series, style in (("DEM", dem, "o"), ("Box2D", box, "s")):
         names = sorted(series, key=hc_of)
         if not names:
             continue
-        axes[0].plot([hc_of(n) for n in names], [series[n].get("gauge2_crest") for n in names], style, label=name)
-        axes[1].plot([hc_of(n) for n in names], [series[n]["froude"] for n in names], style, label=name)
+        axes[0].plot([hc_of(n) for n in names], [series[n].get("gauge2_crest") for n in names], style + "-",
+                     label=f"{name}, crest at 2 h0")
+        axes[0].plot([hc_of(n) for n in names], [series[n].get("gauge1_crest") for n in names], style + ":",
+                     mfc="none", label=f"{name}, crest at 1 h0")
+        axes[1].plot([hc_of(n) for n in names], [series[n]["froude"] for n in names], style + "-",
+                     label=f"{name}, peak")
+        axes[1].plot([hc_of(n) for n in names], [series[n]["froude_mean"] for n in names], style + ":",
+                     mfc="none", label=f"{name}, mean over T < 2")
         for n in names:
             r = series[n]
-            rows.append([name, n, hc_of(n), r.get("gauge2_crest"), r.get("gauge2_crest_T"), r["froude"],
-                         r["froude_T"], r["front_end_h0"], r["T_end"], r["status"]])
-    axes[0].set_ylabel("leading-wave amplitude at x = 2 h0 (h/h0 - 1)")
+            rows.append([name, n, hc_of(n), r.get("gauge2_crest"), r.get("gauge2_crest_T"), r.get("gauge1_crest"),
+                         r["froude"], r["froude_T"], r["froude_mean"], r["front_end_h0"], r["T_end"], r["status"]])
+    axes[0].set_ylabel("leading-wave amplitude (h/h0 - 1)")
     axes[1].set_ylabel("Fr of the granular front")
     for ax in axes:
         ax.set_xlabel("hc/h0")
@@ -412,8 +439,8 @@ def chart_engines(res, gauges, folder):
     axes[1].set_title("Both grain engines: granular front")
     save(fig, os.path.join(folder, "engines.png"))
     write_csv(os.path.join(folder, "engines.csv"),
-              ["engine", "sample", "hc_over_h0", "crest_2h0", "crest_2h0_T", "froude", "froude_T", "front_end_h0",
-               "T_end", "status"], rows)
+              ["engine", "sample", "hc_over_h0", "crest_2h0", "crest_2h0_T", "crest_1h0", "froude", "froude_T",
+               "froude_mean_T0_2", "front_end_h0", "T_end", "status"], rows)
     return rows
 
 
@@ -539,29 +566,54 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
 
     if gauges:
         w("## 1. Wave gauges at x = 2, 4 and 8 h0\n")
-        w(f"The five samples with the DEM in a tank {a.gauge_length:g} h0 long (the scenes' is 8 h0; `--set "
-          "domain.length`, `fluid.water[0].x1`), to T = " f"{a.gauge_end_T:g}, gauges at 1, 2, 4 and 8 h0 (1 and 8 "
-          "appended to the scene's probe list with `--set outputs.probes[4].name=...`: an index one past the end "
-          "appends an entry).\n")
+        w(f"spl{' and spl'.join(a.gauge_samples)} with the DEM in a tank {a.gauge_length:g} h0 long (the scenes' is "
+          f"8 h0; `--set domain.length`, `fluid.water[0].x1`), to T = {a.gauge_end_T:g}, gauges at 1, 2, 4 and 8 h0 "
+          "(1 and 8 appended to the scene's probe list with `--set outputs.probes[4].name=...`: an index one past "
+          "the end appends an entry).\n")
+        w(NOTES.get("gauges_setup", ""))
         w("![gauges](beyond/gauges.png)\n")
         run_table(gauges, "gauges")
         w("Crest and trough at each gauge (h/h0 - 1, and the T it occurs at); series in `gauges.csv`:\n")
-        w("| run | hc/h0 | crest 2 h0 (T) | crest 4 h0 (T) | crest 8 h0 (T) | trough 2 h0 (T) | trough 8 h0 (T) |")
-        w("|---|---|---|---|---|---|---|")
+        w("| run | hc/h0 | crest 1 h0 (T) | crest 2 h0 (T) | crest 4 h0 (T) | crest 8 h0 (T) | trough 1 h0 (T) | "
+          "trough 8 h0 (T) | Fr (T) |")
+        w("|---|---|---|---|---|---|---|---|---|")
         for label, r in sorted(gauges.items()):
             def ct(g, kind):
                 v = r.get(f"{g}_{kind}")
                 return "-" if v is None else f"{v:+.4f} ({r[f'{g}_{kind}_T']:.2f})"
-            w(f"| {label} | {hc_of(r['scene_name']):.4f} | {ct('gauge2', 'crest')} | {ct('gauge4', 'crest')} | "
-              f"{ct('gauge8', 'crest')} | {ct('gauge2', 'trough')} | {ct('gauge8', 'trough')} |")
+            w(f"| {label} | {hc_of(r['scene_name']):.4f} | {ct('gauge1', 'crest')} | {ct('gauge2', 'crest')} | "
+              f"{ct('gauge4', 'crest')} | {ct('gauge8', 'crest')} | {ct('gauge1', 'trough')} | "
+              f"{ct('gauge8', 'trough')} | {r['froude']:.3f} ({r['froude_T']:.2f}) |")
         w("")
+        short = results.get("amplitude", {})
+        both = [(label, r, short[f"{label}_dem"]) for label, r in sorted(gauges.items()) if f"{label}_dem" in short]
+        if both:
+            w(f"The same samples in the short tank ({a.short_length:g} h0, section 2) against the long one, over the "
+              "short run's time span:\n")
+            w("| sample | A(1 h0) long | A(1 h0) short | A(2 h0) long, T <= short end | A(2 h0) short | Fr long | Fr short |")
+            w("|---|---|---|---|---|---|---|")
+            for label, r, q in both:
+                p = r["probes"]
+                upto = [h for T, h in zip(p["T"], p["gauge2_H"]) if T <= q["T_end"] + 1e-9]
+                w(f"| {label} | {f4(r.get('gauge1_crest'))} | {f4(q.get('gauge1_crest'))} | {max(upto) - 1:.4f} | "
+                  f"{f4(q.get('gauge2_crest'))} | {r['froude']:.3f} | {q['froude']:.3f} |")
+            w("")
+        w(NOTES.get("gauges", ""))
+
+    amp = results.get("amplitude", {})
+    if amp:
         w("## 2. Leading-wave amplitude against hc/h0 and against the front's Froude number\n")
+        w(f"The five samples with the DEM in a tank {a.short_length:g} h0 long to T = {a.short_end_T:g} "
+          "(these runs are also the DEM side of section 3 and the spl07 reference of section 5).\n")
         w("![amplitude](beyond/amplitude.png)\n")
-        w("| run | hc/h0 | Fr (peak at T) | A(2 h0) | A(4 h0) | A(8 h0) | front at the end (x/h0) |")
-        w("|---|---|---|---|---|---|---|")
-        for label, r in sorted(gauges.items(), key=lambda kv: hc_of(kv[1]["scene_name"])):
+        run_table(amp, "DEM, short tank")
+        w("| run | hc/h0 | Fr: peak (at T) | Fr: mean over T < 2 | A(1 h0) (T) | A(2 h0) (T) | trough at 1 h0 | "
+          "front at the end (x/h0) |")
+        w("|---|---|---|---|---|---|---|---|")
+        for label, r in sorted(amp.items(), key=lambda kv: hc_of(kv[1]["scene_name"])):
             w(f"| {label} | {hc_of(r['scene_name']):.4f} | {r['froude']:.4f} ({r['froude_T']:.2f}) | "
-              f"{f4(r.get('gauge2_crest'))} | {f4(r.get('gauge4_crest'))} | {f4(r.get('gauge8_crest'))} | "
+              f"{r['froude_mean']:.4f} | {f4(r.get('gauge1_crest'))} ({f2(r.get('gauge1_crest_T'))}) | "
+              f"{f4(r.get('gauge2_crest'))} ({f2(r.get('gauge2_crest_T'))}) | {f4(r.get('gauge1_trough'))} | "
               f"{r['front_end_h0']:.3f} |")
         w("")
         w(NOTES.get("amplitude", ""))
@@ -569,17 +621,17 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
     if "engines" in results:
         res = results["engines"]
         w("## 3. Both grain engines\n")
-        w(f"Box2D (`--grain-engine box2d`) for the five samples in a shorter tank ({a.short_length:g} h0, to T = "
-          f"{a.short_end_T:g}), beside the DEM's gauge runs; spl07 with the DEM in the short tank as well, to show "
-          "that the tank length does not change A(2 h0) (the wave reaches the short tank's wall only after "
-          "its crest has passed 2 h0).\n")
+        w(f"Box2D (`--grain-engine box2d`) for the five samples, in the same {a.short_length:g} h0 tank to T = "
+          f"{a.short_end_T:g} as the DEM runs of section 2, with the same scene otherwise (Box2D has no "
+          "spring-dashpot: k_n, beta have no counterpart, see docs/grains.md).\n")
         w("![engines](beyond/engines.png)\n")
-        run_table(res, "Box2D and the short-tank DEM")
-        w("| engine | sample | hc/h0 | A(2 h0) (T) | Fr (T) | front at the end (x/h0) | T end |")
-        w("|---|---|---|---|---|---|---|")
+        run_table(res, "Box2D")
+        w("| engine | sample | hc/h0 | A(2 h0) (T) | A(1 h0) | Fr: peak (T) | Fr: mean over T < 2 | "
+          "front at the end (x/h0) | T end |")
+        w("|---|---|---|---|---|---|---|---|---|")
         for row in results["engines_rows"]:
-            w(f"| {row[0]} | {row[1]} | {row[2]:.4f} | {f4(row[3])} ({f4(row[4])}) | {f4(row[5])} ({f4(row[6])}) | "
-              f"{row[7]:.3f} | {row[8]:.2f} |")
+            w(f"| {row[0]} | {row[1]} | {row[2]:.4f} | {f4(row[3])} ({f2(row[4])}) | {f4(row[5])} | "
+              f"{f4(row[6])} ({f2(row[7])}) | {f4(row[8])} | {row[9]:.3f} | {row[10]:.2f} |")
         w("")
         w(NOTES.get("engines", ""))
 
@@ -596,8 +648,8 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
         w("| kappa | crest at 1 h0 (T) | trough at 1 h0 | crest at 2 h0 (T) | Fr | front at the end (x/h0) |")
         w("|---|---|---|---|---|---|")
         for r in runs:
-            w(f"| {r['kappa']:.4g} | {f4(r.get('gauge1_crest'))} ({f4(r.get('gauge1_crest_T'))}) | "
-              f"{f4(r.get('gauge1_trough'))} | {f4(r.get('gauge2_crest'))} ({f4(r.get('gauge2_crest_T'))}) | "
+            w(f"| {r['kappa']:.4g} | {f4(r.get('gauge1_crest'))} ({f2(r.get('gauge1_crest_T'))}) | "
+              f"{f4(r.get('gauge1_trough'))} | {f4(r.get('gauge2_crest'))} ({f2(r.get('gauge2_crest_T'))}) | "
               f"{r['froude']:.4f} | {r['front_end_h0']:.3f} |")
         w("")
         w(NOTES.get("kappa", ""))
@@ -616,11 +668,45 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
         w("|---|---|---|---|---|---|---|---|---|---|---|")
         for r in rows:
             w(f"| {r[0]} | {r[1]:.4f} | {r[2]} | {r[3] * 1e3:.2f} | {r[4] * 1e3:.2f} | {r[5]:.4f} | "
-              f"{f4(r[6])} | {f4(r[7])} ({f4(r[8])}) | {f4(r[9])} | {f4(r[10])} ({f4(r[11])}) | {r[12]:.3f} |")
+              f"{f4(r[6])} | {f4(r[7])} ({f2(r[8])}) | {f4(r[9])} | {f4(r[10])} ({f2(r[11])}) | {r[12]:.3f} |")
         w("")
         w(NOTES.get(group, ""))
 
     w("## Resolution\n")
+    w(f"Everything above except section 4 is at {a.resolution:g} cells per mean diameter with kappa = "
+      f"{COARSE_KAPPA:g}. docs/paper.md (issue 8's main report) found the wave amplitude max - min of h/h0 at "
+      "T = 0.5 and 1 to differ by 1 to 16 % between 6 and 8 cells per diameter; 5 cells is coarser still, and "
+      "its kappa is lower (0.5 against 0.69 at 8 cells), which section 4 shows to matter by itself.\n")
+    coarse = results.get("amplitude", {}).get("spl09_dem")
+    fine = [r for r in results.get("kappa_runs", []) if abs(r["kappa"] - 0.69) < 1e-9]
+    if coarse and fine:
+        fine = fine[0]
+        w(f"spl09 at both resolutions, each at its default kappa ({a.resolution:g} cells: section 2's run, "
+          f"{a.short_length:g} h0 tank; {a.kappa_resolution:g} cells: section 4's kappa = 0.69 run, "
+          f"{a.kappa_length:g} h0 tank), over T <= {fine['T_end']:.2f}:\n")
+        w(f"| quantity | {a.resolution:g} cells/d, kappa {COARSE_KAPPA:g} | {a.kappa_resolution:g} cells/d, "
+          "kappa 0.69 | difference |")
+        w("|---|---|---|---|")
+
+        def upto(r, col, fn):
+            p = r["probes"]
+            return fn(v for T, v in zip(p["T"], p[col]) if T <= fine["T_end"] + 1e-9)
+
+        def amp_at(r, T):
+            path = os.path.join(r["out"], "profiles", f"surface_T{T:g}.csv")
+            if not os.path.exists(path):
+                return float("nan")
+            q = read_csv(path)
+            hs = [h / H0 for x, h in zip(q["x"], q["h"]) if x <= 2 * H0]
+            return max(hs) - min(hs)
+        pairs = [("crest at 1 h0, max h/h0 - 1", upto(coarse, "gauge1_H", max) - 1, upto(fine, "gauge1_H", max) - 1),
+                 ("trough at 1 h0, min h/h0 - 1", upto(coarse, "gauge1_H", min) - 1, upto(fine, "gauge1_H", min) - 1),
+                 ("max - min of h/h0 over x <= 2 h0 at T = 1", amp_at(coarse, 1), amp_at(fine, 1)),
+                 ("front x/h0 at the end of the fine run",
+                  upto(coarse, "grains_front", max) / H0, upto(fine, "grains_front", max) / H0)]
+        for name, c, f in pairs:
+            w(f"| {name} | {c:.4f} | {f:.4f} | {100 * (c / f - 1):+.0f} % |")
+        w("")
     w(NOTES.get("resolution", ""))
     w("## Cost\n")
     w(f"`{cmd}`: {total_cpu / 60:.1f} CPU-minutes for the runs it made in this invocation, "
@@ -650,6 +736,8 @@ def main():
     for group in GROUPS:
         if group in a.only:
             results[group] = run_group(a, group)
+            if not results[group]:
+                del results[group]
     # The charts that need another group's runs read them from the run folders
     # when that group was not run now (--reuse keeps them).
     if "gauges" in results:
