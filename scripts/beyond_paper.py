@@ -2,42 +2,43 @@
 """Issue 8, "Beyond the paper": `scripts/cosim paper --beyond`.
 
 Runs the underwater collapses through the real services (scripts/cosim run,
-not --in-process), at a reduced resolution, and writes DOCS/paper/beyond/
-(charts and CSV files) and the section DOCS/paper/beyond.md:
+not --in-process), at a reduced resolution (5 cells per mean diameter, kappa
+0.5), one run at a time, and writes DOCS/paper/beyond/ (charts, CSV files) and
+the section DOCS/paper/beyond.md. The groups, in the order they run:
 
-  gauges   the five samples (DEM) in a tank GAUGE_LENGTH h0 long, to --gauge-end-T,
-           with wave gauges at x = 2, 4 and 8 h0 (the 8 h0 gauge is added to the
-           scenes' two with --set outputs.probes[4]...: one past the end appends);
-  froude   leading-wave amplitude against hc/h0 and against the Froude number of
-           the granular front (from the same runs);
-  engines  the five samples with Box2D beside the DEM (short tank, --short-end-T);
-  kappa    spl09 at three hydraulic-radius factors (at --kappa-resolution: at 5
-           cells per diameter the kappa floor and the two-cell gap leave no room);
-  aspect   spl07 and two columns of the same 316 grains at aspect ratio 1 and 4;
-  gsd      spl07 and two columns of the same height with narrower and wider
-           beta distributions (a = b = 8 and a = b = 0.5 instead of 2).
+  amplitude  the five samples with the DEM in a tank --short-length h0 long to
+             --short-end-T: leading-wave amplitude against hc/h0 and against the
+             Froude number of the granular front;
+  engines    the same with Box2D (--grain-engine box2d), charted beside the DEM;
+  aspect     spl07 and two columns of its 316 grains at aspect ratio 1 and 4;
+  gsd        spl07 and two columns of its height with beta a = b = 8 (narrow)
+             and a = b = 0.5 (wide) instead of 2;
+  kappa      spl09 at three hydraulic-radius factors, at --kappa-resolution (at 5
+             cells per diameter the kappa floor 0.5 and the two-cell gap leave
+             kappa in [0.5, 0.504]);
+  gauges     --gauge-samples in a tank --gauge-length h0 long to --gauge-end-T, with
+             gauges at 1, 2, 4 and 8 h0 (the 1 and 8 h0 gauges are appended to the
+             scenes' probes with --set outputs.probes[4]...: one past the end appends).
 
-Definitions (also written into the report):
-  leading-wave amplitude A2 = max over T of h/h0 - 1 at the gauge x = 2 h0 (the
-           crest of the first wave as it passes the gauge);
-  front speed: the local least-squares slope of grains_front/h0 against T over a
-           window of FRONT_WINDOW_T, its peak over the run: the Froude number
-           Fr = U_front/sqrt(g h0) (T = t sqrt(g/h0), so d(x/h0)/dT is U/sqrt(g h0)).
+Definitions (also in the report):
+  leading-wave amplitude A(x) = max over T of h/h0 - 1 at the gauge at x;
+  Froude number of the front: the peak over the run of the local least-squares
+  slope of grains_front/h0 against T over a window of FRONT_WINDOW_T (T = t
+  sqrt(g/h0), so d(x/h0)/dT = U/sqrt(g h0)); and, as a cross-check no single
+  jump of the front can set, its mean speed over T < 2.
 
 Options:
-  --out DIR          run folders (default runs/beyond)
-  --docs DIR         where paper/beyond/ and paper/beyond.md go (default docs/)
-  --reuse            keep runs whose summary.json and overrides match
-  --only LIST        groups to run and report, e.g. gauges,engines (default all)
-  --resolution N     cells per mean diameter (default 5)
-  --gauge-end-T T    end of the gauge runs (default 10)
-  --gauge-length L   tank length of the gauge runs in h0 (default 16)
-  --short-end-T T    end of the short runs (engines, aspect, gsd, kappa; default 4)
-  --short-length L   tank length of the short runs in h0 (default 6)
-  --kappa LIST       hydraulic-radius factors (default 0.5,0.6,0.69)
-  --kappa-resolution N  cells per diameter of the kappa runs (default 8)
-  --make-samples     regenerate the four further samples with grain_make_samples first
-  --report-only      run nothing: charts and report from the runs already in --out
+  --out DIR            run folders (default runs/beyond)
+  --docs DIR           where paper/beyond/ and paper/beyond.md go (default docs/)
+  --reuse              keep runs whose stamp (scene and --set lines) matches
+  --report-only        run nothing: charts and report from the runs in --out
+  --only LIST          groups, e.g. amplitude,engines (default all)
+  --resolution N       cells per mean diameter (default 5)
+  --short-length L, --short-end-T T   the short tank (default 5 h0, T = 3.5)
+  --gauge-samples LIST, --gauge-length L, --gauge-end-T T   (default 09,05; 10 h0; 10)
+  --kappa LIST, --kappa-resolution N, --kappa-length L, --kappa-end-T T
+                       (default 0.5,0.6,0.69; 8 cells; 4 h0; T = 1.5)
+  --make-samples       regenerate the four further samples with grain_make_samples first
 """
 
 import argparse
@@ -414,17 +415,17 @@ def chart_engines(res, dem_runs, folder):
     rows = []
     dem = {r["scene_name"]: r for r in dem_runs.values()}
     box = {r["scene_name"]: r for r in res.values()}
-    for name, series, style in (("DEM", dem, "o"), ("Box2D", box, "s")):
+    for name, series, style, c in (("DEM", dem, "o", "C0"), ("Box2D", box, "s", "C3")):
         names = sorted(series, key=hc_of)
         if not names:
             continue
         axes[0].plot([hc_of(n) for n in names], [series[n].get("gauge2_crest") for n in names], style + "-",
-                     label=f"{name}, crest at 2 h0")
+                     color=c, label=f"{name}, crest at 2 h0")
         axes[0].plot([hc_of(n) for n in names], [series[n].get("gauge1_crest") for n in names], style + ":",
-                     mfc="none", label=f"{name}, crest at 1 h0")
-        axes[1].plot([hc_of(n) for n in names], [series[n]["froude"] for n in names], style + "-",
+                     color=c, mfc="none", label=f"{name}, crest at 1 h0")
+        axes[1].plot([hc_of(n) for n in names], [series[n]["froude"] for n in names], style + "-", color=c,
                      label=f"{name}, peak")
-        axes[1].plot([hc_of(n) for n in names], [series[n]["froude_mean"] for n in names], style + ":",
+        axes[1].plot([hc_of(n) for n in names], [series[n]["froude_mean"] for n in names], style + ":", color=c,
                      mfc="none", label=f"{name}, mean over T < 2")
         for n in names:
             r = series[n]
@@ -490,7 +491,7 @@ def chart_further(res, reference, folder, group):
             return math.sqrt(sum(w * (x - mean) ** 2 for x, w in zip(d, area)) / sum(area)) / mean
         key = {n: cv(r["scene_name"]) for n, r in runs.items()}
         xlabel = "spread of the diameters by area, sd(d)/mean(d)"
-        title = "Grain-size distribution (beta a = b; hc = 29.4 mm)"
+        title = "Grain-size distribution (beta a = b, hc = 29.4 mm)"
     order = sorted(runs, key=lambda n: key[n])
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for n in order:
@@ -499,7 +500,7 @@ def chart_further(res, reference, folder, group):
     axes[0].set_xlabel("T")
     axes[0].set_ylabel("h/h0 - 1 at x = 2 h0")
     axes[0].legend(fontsize=8)
-    axes[0].set_title(title + ": gauge at x = 2 h0")
+    axes[0].set_title("Gauge at x = 2 h0")
     axes[1].plot([key[n] for n in order], [runs[n].get("gauge2_crest") for n in order], "o-", label="crest at 2 h0")
     axes[1].plot([key[n] for n in order], [-runs[n].get("gauge1_trough", float("nan")) for n in order], "v:",
                  label="trough depth at 1 h0")
@@ -534,7 +535,8 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
     w = L.append
     gauges = results.get("gauges", {})
     w("# Beyond the paper (issue 8)\n")
-    w(f"Written by `{cmd}` (scripts/beyond_paper.py) from runs through the real services "
+    how = " (this copy with --report-only, from the runs already made)" if a.report_only else ""
+    w(f"Written by `{cmd}`{how} (scripts/beyond_paper.py) from runs through the real services "
       f"(`scripts/cosim run`, not `--in-process`), in `{os.path.relpath(a.out, ROOT)}`. Charts and the CSV files "
       "behind them: `docs/paper/beyond/`.\n")
     w(f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes use 8; the hydraulic-radius "
@@ -720,7 +722,25 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
 
 # Text that reads the numbers (filled in once the runs were seen; the tables
 # above it are regenerated from the runs every time).
-NOTES = {}
+NOTES = {
+    "kappa_choice": (
+        "Which values the validation accepts: kappa must leave 2 fluid cells between the smallest touching grains, "
+        "2 r_min (1 - kappa)/dx >= 2, and the guard refuses kappa below 0.5 ('the grains are resolved too "
+        "coarsely'). spl09's smallest grain has r_min = 0.403 mm. At 5 cells per diameter (dx = 0.2 mm) that leaves "
+        "kappa in [0.5, 0.504]: no room for a study (`--set coupling.hydraulic_radius_factor=0.6` is refused: "
+        "'kappa = 0.6 leaves 1.6 fluid cells between the smallest touching grains; at least 2 are needed'). At 8 "
+        "cells (dx = 0.125 mm) the range is [0.5, 0.690]: the runs take **0.5, 0.6 and 0.69** (0.69 is the "
+        "default there, 2.0 cells). **0.8 is refused** at 8 cells too ('kappa = 0.8 leaves 1.3 fluid cells'); it "
+        "would need 12.5 cells per diameter, about 4 times the cost of 8 cells per unit of T, over this budget. "
+        "So the brief's 0.6 / 0.69 / 0.8 became 0.5 / 0.6 / 0.69.\n"),
+    "gauges_setup": (
+        "The tank is 10 h0 long rather than 16 (cost: a run of 16 h0 to T = 10 would take about 7.5 CPU-minutes "
+        "and 15 to 20 minutes of wall time on the loaded machine): the 8 h0 gauge stands 2 h0 from the right wall. "
+        "The wave's own reflection is back at 8 h0 only after T of about 12 (it travels about 1 h0 per unit of T), "
+        "but the free-slip wall's own small disturbance (docs/paper.md, *Right wall*) reaches the 8 h0 gauge from "
+        "about T = 2. Of the five samples, only the two extremes were run to T = 10 (the CPU budget of the brief: "
+        "the other three would take about 15 CPU-minutes more).\n"),
+}
 
 
 def main():
@@ -754,7 +774,19 @@ def main():
             results[f"{group}_rows"] = chart_further(results[group], reference, folder, group)
     cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     total_cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
-    cmd = "scripts/cosim paper --beyond" + "".join(f" {x}" for x in sys.argv[1:])
+    # The command that regenerates the runs: this invocation's options less the
+    # ones that only choose what to reuse or where to write.
+    kept, skip = [], False
+    for x in sys.argv[1:]:
+        if skip:
+            skip = False
+        elif x in ("--reuse", "--report-only"):
+            continue
+        elif x in ("--docs", "--out"):
+            skip = True
+        else:
+            kept.append(x)
+    cmd = "scripts/cosim paper --beyond" + "".join(f" {x}" for x in kept)
     write_report(a, os.path.join(a.docs, "paper", "beyond.md"), results, cmd, total_cpu, time.monotonic() - start)
     print(f"beyond: wrote {os.path.relpath(folder, ROOT)}/ and docs/paper/beyond.md", flush=True)
 
