@@ -354,6 +354,16 @@ def f2(v):
     return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.2f}"
 
 
+def profile_extremes(r, T, window_h0=2.0):
+    """(max, min) of h/h0 - 1 over x <= WINDOW_H0 h0 in the run's profile at T (nan, nan without one)."""
+    path = os.path.join(r["out"], "profiles", f"surface_T{T:g}.csv")
+    if not os.path.exists(path):
+        return float("nan"), float("nan")
+    q = read_csv(path)
+    hs = [h / H0 - 1 for x, h in zip(q["x"], q["h"]) if x <= window_h0 * H0]
+    return max(hs), min(hs)
+
+
 def chart_gauges(res, folder):
     fig, axes = plt.subplots(3, 1, figsize=(7.5, 7), sharex=True)
     rows = []
@@ -458,9 +468,11 @@ def chart_kappa(res, folder):
     ks = [r["kappa"] for r in runs]
     for g, style in (("gauge1", "o-"), ("gauge2", "s--")):
         axes[1].plot(ks, [r.get(f"{g}_crest") for r in runs], style, label=f"crest at x = {g[5:]} h0 (by T end)")
-    axes[1].plot(ks, [-r.get("gauge1_trough") for r in runs], "v:", label="trough depth at x = 1 h0")
-    axes[1].set_xlabel("hydraulic-radius factor kappa")
-    axes[1].set_ylabel("|h/h0 - 1|")
+    for T, style in ((1, "v:"), (1.5, "^:")):
+        axes[1].plot(ks, [(lambda e: e[0] - e[1])(profile_extremes(r, T)) for r in runs], style,
+                     label=f"max - min of h/h0 over x <= 2 h0, T = {T:g}")
+    axes[1].set_xlabel("hydraulic-radius factor kappa (8 cells per diameter)")
+    axes[1].set_ylabel("h/h0 - 1, or max - min of h/h0")
     axes[1].legend(fontsize=8)
     axes[1].set_title("spl09: amplitude against kappa")
     save(fig, os.path.join(folder, "kappa.png"))
@@ -642,17 +654,30 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
         w("## 4. The hydraulic-radius factor kappa\n")
         kappas = ", ".join(f"{r['kappa']:.4g}" for r in runs)
         w(f"spl09 at kappa = {kappas} "
-          f"(`--set coupling.hydraulic_radius_factor=K`), at **{a.kappa_resolution:g} cells per diameter**, in the "
-          f"{a.short_length:g} h0 tank to T = {min(a.short_end_T, 1.5):g}.\n")
+          f"(`--set coupling.hydraulic_radius_factor=K`), at **{a.kappa_resolution:g} cells per diameter**, in a "
+          f"{a.kappa_length:g} h0 tank to T = {a.kappa_end_T:g} (the x = 4 h0 gauge moved to 3.5 h0).\n")
         w(NOTES.get("kappa_choice", ""))
         w("![kappa](beyond/kappa.png)\n")
         run_table(results["kappa"], "kappa")
-        w("| kappa | crest at 1 h0 (T) | trough at 1 h0 | crest at 2 h0 (T) | Fr | front at the end (x/h0) |")
-        w("|---|---|---|---|---|---|")
+        w("Gauges, and the profile's extremes over x <= 2 h0 (as in docs/paper.md's Figure 6, window 2 h0):\n")
+        w("| kappa | crest at 1 h0 (T) | crest at 2 h0 (T) | T = 1: max, min of h/h0 - 1 | T = 1: max - min | "
+          "T = 1.5: max, min | T = 1.5: max - min | Fr: peak, mean over the run | front at the end (x/h0) |")
+        w("|---|---|---|---|---|---|---|---|---|")
         for r in runs:
+            e1, e15 = profile_extremes(r, 1), profile_extremes(r, 1.5)
             w(f"| {r['kappa']:.4g} | {f4(r.get('gauge1_crest'))} ({f2(r.get('gauge1_crest_T'))}) | "
-              f"{f4(r.get('gauge1_trough'))} | {f4(r.get('gauge2_crest'))} ({f2(r.get('gauge2_crest_T'))}) | "
-              f"{r['froude']:.4f} | {r['front_end_h0']:.3f} |")
+              f"{f4(r.get('gauge2_crest'))} ({f2(r.get('gauge2_crest_T'))}) | {e1[0]:+.4f}, {e1[1]:+.4f} | "
+              f"{e1[0] - e1[1]:.4f} | {e15[0]:+.4f}, {e15[1]:+.4f} | {e15[0] - e15[1]:.4f} | "
+              f"{r['froude']:.3f}, {r['froude_mean']:.3f} | {r['front_end_h0']:.3f} |")
+        base = [r for r in runs if abs(r["kappa"] - 0.69) < 1e-9]
+        if base:
+            b1 = profile_extremes(base[0], 1)
+            b15 = profile_extremes(base[0], 1.5)
+            w("\nChange against the default kappa = 0.69: " + "; ".join(
+                f"kappa {r['kappa']:.4g}: crest at 1 h0 {100 * (r['gauge1_crest'] / base[0]['gauge1_crest'] - 1):+.1f} %, "
+                f"max - min at T = 1 {100 * ((lambda e: e[0] - e[1])(profile_extremes(r, 1)) / (b1[0] - b1[1]) - 1):+.1f} %, "
+                f"at T = 1.5 {100 * ((lambda e: e[0] - e[1])(profile_extremes(r, 1.5)) / (b15[0] - b15[1]) - 1):+.1f} %"
+                for r in runs if r is not base[0]) + ".")
         w("")
         w(NOTES.get("kappa", ""))
 
@@ -702,12 +727,12 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
             hs = [h / H0 for x, h in zip(q["x"], q["h"]) if x <= 2 * H0]
             return max(hs) - min(hs)
         pairs = [("crest at 1 h0, max h/h0 - 1", upto(coarse, "gauge1_H", max) - 1, upto(fine, "gauge1_H", max) - 1),
-                 ("trough at 1 h0, min h/h0 - 1", upto(coarse, "gauge1_H", min) - 1, upto(fine, "gauge1_H", min) - 1),
                  ("max - min of h/h0 over x <= 2 h0 at T = 1", amp_at(coarse, 1), amp_at(fine, 1)),
                  ("front x/h0 at the end of the fine run",
                   upto(coarse, "grains_front", max) / H0, upto(fine, "grains_front", max) / H0)]
         for name, c, f in pairs:
-            w(f"| {name} | {c:.4f} | {f:.4f} | {100 * (c / f - 1):+.0f} % |")
+            diff = f"{100 * (c / f - 1):+.0f} %" if f != 0 else "-"
+            w(f"| {name} | {c:.4f} | {f:.4f} | {diff} |")
         w("")
     w(NOTES.get("resolution", ""))
     w("## Cost\n")
