@@ -63,6 +63,7 @@ GRAVITY = 9.81
 SAMPLES = ["05", "06", "07", "08", "09"]
 # In the order they run: the short runs first, the long gauge runs last.
 GROUPS = ["amplitude", "engines", "aspect", "gsd", "kappa", "gauges"]
+GAUGE_MEDIAN_POINTS = 5  # probes every 0.01 in T: a window of 0.05
 FRONT_WINDOW_T = 0.5  # the front jumps by a grain now and then: a window of several jumps
 COARSE_KAPPA = 0.5
 # The scenes' profile and snapshot lists have six entries each (T = 0 ... 1.5);
@@ -230,6 +231,18 @@ def front_speed(T, front):
     return best, best_T
 
 
+def running_median(values, points):
+    """Centred running median (shorter windows at the ends): a gauge reads the
+    water column's surface cell by cell, and a splash or an interface cell's
+    conversion makes it jump for a probe interval or two (by up to 3 cells)."""
+    half = points // 2
+    out = []
+    for i in range(len(values)):
+        window = sorted(values[max(0, i - half):i + half + 1])
+        out.append(window[len(window) // 2])
+    return out
+
+
 def metrics(info):
     """The numbers each chart needs, from a run folder."""
     out = os.path.dirname(info["summary_path"]) if "summary_path" in info else info["out"]
@@ -243,11 +256,12 @@ def metrics(info):
     for g in ("gauge1", "gauge2", "gauge4", "gauge8"):
         col = f"{g}_H"
         if col in p:
-            i = max(range(len(p[col])), key=lambda k: p[col][k])
-            j = min(range(len(p[col])), key=lambda k: p[col][k])
-            m[f"{g}_crest"] = p[col][i] - 1
+            h = running_median(p[col], GAUGE_MEDIAN_POINTS)
+            i = max(range(len(h)), key=lambda k: h[k])
+            j = min(range(len(h)), key=lambda k: h[k])
+            m[f"{g}_crest"] = h[i] - 1
             m[f"{g}_crest_T"] = p["T"][i]
-            m[f"{g}_trough"] = p[col][j] - 1
+            m[f"{g}_trough"] = h[j] - 1
             m[f"{g}_trough_T"] = p["T"][j]
     m["froude"], m["froude_T"] = front_speed(p["T"], p["grains_front"])
     # A cross-check that no single jump of the front can set: its mean speed
@@ -326,6 +340,19 @@ def make_samples():
 
 
 # ---- charts and tables -----------------------------------------------------
+
+
+def spearman(xs, ys):
+    """Rank correlation of two short lists (no ties expected)."""
+    def ranks(v):
+        order = sorted(range(len(v)), key=lambda i: v[i])
+        r = [0] * len(v)
+        for k, i in enumerate(order):
+            r[i] = k
+        return r
+    rx, ry = ranks(xs), ranks(ys)
+    n = len(xs)
+    return 1 - 6 * sum((a - b) ** 2 for a, b in zip(rx, ry)) / (n * (n * n - 1)) if n > 1 else float("nan")
 
 
 def save(fig, path):
@@ -558,13 +585,24 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
       "still (the paper-resolution comparison is in *Resolution* below). Trends between runs at one "
       "resolution are what these charts show.\n")
     w("Definitions:\n")
-    w("- **Leading-wave amplitude** A(x) = max over T of h/h0 - 1 at a gauge at x (the crest of the first wave "
-      "as it passes; the probes are written every 0.01 in T). The charts use x = 2 h0 unless they say so.")
+    w("- **Leading-wave amplitude** A(x) = max over the run of h/h0 - 1 at the gauge at x (the probes are written "
+      f"every 0.01 in T), after a running median over {GAUGE_MEDIAN_POINTS} probe rows: a gauge reads the surface "
+      "of its water column cell by cell, and a splash or an interface cell's conversion makes it jump for a row or "
+      "two, by up to 3 cells. The crest is the first wave's as long as it passes the gauge before the run ends "
+      "(at 2 h0 it passes at T = 2.5 to 3.5); the T of the maximum is in the tables. One lattice cell is "
+      f"h0/{H0 / 0.2e-3:.0f} = {0.2e-3 / H0:.4f} h0 at 5 cells per diameter: the amplitudes below are 1.5 to 5 cells.")
     w(f"- **Granular front speed**: the pile front (`grains_front` in probes.csv: the right-most extent of the "
       f"grains connected to the left wall through contacts) over h0, against T; its slope by a moving linear "
       f"least-squares fit over a window of {FRONT_WINDOW_T:g} in T; the peak of that slope over the run. As "
       "T = t sqrt(g/h0), d(x/h0)/dT = U/sqrt(g h0): the peak slope is the front's **Froude number** Fr.")
     w("- hc/h0: from the sample file (grain area over width and packing fraction, docs/grains.md).\n")
+
+    def at_end_note(res):
+        late = [label for label, r in sorted(res.items())
+                if r.get("gauge2_crest_T", 0) >= r["T_end"] - 0.05]
+        if late:
+            w(f"A(2 h0) of {', '.join(late)} is at the end of the run: the crest had not passed 2 h0 yet, so it "
+              "is a lower bound.\n")
 
     def run_table(res, title):
         w(f"Runs ({title}):\n")
@@ -630,6 +668,21 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
               f"{f4(r.get('gauge2_crest'))} ({f2(r.get('gauge2_crest_T'))}) | {f4(r.get('gauge1_trough'))} | "
               f"{r['front_end_h0']:.3f} |")
         w("")
+        order = sorted(amp.values(), key=lambda r: hc_of(r["scene_name"]))
+        for g, x in (("gauge2", "2 h0"), ("gauge1", "1 h0")):
+            vals = [r.get(f"{g}_crest") for r in order]
+            mono = all(vals[i + 1] > vals[i] for i in range(len(vals) - 1))
+            w(f"- A({x}) {'grows' if mono else 'does not grow'} monotonically with hc/h0 "
+              f"({', '.join(f'{v:.4f}' for v in vals)}); from the lowest column to the highest it changes by a "
+              f"factor {vals[-1] / vals[0]:.2f}.")
+        for key, name in (("froude", "peak"), ("froude_mean", "mean over T < 2")):
+            rho = spearman([r[key] for r in order], [r["gauge2_crest"] for r in order])
+            fr = [r[key] for r in order]
+            w(f"- Fr ({name}) spans {min(fr):.3f} to {max(fr):.3f} (a factor {max(fr) / min(fr):.2f}); its rank "
+              f"correlation with A(2 h0) over the five samples is {rho:+.2f} (Spearman; +1 would be a monotonic "
+              f"relation), and with hc/h0 {spearman([hc_of(r['scene_name']) for r in order], fr):+.2f}.")
+        w("")
+        at_end_note(amp)
         w(NOTES.get("amplitude", ""))
 
     if "engines" in results:
@@ -647,6 +700,19 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
             w(f"| {row[0]} | {row[1]} | {row[2]:.4f} | {f4(row[3])} ({f2(row[4])}) | {f4(row[5])} | "
               f"{f4(row[6])} ({f2(row[7])}) | {f4(row[8])} | {row[9]:.3f} | {row[10]:.2f} |")
         w("")
+        dem = {r["scene_name"]: r for r in results.get("amplitude", {}).values()}
+        box = {r["scene_name"]: r for r in res.values()}
+        common = sorted(set(dem) & set(box), key=hc_of)
+        if common:
+            w("Box2D over the DEM, sample by sample (" + ", ".join(common) + "):\n")
+            for key, name in (("gauge2_crest", "A(2 h0)"), ("gauge1_crest", "A(1 h0)"),
+                              ("froude_mean", "Fr, mean over T < 2"), ("front_end_h0", "front at T end")):
+                ratios = [box[n][key] / dem[n][key] for n in common]
+                w(f"- {name}: {', '.join(f'{q:.2f}' for q in ratios)}")
+            vals = [box[n]["gauge2_crest"] for n in common]
+            mono = all(vals[i + 1] > vals[i] for i in range(len(vals) - 1))
+            w(f"- Box2D's A(2 h0) {'grows' if mono else 'does not grow'} monotonically with hc/h0.\n")
+        at_end_note(res)
         w(NOTES.get("engines", ""))
 
     if "kappa" in results:
@@ -697,6 +763,7 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
             w(f"| {r[0]} | {r[1]:.4f} | {r[2]} | {r[3] * 1e3:.2f} | {r[4] * 1e3:.2f} | {r[5]:.4f} | "
               f"{f4(r[6])} | {f4(r[7])} ({f2(r[8])}) | {f4(r[9])} | {f4(r[10])} ({f2(r[11])}) | {r[12]:.3f} |")
         w("")
+        at_end_note(results[group])
         w(NOTES.get(group, ""))
 
     w("## Resolution\n")
@@ -758,6 +825,60 @@ NOTES = {
         "default there, 2.0 cells). **0.8 is refused** at 8 cells too ('kappa = 0.8 leaves 1.3 fluid cells'); it "
         "would need 12.5 cells per diameter, about 4 times the cost of 8 cells per unit of T, over this budget. "
         "So the brief's 0.6 / 0.69 / 0.8 became 0.5 / 0.6 / 0.69.\n"),
+    "amplitude": (
+        "Reading: the crest that reaches 2 h0 grows steadily with the column height, as the paper's Figure 6 says "
+        "of the extremes; at 1 h0 the crest is set while the column is still collapsing (T = 1 to 1.8) and the "
+        "order of the three middle samples is within the gauge's noise (about half a cell, 0.0025 h0). The front's "
+        "Froude number is small (0.2 to 0.25 on the mean, 0.33 to 0.47 at the peak) and varies much less than the "
+        "wave (a factor 1.2 to 1.4 against 3.7): in this range of hc/h0 the wave follows the volume and height of "
+        "the column that slumps more than the speed of its front. The peak Fr is set by the moments when a grain "
+        "joins the front of the pile (its steps), so it does not order the samples; the mean over T < 2 does, "
+        "loosely.\n"),
+    "engines": (
+        "Reading: both engines give a wave that grows with hc/h0 and agree at the two ends (spl05, spl09) within "
+        "20 %; in between Box2D's crest at 2 h0 is 30 to 35 % lower. Box2D's front runs 5 to 25 % slower (mean Fr) "
+        "and ends up to 30 % shorter: its contacts are rigid with friction from the start (no spring, no "
+        "regularised creep), so its column keeps more of its shape. The differences between engines are of the "
+        "size of the differences between neighbouring samples: at 5 cells per diameter the engine choice matters "
+        "as much as a tenth of hc/h0.\n"),
+    "aspect_setup": (
+        "The same 316 grains as spl07 (the same diameters), compacted in columns 17.03 mm and 8.57 mm wide "
+        "(`grain_make_samples --name spl07_a1 --count 316 --aspect 1 --seed 20070103`, and `--aspect 4`): aspect "
+        "ratios a = hc/L of 1.00, 2.94 (spl07) and 4.01. The grain volume is the same, so hc/h0 changes with a "
+        "(0.41, 0.71, 0.83): this series is at a fixed volume, not at a fixed height.\n"),
+    "aspect": (
+        "Reading: at a fixed grain volume a squat column (a = 1) makes a wave at 2 h0 about 0.57 times spl07's "
+        "and a trough above itself a third as deep; from a = 2.9 to 4 the crest at 2 h0 no longer grows (0.0141 to "
+        "0.0144, within the gauge's noise) while the trough keeps deepening (0.025 to 0.033 h0). A taller, narrower "
+        "column falls from higher and empties the water above it more, but its front runs no faster (the front "
+        "at the end is shortest for a = 4). The paper's own five samples change height at a fixed width, so they "
+        "change volume and aspect ratio together; this series separates the two partly.\n"),
+    "gsd_setup": (
+        "Two columns of spl07's width and height (hc = 29.30 and 29.31 mm against 29.37) with diameters on the same "
+        "[0.8, 1.2] mm, from beta(a = b = 8) (narrow, nearly one size; sd/mean by area 0.048) and beta(a = b = 0.5) "
+        "(wide, U-shaped; 0.141) against spl07's beta(2, 2) (0.090). `grain_make_samples --name spl07_gsd_narrow "
+        "--beta-a 8 --beta-b 8 --height 0.02937` adjusts the count (319 and 328 grains against 316). Keeping the "
+        "bounds keeps the smallest grain, and so the kappa every sample accepts, the same: all three run at "
+        "kappa = 0.5.\n"),
+    "gsd": (
+        "Reading: the nearly single-sized column packs denser (0.849 against 0.825: in 2D, equal discs order "
+        "into a lattice) and collapses more slowly (peak Fr 0.34 against 0.47; front 1.09 h0 against 1.11 at the "
+        "end), and its wave at 2 h0 is about 20 % lower (0.0114 against 0.0141), its trough 20 % shallower. "
+        "Widening the distribution beyond spl07's changes nothing that the gauges can tell (0.0142 against "
+        "0.0141). So the spread matters below spl07's, through the packing.\n"),
+    "kappa": (
+        "Reading: kappa changes the water depth near the column (max - min over x <= 2 h0, made mostly of the "
+        "trough above the column) by about 15 % at T = 1 and 5 % at T = 1.5, but the crest at 1 h0 by under 2 %: "
+        "a larger hydraulic radius displaces more water per grain and lets less through the pores, so the column "
+        "drains the water above it faster; the leading wave hardly notices. At 5 cells per diameter the runs "
+        "above are at kappa = 0.5, so near the column their troughs are probably about 15 % shallower than the "
+        "8-cell default would give, for kappa alone.\n"),
+    "resolution": (
+        "So at 5 against 8 cells per diameter (each at its default kappa) spl09's crest at 1 h0 differs by about "
+        "5 % and the depth range near the column by about 14 %, the same size as the kappa effect above and as "
+        "docs/paper.md's 6 against 8 cells spread (1 to 16 %). Differences between runs of under about 10 % "
+        "(or under half a cell, 0.0025 h0) in this section are within what the resolution, kappa and the gauge's "
+        "reading can move.\n"),
     "gauges_setup": (
         "The tank is 10 h0 long rather than 16 (cost: a run of 16 h0 to T = 10 would take about 7.5 CPU-minutes "
         "and 15 to 20 minutes of wall time on the loaded machine): the 8 h0 gauge stands 2 h0 from the right wall. "
