@@ -426,7 +426,7 @@ def chart_amplitude(res, folder):
         axes[1].plot([r["froude_mean"] for _, r in runs], ys, style, color=color, mfc="none",
                      label=f"crest at x = {g[5:]} h0 (mean Fr over T < 2)")
     axes[0].set_xlabel("hc/h0")
-    axes[1].set_xlabel("Fr = peak front speed / sqrt(g h0)")
+    axes[1].set_xlabel("Fr = front speed / sqrt(g h0) (filled: peak; open: mean over T < 2)")
     for ax in axes:
         ax.set_ylabel("leading-wave amplitude (h/h0 - 1)")
         ax.legend(fontsize=8)
@@ -574,8 +574,8 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
     w = L.append
     gauges = results.get("gauges", {})
     w("# Beyond the paper (issue 8)\n")
-    how = " (this copy with --report-only, from the runs already made)" if a.report_only else ""
-    w(f"Written by `{cmd}`{how} (scripts/beyond_paper.py) from runs through the real services "
+    how = "; this copy was written with --report-only from the runs already made" if a.report_only else ""
+    w(f"Written by `{cmd}` (scripts/beyond_paper.py{how}) from runs through the real services "
       f"(`scripts/cosim run`, not `--in-process`), in `{os.path.relpath(a.out, ROOT)}`. Charts and the CSV files "
       "behind them: `docs/paper/beyond/`.\n")
     w(f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes use 8; the hydraulic-radius "
@@ -632,7 +632,10 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
         for label, r in sorted(gauges.items()):
             def ct(g, kind):
                 v = r.get(f"{g}_{kind}")
-                return "-" if v is None else f"{v:+.4f} ({r[f'{g}_{kind}_T']:.2f})"
+                if v is None:
+                    return "-"
+                at_end = " at the end" if r[f"{g}_{kind}_T"] >= r["T_end"] - 0.05 else ""
+                return f"{v:+.4f} ({r[f'{g}_{kind}_T']:.2f}{at_end})"
             w(f"| {label} | {hc_of(r['scene_name']):.4f} | {ct('gauge1', 'crest')} | {ct('gauge2', 'crest')} | "
               f"{ct('gauge4', 'crest')} | {ct('gauge8', 'crest')} | {ct('gauge1', 'trough')} | "
               f"{ct('gauge8', 'trough')} | {r['froude']:.3f} ({r['froude_T']:.2f}) |")
@@ -642,13 +645,17 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
         if both:
             w(f"The same samples in the short tank ({a.short_length:g} h0, section 2) against the long one, over the "
               "short run's time span:\n")
-            w("| sample | A(1 h0) long | A(1 h0) short | A(2 h0) long, T <= short end | A(2 h0) short | Fr long | Fr short |")
-            w("|---|---|---|---|---|---|---|")
+            w("| sample | A(1 h0) long | A(1 h0) short | A(2 h0) long | A(2 h0) short | Fr (peak) long | "
+              "Fr (peak) short | Fr (mean, T < 2) long | Fr (mean) short |")
+            w("|---|---|---|---|---|---|---|---|---|")
             for label, r, q in both:
                 p = r["probes"]
-                upto = [h for T, h in zip(p["T"], p["gauge2_H"]) if T <= q["T_end"] + 1e-9]
-                w(f"| {label} | {f4(r.get('gauge1_crest'))} | {f4(q.get('gauge1_crest'))} | {max(upto) - 1:.4f} | "
-                  f"{f4(q.get('gauge2_crest'))} | {r['froude']:.3f} | {q['froude']:.3f} |")
+                n = len([T for T in p["T"] if T <= q["T_end"] + 1e-9])
+                crest = {g: max(running_median(p[f"{g}_H"][:n], GAUGE_MEDIAN_POINTS)) - 1 for g in ("gauge1", "gauge2")}
+                fr, _ = front_speed(p["T"][:n], p["grains_front"][:n])
+                w(f"| {label} | {crest['gauge1']:.4f} | {f4(q.get('gauge1_crest'))} | {crest['gauge2']:.4f} | "
+                  f"{f4(q.get('gauge2_crest'))} | {fr:.3f} | {q['froude']:.3f} | {r['froude_mean']:.3f} | "
+                  f"{q['froude_mean']:.3f} |")
             w("")
         w(NOTES.get("gauges", ""))
 
@@ -803,11 +810,13 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
         w("")
     w(NOTES.get("resolution", ""))
     w("## Cost\n")
-    w(f"`{cmd}`: {total_cpu / 60:.1f} CPU-minutes for the runs it made in this invocation, "
-      f"{total_wall / 60:.1f} minutes of wall time (one run at a time, on the shared 2-core machine). "
-      f"The CPU and wall time of every run are in the run tables above "
-      f"(sum over all runs shown: {sum(r['cpu_s'] for g in GROUPS for r in results.get(g, {}).values()) / 60:.1f} "
-      "CPU-minutes).\n")
+    all_runs = [r for g in GROUPS for r in results.get(g, {}).values()]
+    w(f"All the runs above: {sum(r['cpu_s'] for r in all_runs) / 60:.1f} CPU-minutes and "
+      f"{sum(r['wall_s'] for r in all_runs) / 60:.1f} minutes of wall time ({len(all_runs)} runs, one at a time, "
+      "on the shared 2-core machine under a load of 5 to 12; the CPU time is the launcher's and its services'). "
+      + ("" if a.report_only else f"This invocation ran {total_cpu / 60:.1f} CPU-minutes in "
+         f"{total_wall / 60:.1f} minutes. ")
+      + "Every run's own figures are in its run table.\n")
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
 
@@ -836,9 +845,10 @@ NOTES = {
         "loosely.\n"),
     "engines": (
         "Reading: both engines give a wave that grows with hc/h0 and agree at the two ends (spl05, spl09) within "
-        "20 %; in between Box2D's crest at 2 h0 is 30 to 35 % lower. Box2D's front runs 5 to 25 % slower (mean Fr) "
-        "and ends up to 30 % shorter: its contacts are rigid with friction from the start (no spring, no "
-        "regularised creep), so its column keeps more of its shape. The differences between engines are of the "
+        "20 %; in between Box2D's crest at 2 h0 is 16 to 36 % lower. Box2D's front runs 6 to 26 % slower (mean Fr) "
+        "and ends 3 to 29 % shorter. A likely reason, not tested here: Box2D's contacts are rigid, with Coulomb "
+        "friction from the first contact (no spring-dashpot, no regularised creep at about force/beta), so its "
+        "column keeps more of its shape. The differences between engines are of the "
         "size of the differences between neighbouring samples: at 5 cells per diameter the engine choice matters "
         "as much as a tenth of hc/h0.\n"),
     "aspect_setup": (
@@ -847,7 +857,8 @@ NOTES = {
         "ratios a = hc/L of 1.00, 2.94 (spl07) and 4.01. The grain volume is the same, so hc/h0 changes with a "
         "(0.41, 0.71, 0.83): this series is at a fixed volume, not at a fixed height.\n"),
     "aspect": (
-        "Reading: at a fixed grain volume a squat column (a = 1) makes a wave at 2 h0 about 0.57 times spl07's "
+        "Reading: at a fixed grain volume a squat column (a = 1) makes a wave at 2 h0 of at least 0.57 times "
+        "spl07's (its crest reaches 2 h0 only as the run ends) "
         "and a trough above itself a third as deep; from a = 2.9 to 4 the crest at 2 h0 no longer grows (0.0141 to "
         "0.0144, within the gauge's noise) while the trough keeps deepening (0.025 to 0.033 h0). A taller, narrower "
         "column falls from higher and empties the water above it more, but its front runs no faster (the front "
@@ -869,8 +880,8 @@ NOTES = {
     "kappa": (
         "Reading: kappa changes the water depth near the column (max - min over x <= 2 h0, made mostly of the "
         "trough above the column) by about 15 % at T = 1 and 5 % at T = 1.5, but the crest at 1 h0 by under 2 %: "
-        "a larger hydraulic radius displaces more water per grain and lets less through the pores, so the column "
-        "drains the water above it faster; the leading wave hardly notices. At 5 cells per diameter the runs "
+        "with a larger kappa each grain displaces more water (pi (kappa r)^2 of its pi r^2) and the pores "
+        "narrow, and the trough above the collapsing column deepens; the leading wave hardly notices. At 5 cells per diameter the runs "
         "above are at kappa = 0.5, so near the column their troughs are probably about 15 % shallower than the "
         "8-cell default would give, for kappa alone.\n"),
     "resolution": (
@@ -879,13 +890,31 @@ NOTES = {
         "docs/paper.md's 6 against 8 cells spread (1 to 16 %). Differences between runs of under about 10 % "
         "(or under half a cell, 0.0025 h0) in this section are within what the resolution, kappa and the gauge's "
         "reading can move.\n"),
+    "gauges": (
+        "Reading. spl09: its crest passes 2 h0 at T = 2.6 (+0.021 h0) and 4 h0 at T = 4.7 (+0.017): it travels "
+        "at about 0.93 sqrt(g h0), as a long wave should, and loses a fifth of its height over 2 h0; a trough "
+        "(-0.035 at 2 h0, T = 5.4) follows it, the water drawn towards the deposit. It reaches 8 h0 as the run "
+        "fails (T = 7.9; +0.010 and rising: a lower bound). **spl09 went unstable at T = 7.88** at 5 cells per "
+        "diameter (Mach 0.51 in a cell near the bed at x = 9.7 mm, at the foot of the collapsed column; at 8 cells "
+        "it fails at T = 1.89 the same way, the case another branch is fixing): its series stop there and are "
+        "used up to there. spl05: its wave is about 0.006 to 0.009 h0 at every gauge, one to two cells, the same "
+        "as the tank's own signals at 8 h0, so beyond 2 h0 it cannot be told from them. Those signals: "
+        "the lattice's sound wave (weakly compressible LBM; at Mach 0.1 on 0.5 m/s, c_s = 7.8 sqrt(g h0)) reaches "
+        "each gauge at T = x/7.8 h0 and steps it by about +0.002 h0 (at T = 0.12, 0.24, 0.50 and 1.01 at 1, 2, 4 and "
+        "8 h0: the steps in every series), and the right wall's disturbance reaches 8 h0 near T = 2. The peak Fr "
+        "of spl05 here (1.27 at T = 7.9) is one such jump of the pile's front (a grain reconnecting it), not a "
+        "speed; the short-run table above compares over the same span. The tank length (5 against 10 h0) leaves "
+        "A(2 h0) within 3 % for both samples, but changes spl05's crest at 1 h0 by 28 % (0.0079 against 0.0109, "
+        "1.6 against 2.2 cells: within the tank's own signals). The 1 h0 gauge stands over the deposit once the "
+        "pile's front passes it (T of about 3.5): its later readings in the long runs (spl09: -0.053 at T = 4.1, "
+        "+0.063 at T = 5.9) are of water over moving grains, not of a free wave.\n"),
     "gauges_setup": (
         "The tank is 10 h0 long rather than 16 (cost: a run of 16 h0 to T = 10 would take about 7.5 CPU-minutes "
         "and 15 to 20 minutes of wall time on the loaded machine): the 8 h0 gauge stands 2 h0 from the right wall. "
         "The wave's own reflection is back at 8 h0 only after T of about 12 (it travels about 1 h0 per unit of T), "
         "but the free-slip wall's own small disturbance (docs/paper.md, *Right wall*) reaches the 8 h0 gauge from "
         "about T = 2. Of the five samples, only the two extremes were run to T = 10 (the CPU budget of the brief: "
-        "the other three would take about 15 CPU-minutes more).\n"),
+        "the other three would take about 12 CPU-minutes more).\n"),
 }
 
 
