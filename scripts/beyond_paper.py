@@ -561,7 +561,7 @@ def chart_further(res, reference, folder, group):
                      r["T_end"], r["status"], r["out"]])
     write_csv(os.path.join(folder, f"{group}.csv"),
               ["run", "x_value", "grains", "width_m", "hc_m", "hc_over_h0", "packing_fraction", "crest_2h0",
-               "crest_2h0_T", "trough_1h0", "froude", "froude_T", "front_end_h0", "T_end", "status", "folder"],
+               "crest_2h0_T", "trough_1h0", "froude", "froude_T", "front_end_h0", "T_end", "status"],
               [r[:-1] for r in rows])
     return rows, xlabel
 
