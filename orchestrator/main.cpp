@@ -10,9 +10,11 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "accuracy_choice.h"
 #include "bad_input.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
@@ -26,19 +28,29 @@
 namespace {
 
 constexpr const char* kUsage = R"(usage:
-  orchestrator check    SCENE [--set path=value]...
+  orchestrator check    SCENE [--set path=value]... [--accuracy 1%|3%|10%]
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
+                        [--accuracy 1%|3%|10%]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
                         [--monitor E] [--monitor-remote] [--monitor-key FILE] [--resume DIR]
-  orchestrator services SCENE [--set path=value]...
+  orchestrator services SCENE [--set path=value]... [--accuracy 1%|3%|10%]
+  orchestrator accuracy-overrides SCENE --accuracy 1%|3%|10% [--set path=value]...
 
-check     validates a scene and prints the derived lattice, DEM and memory figures.
+check     validates a scene and prints the derived lattice, DEM and memory figures
+          (with --accuracy, first the choice and why).
 run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
 services  prints the services the scene needs, one a line: fluid, grain.
+accuracy-overrides
+          prints the --set assignments --accuracy chooses, one a line (the launcher
+          passes them to the services); the choice and why go to stderr.
 
 --set path=value       override any scalar field, e.g. --set fluid.resolution.mach=0.05
                        or --set outputs.probes[0].x=0.2; enum values by name.
 --grain-engine NAME    same as --set grains.engine=NAME
+--accuracy 1%|3%|10%   the cheapest resolution, precision and collision operator (and
+                       grain boundary scheme) that the speed/accuracy sweep found within
+                       this error on this kind of scene (docs/models.md); your --set wins
+--accuracy-table FILE  the sweep's choices (default docs/figures/accuracy_choices.csv)
 --fluid-endpoint E     where the fluid service listens (ipc://PATH or tcp://HOST:PORT)
 --grain-endpoint E     where the grain service listens
 --in-process           run the services' cores in this process instead
@@ -75,6 +87,8 @@ struct CommandLine {
   bool stop_with_parent = false;
   std::string monitor_key_file;
   std::string resume;
+  std::string accuracy;
+  std::string accuracy_table = "docs/figures/accuracy_choices.csv";
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -103,6 +117,10 @@ CommandLine parse_command_line(int argc, char** argv) {
       cl.grain_endpoint = value("--grain-endpoint");
     } else if (a == "--resume") {
       cl.resume = value("--resume");
+    } else if (a == "--accuracy") {
+      cl.accuracy = value("--accuracy");
+    } else if (a == "--accuracy-table") {
+      cl.accuracy_table = value("--accuracy-table");
     } else if (a == "--in-process") {
       cl.in_process = true;
     } else if (a == "--transport") {
@@ -130,8 +148,13 @@ CommandLine parse_command_line(int argc, char** argv) {
     }
   }
   if (cl.command.empty()) throw cosim::BadInput("no command given (see --help)");
-  if (cl.command != "check" && cl.command != "run" && cl.command != "services") {
-    throw cosim::BadInput("unknown command '" + cl.command + "' (choose check, run or services)");
+  if (cl.command != "check" && cl.command != "run" && cl.command != "services" &&
+      cl.command != "accuracy-overrides") {
+    throw cosim::BadInput("unknown command '" + cl.command +
+                          "' (choose check, run, services or accuracy-overrides)");
+  }
+  if (cl.command == "accuracy-overrides" && cl.accuracy.empty()) {
+    throw cosim::BadInput("accuracy-overrides: give --accuracy 1%, 3% or 10%");
   }
   if (cl.scene.empty()) throw cosim::BadInput(cl.command + ": no scene file given");
   if (!cl.resume.empty() && !cl.out.empty() &&
@@ -202,6 +225,23 @@ cosim::Participants make_remote_participants(const cosim::LoadedScene& loaded,
   return participants;
 }
 
+// A choice the validation or the guard refuses says where it came from.
+cosim::LoadedScene load_with_choice(const std::string& scene,
+                                    const std::vector<std::string>& overrides,
+                                    const std::optional<cosim::AccuracyChoice>& accuracy,
+                                    std::vector<std::string>* warnings) {
+  try {
+    return cosim::load_scene(scene, overrides, warnings);
+  } catch (const cosim::BadInput& e) {
+    if (!accuracy || accuracy->applied.empty()) throw;
+    std::string applied;
+    for (const auto& assignment : accuracy->applied) applied += " --set " + assignment;
+    throw cosim::BadInput(std::string(e.what()) + "\n  (--accuracy " +
+                          cosim::format_percent(accuracy->target) + " applied" + applied +
+                          ", from " + accuracy->row->source + ")");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -211,8 +251,29 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return cosim::kExitDone;
     }
+    // --accuracy becomes --set overrides ahead of the user's own, so that
+    // validation and the guard see the scene as it will run.
+    std::optional<cosim::AccuracyChoice> accuracy;
+    std::vector<std::string> overrides = cl.overrides;
+    if (!cl.accuracy.empty()) {
+      const double target = cosim::parse_accuracy_target(cl.accuracy);
+      accuracy = cosim::choose_accuracy(cosim::parse_scene(cl.scene, cl.overrides), target,
+                                        cl.accuracy_table, cl.overrides);
+      overrides = accuracy->applied;
+      overrides.insert(overrides.end(), cl.overrides.begin(), cl.overrides.end());
+      for (const auto& w : accuracy->warnings) std::fprintf(stderr, "%s\n", w.c_str());
+      if (cl.command == "accuracy-overrides") {
+        std::fputs(cosim::describe_accuracy_choice(*accuracy).c_str(), stderr);
+        for (const auto& assignment : accuracy->applied) std::printf("%s\n", assignment.c_str());
+        return cosim::kExitDone;
+      }
+      if (cl.command == "check")
+        std::fputs(cosim::describe_accuracy_choice(*accuracy).c_str(), stdout);
+      if (cl.command == "run")
+        std::fputs(cosim::describe_accuracy_choice(*accuracy).c_str(), stderr);
+    }
     std::vector<std::string> warnings;
-    const cosim::LoadedScene loaded = cosim::load_scene(cl.scene, cl.overrides, &warnings);
+    const cosim::LoadedScene loaded = load_with_choice(cl.scene, overrides, accuracy, &warnings);
     if (cl.command == "services") {
       // For the launcher, which runs the scene next: the warnings come then.
       if (loaded.scene.has_fluid()) std::printf("fluid\n");
