@@ -80,6 +80,12 @@ expect_bad_input "missing table" "the speed/accuracy sweep has not been run" \
 expect_bad_input "bad table line" "$work/bad.csv:7: cpu_s: missing" \
   check "$wet" --accuracy 3% --accuracy-table "$work/bad.csv"
 
+# The guard still judges the scene as chosen: plain TRT (your --set) at the
+# 1% row's 32 cells per h0 puts the tank's tau within 1e-4 of 1/2.
+expect_bad_input "the guard sees the choice" "(--accuracy 1% applied --set fluid.resolution.cells_per_reference=32" \
+  check "$root/scenes/tank_at_rest.pbtxt" --accuracy 1% --accuracy-table "$fixture" \
+  --set fluid.collision.smagorinsky=false
+
 # The launcher's default table is the repository's; until the sweep has run
 # it is absent.
 default_table="$root/docs/figures/accuracy_choices.csv"
@@ -114,6 +120,20 @@ else
   expect_output "run --accuracy 10%: summary.json" "$work/tank/summary.json" \
     "fluid.resolution.cells_per_reference=12" "fluid.precision=FLOAT" '"nx": 21'
 fi
+
+# The orchestrator program takes --accuracy itself, in process and for
+# `services`.
+code=0
+"$COSIM_APP" run "$tank" --accuracy 10% --accuracy-table "$fixture" --set run.end.T=0.2 \
+  --in-process --quiet --out "$work/tank_in_process" >"$work/out" 2>"$work/err" || code=$?
+if [ "$code" -ne 0 ]; then
+  fail "orchestrator run --accuracy --in-process: exit code $code"; cat "$work/out" "$work/err"
+else
+  expect_output "orchestrator run --accuracy --in-process" "$work/tank_in_process/summary.json" \
+    "fluid.resolution.cells_per_reference=12" '"nx": 21'
+fi
+listed="$("$COSIM_APP" services "$tank" --accuracy 10% --accuracy-table "$fixture" 2>&1)"
+[ "$listed" = fluid ] && pass "services --accuracy" || fail "services --accuracy: '$listed'"
 
 echo "$failures failed"
 [ "$failures" -eq 0 ]

@@ -18,9 +18,11 @@ short_run=(--set run.end.T=0.3 --set fluid.resolution.cells_per_reference=20
   --set "outputs.profiles[1].T=0.1" --set "outputs.profiles[2].T=0.2"
   --set "outputs.snapshots[1].T=0.1" --set "outputs.snapshots[2].T=0.2"
   --set "outputs.snapshots[3].T=0.3")
-# The same lattice run to T = 3 (about 2000 steps, several seconds): long
-# enough to interrupt.
-long_run=(--set fluid.resolution.cells_per_reference=20)
+# The dam break to T = 3 at 40 cells per h0 (about 4200 steps, 1 to 2 s of
+# CPU after the start-up): long enough to interrupt. At 20 cells per h0 the
+# whole run computed in 0.4 s, which the launcher tests' signal, sent after
+# the first probe rows, missed on a loaded machine.
+long_run=(--set fluid.resolution.cells_per_reference=40)
 
 # A dry collapse of a small column (a few dozen discs, built in a fraction of
 # a second), 0.02 s of it; and the full column to its 0.45 s end, for about
