@@ -33,6 +33,7 @@ constexpr const char* kUsage = R"(usage:
                         [--accuracy 1%|3%|10%]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
                         [--monitor E] [--monitor-remote] [--monitor-key FILE] [--resume DIR]
+                        [--allow-unstable]
   orchestrator services SCENE [--set path=value]... [--accuracy 1%|3%|10%]
   orchestrator accuracy-overrides SCENE --accuracy 1%|3%|10% [--set path=value]...
 
@@ -59,6 +60,9 @@ accuracy-overrides
                        overrides; probes.csv and the field series continue, summary.json
                        covers the whole run (docs/checkpoints.md)
 --quiet                no progress display
+--allow-unstable       run a scene the stability guard refuses (its refusals become
+                       warnings; the runtime detector still stops a blow-up): for mapping
+                       where the methods fail, as scripts/coupled_stability_map.py does
 --stop-with-parent     end the run (as on SIGTERM) when the parent process ends
 --monitor E            publish live frames on ZeroMQ endpoint E (also on when the scene
                        has a monitoring block; default tcp://127.0.0.1:5570); watch with
@@ -82,6 +86,7 @@ struct CommandLine {
   std::string grain_endpoint;
   bool in_process = false;
   bool quiet = false;
+  bool allow_unstable = false;
   std::string monitor_endpoint;
   bool monitor_remote = false;
   bool stop_with_parent = false;
@@ -129,6 +134,8 @@ CommandLine parse_command_line(int argc, char** argv) {
           "--fluid-endpoint and --grain-endpoint");
     } else if (a == "--quiet") {
       cl.quiet = true;
+    } else if (a == "--allow-unstable") {
+      cl.allow_unstable = true;
     } else if (a == "--monitor") {
       cl.monitor_endpoint = value("--monitor");
     } else if (a == "--stop-with-parent") {
@@ -229,9 +236,9 @@ cosim::Participants make_remote_participants(const cosim::LoadedScene& loaded,
 cosim::LoadedScene load_with_choice(const std::string& scene,
                                     const std::vector<std::string>& overrides,
                                     const std::optional<cosim::AccuracyChoice>& accuracy,
-                                    std::vector<std::string>* warnings) {
+                                    std::vector<std::string>* warnings, cosim::GuardPolicy policy) {
   try {
-    return cosim::load_scene(scene, overrides, warnings);
+    return cosim::load_scene(scene, overrides, warnings, policy);
   } catch (const cosim::BadInput& e) {
     if (!accuracy || accuracy->applied.empty()) throw;
     std::string applied;
@@ -273,7 +280,9 @@ int main(int argc, char** argv) {
         std::fputs(cosim::describe_accuracy_choice(*accuracy).c_str(), stderr);
     }
     std::vector<std::string> warnings;
-    const cosim::LoadedScene loaded = load_with_choice(cl.scene, overrides, accuracy, &warnings);
+    const cosim::LoadedScene loaded = load_with_choice(
+        cl.scene, overrides, accuracy, &warnings,
+        cl.allow_unstable ? cosim::GuardPolicy::kWarn : cosim::GuardPolicy::kRefuse);
     if (cl.command == "services") {
       // For the launcher, which runs the scene next: the warnings come then.
       if (loaded.scene.has_fluid()) std::printf("fluid\n");
