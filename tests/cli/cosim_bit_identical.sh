@@ -45,11 +45,13 @@ compare_runs dam_break "$scene" "${short_run[@]}"
 compare_runs dry_collapse_dem "$dry_scene" "${short_dry[@]}" --grain-engine dem
 compare_runs dry_collapse_box2d "$dry_scene" "${short_dry[@]}" --grain-engine box2d
 [ -s "$work/dry_collapse_dem_ipc/final_state.csv" ] || fail "dry_collapse: no final_state.csv"
-# Grains in water: two settling discs, coarse and short, in both coupling schemes.
+# Grains in water: two settling discs, coarse and short, in both coupling
+# schemes. AVERAGE_TWO_STEPS: the guard refuses the scene's HOLD at 3 cells
+# of hydraulic radius (the coupled stability map blows up there).
 coupled=(--set grains.grain_file=two_grains.csv --set domain.length=0.012
   --set "fluid.water[0].x1=0.012" --set fluid.resolution.cells_per_reference=8
   --set coupling.hydraulic_radius_factor=0.75 --set run.end.seconds=0.01
-  --set outputs.probe_interval.seconds=0.001)
+  --set outputs.probe_interval.seconds=0.001 --set coupling.force=AVERAGE_TWO_STEPS)
 settling="$root/scenes/settling/settling_grain.pbtxt"
 compare_runs coupled_serial "$settling" "${coupled[@]}" --set coupling.scheme=SERIAL
 compare_runs coupled_parallel "$settling" "${coupled[@]}" --set coupling.scheme=PARALLEL
