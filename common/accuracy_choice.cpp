@@ -87,9 +87,13 @@ GrainCount count_grains(const LoadedScene& loaded) {
 // collision operator, and the grain boundary scheme. The sweep's other axes
 // (engine, sub-steps, coupling scheme) and its run settings (end time,
 // domain) stay the scene's.
+// The force treatment is taken with the boundary scheme: the sweep's settling
+// rows ran with AVERAGE_TWO_STEPS, and the guard refuses HOLD at the coarse
+// lattices they choose.
 bool choice_field(const std::string& path) {
   return path.rfind("fluid.resolution.", 0) == 0 || path == "fluid.precision" ||
-         path.rfind("fluid.collision.", 0) == 0 || path == "coupling.boundary";
+         path.rfind("fluid.collision.", 0) == 0 || path == "coupling.boundary" ||
+         path == "coupling.force";
 }
 
 std::string assignment_path(const std::string& assignment) {

@@ -188,6 +188,21 @@ TEST(AccuracyChoice, TakesOnlyResolutionPrecisionOperatorBoundary) {
   }
 }
 
+TEST(AccuracyChoice, TheCommittedTableGivesARunnableSettlingScene) {
+  // docs/figures/accuracy_choices.csv, as scripts/cosim sweep wrote it: the
+  // settling rows carry the force treatment they ran with, and the chosen
+  // scene passes validation and the guard (HOLD would be refused there).
+  const std::string committed = kSource + "/docs/figures/accuracy_choices.csv";
+  const AccuracyTable table = read_accuracy_table(committed);
+  const AccuracyChoice choice =
+      choose_accuracy(scene_file("settling/settling_grain.pbtxt"), 0.03, table, {});
+  ASSERT_TRUE(choice.row);
+  EXPECT_TRUE(contains(choice.applied, "coupling.force=AVERAGE_TWO_STEPS"));
+  const LoadedScene loaded =
+      load_scene(kSource + "/scenes/settling/settling_grain.pbtxt", choice.applied);
+  EXPECT_EQ(loaded.scene.coupling().force(), scene::AVERAGE_TWO_STEPS);
+}
+
 TEST(AccuracyChoice, UserSetWins) {
   const std::vector<std::string> user = {"fluid.precision=FLOAT",
                                          "fluid.resolution.cells_per_reference=12"};
