@@ -1,12 +1,14 @@
 // 2D free-surface LBM against the 1D shallow-water model (issue 3,
 // validation 2; the paper's first validation): a long wet-bed dam break on a
 // free-slip bed, h_r/h_l = 0.5, length 48 h_l, 20 cells per h_l, dam 20 h_l
-// from the left wall. At T = 10 and 15 (before any reflection) the mean
+// from the left wall. At T = 5, 10 and 15 (before any reflection) the mean
 // plateau depth between the rarefaction and the bore is within 2% of the
-// shallow-water value and the bore position within 3%; T = 5 see below.
-// The 2D bore is undular, so both are means: the plateau is averaged over
-// the middle 60% between Stoker's rarefaction tail and bore, and the bore
-// position is that of the step holding the same volume.
+// shallow-water value and the bore position within 3%. The 2D bore is
+// undular, so both are means (defined once, for both models, in
+// test_lbm_wet_dam_break.h): the plateau is averaged over the span between
+// Stoker's rarefaction tail and bore less 1 h_l at each end, and the bore
+// position is that of the step of the 1D plateau's height holding the same
+// volume above h_r right of the rarefaction tail.
 #include <gtest/gtest.h>
 
 #include "test_lbm_wet_dam_break.h"
