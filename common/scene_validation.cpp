@@ -147,6 +147,11 @@ void check_fluid(Problems& problems, const scene::Scene& scene) {
   if (collision.has_trt_magic() && !(collision.trt_magic() > 0)) {
     problems.add("fluid.collision.trt_magic", "must be positive (1/4 or 3/16 are usual)");
   }
+  if (collision.has_trt_max_tau_minus() && !(collision.trt_max_tau_minus() > 0.5)) {
+    problems.add("fluid.collision.trt_max_tau_minus",
+                 "must exceed 1/2 (1.5 damps the odd moments), got " +
+                     Problems::format(collision.trt_max_tau_minus()));
+  }
   if (collision.has_smagorinsky_constant() && !(collision.smagorinsky_constant() > 0)) {
     problems.add("fluid.collision.smagorinsky_constant", "must be positive (about 0.1)");
   }

@@ -298,6 +298,8 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
     : config_(config), nx_(config.nx), ny_(config.ny) {
   if (nx_ < 2 || ny_ < 2) throw std::invalid_argument("lattice must be at least 2x2 cells");
   if (config.tau <= 0.5) throw std::invalid_argument("tau must exceed 1/2");
+  if (config.trt_max_tau_minus > 0 && config.trt_max_tau_minus <= 0.5)
+    throw std::invalid_argument("the TRT bound on tau- must exceed 1/2");
   periodic_x_ = config.left == BoundaryKind::kPeriodic || config.right == BoundaryKind::kPeriodic;
   periodic_y_ = config.bottom == BoundaryKind::kPeriodic || config.top == BoundaryKind::kPeriodic;
   if (periodic_x_ && (config.left != config.right))
@@ -312,6 +314,7 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
 
   relaxation_.tau = config.tau;
   relaxation_.trt_magic = config.trt_magic;
+  if (config.trt_max_tau_minus > 0) relaxation_.trt_max_tau_minus = config.trt_max_tau_minus;
   relaxation_.smagorinsky_c2 = config.smagorinsky_constant * config.smagorinsky_constant;
   relaxation_.ax = config.body_force_x;
   relaxation_.ay = -config.gravity;

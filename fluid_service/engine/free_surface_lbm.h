@@ -45,6 +45,11 @@ struct LbmConfig {
   double tau = 0.6;
   CollisionKind collision = CollisionKind::kTrt;
   double trt_magic = 0.25;  // Lambda
+  // Upper bound on TRT's odd relaxation time tau- (0 or less: none, Lambda
+  // alone sets it). Near tau = 1/2 Lambda makes tau- huge (7,000 at water's
+  // tau = 0.500035): the odd non-equilibrium moments then barely relax, and
+  // what the free surface feeds them every step piles up as surface noise.
+  double trt_max_tau_minus = 0;
   bool smagorinsky = false;
   double smagorinsky_constant = 0.1;
   double gravity = 0;       // lattice units, points -y

@@ -3,12 +3,16 @@
 // BGK: f_i <- f_i - (f_i - feq_i)/tau + (1 - 1/(2 tau)) S_i.
 // TRT (Ginzburg): the even and odd parts relax with omega+ = 1/tau and
 // omega- from the magic parameter Lambda = (tau+ - 1/2)(tau- - 1/2).
+// tau- may be bounded (RelaxationParameters::trt_max_tau_minus): near
+// tau+ = 1/2 Lambda alone puts tau- in the thousands, and the odd moments a
+// free surface disturbs every step then accumulate instead of relaxing.
 // Guo, Zheng & Shi (2002): S_i = w_i [3 (c_i - u) + 9 (c_i.u) c_i].F with the
 // velocity shifted by F/2, so a fluid at rest under gravity stays at rest.
 // Smagorinsky (Hou et al. 1996): tau_eff = (tau + sqrt(tau^2 + 18 sqrt(2) C^2 |Pi|/rho))/2,
 // Pi the non-equilibrium momentum flux.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "free_surface_lbm.h"
@@ -19,6 +23,8 @@ namespace cosim::fluid {
 struct RelaxationParameters {
   double tau = 0.6;
   double trt_magic = 0.25;
+  // Upper bound on TRT's odd relaxation time tau-; by default none.
+  double trt_max_tau_minus = HUGE_VAL;
   double smagorinsky_c2 = 0.01;  // C_s^2
   double ax = 0, ay = 0;         // body acceleration, lattice units
 };
@@ -78,7 +84,7 @@ inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p)
     for (int i = 0; i < kQ; ++i) f[i] += omega * (feq[i] - f[i]) + source_factor * source[i];
   } else {
     const double omega_plus = 1.0 / tau;
-    const double omega_minus = 1.0 / (0.5 + p.trt_magic / (tau - 0.5));
+    const double omega_minus = 1.0 / std::min(0.5 + p.trt_magic / (tau - 0.5), p.trt_max_tau_minus);
     const double source_plus = 1.0 - 0.5 * omega_plus;
     const double source_minus = 1.0 - 0.5 * omega_minus;
     f[0] += omega_plus * (feq[0] - f[0]) + source_plus * source[0];

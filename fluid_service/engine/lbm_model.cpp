@@ -299,6 +299,8 @@ class LbmFluidModel final : public FluidModel {
         {"tau", format_number(c.tau)},
         {"operator", c.collision == CollisionKind::kBgk ? "bgk" : "trt"},
         {"trt_magic", format_number(c.trt_magic)},
+        {"trt_max_tau_minus",
+         c.trt_max_tau_minus > 0 ? format_number(c.trt_max_tau_minus) : "none"},
         {"smagorinsky", c.smagorinsky ? "true" : "false"},
         {"smagorinsky_constant", format_number(c.smagorinsky_constant)},
         {"precision", engine_->precision() == StoragePrecision::kFloat ? "float" : "double"},
@@ -411,6 +413,7 @@ LbmConfig lbm_config_from_scene(const scene::Scene& scene, const LatticeUnits& u
   const auto& collision = scene.fluid().collision();
   c.collision = collision.op() == scene::BGK ? CollisionKind::kBgk : CollisionKind::kTrt;
   c.trt_magic = collision.has_trt_magic() ? collision.trt_magic() : 0.25;
+  c.trt_max_tau_minus = collision.has_trt_max_tau_minus() ? collision.trt_max_tau_minus() : 0.0;
   c.smagorinsky = collision.smagorinsky();
   c.smagorinsky_constant =
       collision.has_smagorinsky_constant() ? collision.smagorinsky_constant() : 0.1;

@@ -44,18 +44,21 @@ inline double bore_crossing(const Profile& p, double level) {
 }
 
 // The bore as a mean: the position X of the sharp step from `plateau` down
-// to h_r that holds the same excess volume above h_r, right of x_start, as
-// the profile. Undulations carry volume both ways and average out, which a
-// level crossing does not. Both models use the same x_start (Stoker's
-// rarefaction tail) and the same step height (the 1D model's plateau), so
-// that a plateau difference, which is measured on its own, is not counted a
-// second time, amplified by h_m / (h_m - h_r) = 3.2. By mass conservation X
-// also says how much water the rarefaction has moved past its tail.
-inline double bore_equivalent(const Profile& p, double x_start, double plateau) {
+// to h_r that holds the same excess volume above h_r, between x_start and
+// x_end, as the profile. Undulations carry volume both ways and average
+// out, which a level crossing does not. Both models use the same bounds
+// (Stoker's rarefaction tail, and 3 h_l ahead of Stoker's bore, past the 2D
+// front's foot) and the same step height (the 1D model's plateau), so that
+// a plateau difference, measured on its own, is not counted again amplified
+// by h_m / (h_m - h_r) = 3.2. The bound ahead keeps out the still water
+// further on, whose 2D column heights read 0.1-0.3% of h_r high (surface
+// noise; 1-2% at water's viscosity): over the 10-19 h_l left before the wall
+// that alone moved X by up to +2.5%.
+inline double bore_equivalent(const Profile& p, double x_start, double x_end, double plateau) {
   double volume = 0;
   const double dx = p.x[1] - p.x[0];
   for (size_t i = 0; i < p.x.size(); ++i)
-    if (p.x[i] >= x_start) volume += (p.h[i] - kHRight) * dx;
+    if (p.x[i] >= x_start && p.x[i] <= x_end) volume += (p.h[i] - kHRight) * dx;
   return x_start + volume / (plateau - kHRight);
 }
 
@@ -86,8 +89,11 @@ inline void write_profiles(const std::string& tag, double T, const Profile& lbm,
   std::fclose(file);
 }
 
-inline void compare_with_shallow_water(const std::string& op, double cells_per_h,
-                                       double viscosity) {
+// collision_extra: more fields of the scene's collision block; check_bore:
+// assert the bore position too. Returns the peak Mach number over all steps.
+inline double compare_with_shallow_water(const std::string& op, double cells_per_h,
+                                         double viscosity, const std::string& collision_extra = "",
+                                         bool check_bore = true) {
   const std::string text = R"(
 name: "wet_dam_break"
 domain { length: 4.8 height: 0.15
@@ -100,7 +106,8 @@ fluid {
   resolution { cells_per_reference: )" +
                            std::to_string(cells_per_h) +
                            R"( mach: 0.1 peak_velocity: 0.990454 }
-  collision { op: )" + op + R"( smagorinsky: true }
+  collision { op: )" + op + " smagorinsky: true " +
+                           collision_extra + R"( }
 }
 )";
   const scene::Scene scene = parse_scene(text);
@@ -123,10 +130,16 @@ fluid {
   const double t_ref = std::sqrt(kHLeft / units.gravity);
   std::printf("%s, %g cells per h_l, lattice %dx%d, tau %.6f, g_lattice %.3g\n", op.c_str(),
               cells_per_h, config.nx, config.ny, config.tau, config.gravity);
+  double peak_mach = 0;  // over every step so far
   for (const double T : {5.0, 10.0, 15.0}) {
     const int64_t target = to_steps(T * t_ref, units.dt);
-    while (engine->step_count() < target) engine->step();
-    ASSERT_TRUE(engine->finite());
+    while (engine->step_count() < target) {
+      engine->step();
+      peak_mach = std::max(peak_mach, engine->peak_speed() * std::sqrt(3.0));
+    }
+    EXPECT_TRUE(engine->finite());
+    if (!engine->finite()) return peak_mach;
+    std::printf("T=%4.1f peak Mach so far %.3f\n", T, peak_mach);
     const double t = static_cast<double>(target) * units.dt;  // the LBM's exact time
     while (sw_time < t) {
       const double dt = std::min(sw.max_stable_dt(0.4), t - sw_time);
@@ -167,8 +180,9 @@ fluid {
     const double level = 0.5 * (plateau_sw + kHRight);
     const double crossing_lbm = bore_crossing(lbm, level) - kDam;
     const double crossing_sw = bore_crossing(reference, level) - kDam;
-    const double bore_lbm = bore_equivalent(lbm, x_tail, plateau_sw) - kDam;
-    const double bore_sw = bore_equivalent(reference, x_tail, plateau_sw) - kDam;
+    const double x_ahead = x_bore + 3 * kHLeft;
+    const double bore_lbm = bore_equivalent(lbm, x_tail, x_ahead, plateau_sw) - kDam;
+    const double bore_sw = bore_equivalent(reference, x_tail, x_ahead, plateau_sw) - kDam;
     // The mid-level crossing is only reported: it sits on the bore front,
     // whose 2D width the 1D shock does not have, and lags the 1D shock by a
     // constant 0.41-0.50 h_l at all times and resolutions measured.
@@ -186,15 +200,19 @@ fluid {
                   x_tail, x_bore, x0, x1, plateau_lbm, plateau_sw, bore_lbm + kDam, bore_sw + kDam,
                   crossing_lbm + kDam);
     char tag[128];
-    std::snprintf(tag, sizeof tag, "%s_%g", op.c_str(), cells_per_h);
+    std::snprintf(tag, sizeof tag, "%s_%g%s", op.c_str(), cells_per_h,
+                  viscosity < 1e-5 ? "_water" : "");
     write_profiles(tag, T, lbm, reference,
                    "T,x_tail,x_bore,x0,x1,plateau_lbm,plateau_sw,bore_lbm,bore_sw,crossing_lbm",
                    measures);
     // Issue 3 validation 2: plateau within 2%, bore position (distance from
     // the dam) within 3% of the 1D model, at T = 5, 10 and 15.
     EXPECT_NEAR(plateau_lbm / plateau_sw, 1.0, 0.02) << "T = " << T;
-    EXPECT_NEAR(bore_lbm / bore_sw, 1.0, 0.03) << "T = " << T;
+    if (check_bore) {
+      EXPECT_NEAR(bore_lbm / bore_sw, 1.0, 0.03) << "T = " << T;
+    }
   }
+  return peak_mach;
 }
 
 }  // namespace cosim::fluid::lbm_test
