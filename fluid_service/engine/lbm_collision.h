@@ -23,7 +23,8 @@ namespace cosim::fluid {
 struct RelaxationParameters {
   double tau = 0.6;
   double trt_magic = 0.25;
-  // Upper bound on TRT's odd relaxation time tau-; by default none.
+  // Upper bound on TRT's odd relaxation time tau-, applied per cell with
+  // Smagorinsky (without it, fold it into trt_magic); by default none.
   double trt_max_tau_minus = HUGE_VAL;
   double smagorinsky_c2 = 0.01;  // C_s^2
   double ax = 0, ay = 0;         // body acceleration, lattice units
@@ -84,7 +85,11 @@ inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p)
     for (int i = 0; i < kQ; ++i) f[i] += omega * (feq[i] - f[i]) + source_factor * source[i];
   } else {
     const double omega_plus = 1.0 / tau;
-    const double omega_minus = 1.0 / std::min(0.5 + p.trt_magic / (tau - 0.5), p.trt_max_tau_minus);
+    double tau_minus = 0.5 + p.trt_magic / (tau - 0.5);
+    // Without Smagorinsky tau is fixed and the engine folds the bound into
+    // trt_magic, so this hot loop stays as it was.
+    if constexpr (Smagorinsky) tau_minus = std::min(tau_minus, p.trt_max_tau_minus);
+    const double omega_minus = 1.0 / tau_minus;
     const double source_plus = 1.0 - 0.5 * omega_plus;
     const double source_minus = 1.0 - 0.5 * omega_minus;
     f[0] += omega_plus * (feq[0] - f[0]) + source_plus * source[0];
