@@ -316,10 +316,12 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
   relaxation_.trt_magic = config.trt_magic;
   if (config.trt_max_tau_minus > 0) {
     relaxation_.trt_max_tau_minus = config.trt_max_tau_minus;
-    // At a fixed tau the bound is a smaller Lambda (the collision applies
-    // it per cell only where Smagorinsky varies tau).
-    relaxation_.trt_magic =
-        std::min(config.trt_magic, (config.tau - 0.5) * (config.trt_max_tau_minus - 0.5));
+    // At a fixed tau the bound is a smaller Lambda, so the kernel without
+    // Smagorinsky stays as it was; with it, the collision bounds tau- per
+    // cell (folding would shrink tau- further wherever the model raises tau).
+    if (!config.smagorinsky)
+      relaxation_.trt_magic =
+          std::min(config.trt_magic, (config.tau - 0.5) * (config.trt_max_tau_minus - 0.5));
   }
   relaxation_.smagorinsky_c2 = config.smagorinsky_constant * config.smagorinsky_constant;
   relaxation_.ax = config.body_force_x;
