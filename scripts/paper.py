@@ -10,7 +10,7 @@ then writes the figures into DOCS/paper/ and the report DOCS/paper.md
 Options:
   --resolution N   cells per mean grain diameter (fluid.resolution.cells_per_reference;
                    the scenes use 8)
-  --end-T T        end of the collapses (T = t sqrt(g/h0); the scenes end at 1.5)
+  --end-T T        end of the collapses (T = t sqrt(g/h0); the scenes end at 4)
   --samples LIST   which samples, e.g. 05,09 (default 05,06,07,08,09)
   --quick          coarse and short (a smoke run: resolution 5, the coarsest the kappa floor takes, end T = 1, no dam break
                    unless --dam-break)
@@ -48,7 +48,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LAUNCHER = os.path.join(ROOT, "scripts", "cosim")
 ALL_SAMPLES = ["05", "06", "07", "08", "09"]
 # The times the collapse scenes write profiles and snapshots at.
-SCENE_TIMES = [0, 0.04, 0.08, 0.5, 1, 1.5]
+SCENE_TIMES = [0, 0.04, 0.08, 0.5, 1, 2, 4]
 DAM_TIMES = [0, 0.88, 1.57]
 # The extremes of h/h0 are taken over x <= X_WINDOW h0: the free-slip right wall
 # (at 8 h0) starts a small disturbance of its own (about 1% of h0 at T = 0.5,
@@ -83,7 +83,7 @@ def parse_args():
         a.resolution = a.resolution if a.resolution is not None else 5  # 4 breaks the kappa floor
         a.end_T = a.end_T if a.end_T is not None else 1.0
     a.resolution = a.resolution if a.resolution is not None else 8
-    a.end_T = a.end_T if a.end_T is not None else 1.5
+    a.end_T = a.end_T if a.end_T is not None else 4.0
     a.samples = [s.strip().replace("spl", "") for s in a.samples.split(",")] if a.samples else ALL_SAMPLES
     for s in a.samples:
         if s not in ALL_SAMPLES:
@@ -379,9 +379,9 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     cmd += "".join(f" --set {s}" for s in a.set)
     w(f"This report: `{cmd}`{' --quick' if a.quick else ''}, runs in `{os.path.relpath(a.out, ROOT)}`. "
       f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes' own value is 8), "
-      f"collapses run to **T = {a.end_T:g}** (the scenes end at 1.5).\n")
-    if a.resolution != 8 or a.end_T != 1.5:
-        w("The scenes' own setting (8 cells per diameter to T = 1.5) was not what this report ran; "
+      f"collapses run to **T = {a.end_T:g}** (the scenes end at 4).\n")
+    if a.resolution != 8 or a.end_T != 4:
+        w("The scenes' own setting (8 cells per diameter to T = 4) was not what this report ran; "
           "results depend on resolution (see *Resolution* below).\n")
 
     w("## Figure 2 analogue: dam break on a dry bed\n")
@@ -523,7 +523,7 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
       "cell (time scale note above), so Figure 6 at T = 0.08 here is flat to the eye; the paper's amplitudes "
       "cannot be compared number for number, and the paper gives none in a table.")
     w("- The paper gives no grain or fluid properties; ours are glass discs (2500 kg/m^3, d = 0.8-1.2 mm) in water "
-      "(nu = 1e-6 m^2/s) with TRT and Smagorinsky at the physical viscosity (scenes/collapse/*.pbtxt).\n")
+      "(nu = 1e-6 m^2/s) with TRT and Smagorinsky (constant 0.2) at the physical viscosity (scenes/collapse/*.pbtxt).\n")
 
     if a.compare:
         w("## Resolution comparison\n")
