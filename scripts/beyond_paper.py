@@ -66,9 +66,9 @@ GROUPS = ["amplitude", "engines", "aspect", "gsd", "kappa", "gauges"]
 GAUGE_MEDIAN_POINTS = 5  # probes every 0.01 in T: a window of 0.05
 FRONT_WINDOW_T = 0.5  # the front jumps by a grain now and then: a window of several jumps
 COARSE_KAPPA = 0.5
-# The scenes' profile and snapshot lists have six entries each (T = 0 ... 1.5);
+# The scenes' profile and snapshot lists have seven entries each (T = 0 ... 4);
 # these runs move them to times that suit a longer run.
-PROFILE_TIMES = [0, 0.5, 1, 2, 4, 10]
+PROFILE_TIMES = [0, 0.5, 1, 2, 4, 7, 10]
 # The further samples (scenes/samples/, scenes/collapse/): name -> how it was
 # made (grain_make_samples arguments) and what it varies.
 FURTHER = {
@@ -149,7 +149,7 @@ def run_scene(scene, out, sets, reuse):
 
 
 def output_times(end_T):
-    """--set lines that put the six profiles and snapshots at PROFILE_TIMES, the
+    """--set lines that put the seven profiles and snapshots at PROFILE_TIMES, the
     ones past the end onto the end."""
     sets = []
     for i, T in enumerate(PROFILE_TIMES):
