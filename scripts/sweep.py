@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Speed against accuracy (issue 9): `scripts/cosim sweep SWEEP_FILE [--out DIR] [--quick]`.
+"""Speed against accuracy (issue 9): `scripts/cosim sweep SWEEP_FILE... [--out DIR] [--quick]`.
 
 A sweep file (JSON, bench/sweeps/<case>.json) names a scene, the case kind
 (which error metric against which reference), the axes and the grid:
@@ -537,6 +537,7 @@ def write_report(figures):
              "What each modelling choice costs (CPU time) and buys (error against the case's own",
              "reference), measured by `scripts/cosim sweep` (issue 9). Regenerate with",
              "", "```sh"]
+    lines += ["scripts/cosim sweep bench/sweeps/*.json   # every case, in one command"]
     lines += [f"scripts/cosim sweep {sweeps[c][0]}" for c in sweeps]
     lines += ["```", "",
               "Each run goes through the real launcher and services (`scripts/cosim run SCENE --set ...`),",
@@ -614,22 +615,26 @@ def main():
         return
     p = argparse.ArgumentParser(prog="scripts/cosim sweep", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("sweep_file")
+    p.add_argument("sweep_files", nargs="+", metavar="SWEEP_FILE",
+                   help="one or more; `scripts/cosim sweep bench/sweeps/*.json` regenerates every case")
     p.add_argument("--out", default=None, help="CSV, charts and run folders (default docs/figures)")
     p.add_argument("--quick", action="store_true", help="the sweep file's quick grid")
     p.add_argument("--reuse", action="store_true", help="keep rows whose run is complete")
     p.add_argument("--only", default=None, help="run only grid points whose overrides contain this")
     args = p.parse_args()
-    if not os.path.exists(args.sweep_file):
-        bad_input(f"{args.sweep_file}: no such sweep file")
-    load_sweep(args.sweep_file, args.quick)  # a bad file is refused before any build
+    for sweep_file in args.sweep_files:
+        if not os.path.exists(sweep_file):
+            bad_input(f"{sweep_file}: no such sweep file")
+        load_sweep(sweep_file, args.quick)  # a bad file is refused before any build
     if "COSIM_APP" not in os.environ:
         # One build here, none per run.
         subprocess.check_call([os.path.join(ROOT, "scripts", "build")])
         build = os.environ.get("COSIM_BUILD_DIR", os.path.join(ROOT, "build"))
         os.environ["COSIM_APP"] = os.path.join(build, "orchestrator", "orchestrator")
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    run_sweep(args)
+    for sweep_file in args.sweep_files:
+        args.sweep_file = sweep_file
+        run_sweep(args)
 
 
 if __name__ == "__main__":
