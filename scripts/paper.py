@@ -383,6 +383,8 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     if a.resolution != 8 or a.end_T != 4:
         w("The scenes' own setting (8 cells per diameter to T = 4) was not what this report ran; "
           "results depend on resolution (see *Resolution* below).\n")
+    w("Beyond the paper (T = 10 gauges, both grain engines, the hydraulic-radius factor, the column's "
+      "aspect ratio and grain sizes): [paper/beyond.md](paper/beyond.md), by `scripts/cosim paper --beyond`.\n")
 
     w("## Figure 2 analogue: dam break on a dry bed\n")
     if dam:
