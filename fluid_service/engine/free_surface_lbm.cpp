@@ -17,6 +17,7 @@
 #include "free_surface_lbm.h"
 
 #include <omp.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cmath>
@@ -59,6 +60,26 @@ constexpr uint8_t kBulkFluid = kNodeFluid | kBulkBit;
 // Tiles of the activity map. Wide tiles keep the streams of the pull kernel long.
 constexpr int kTileX = 128;
 constexpr int kTileY = 8;
+
+// Asks for 2 MiB pages for a large buffer before its first touch. The pull
+// kernel walks nine planes of each lattice at once; with 4 KiB pages every
+// stream crosses a page each 512 doubles (a TLB miss, and the hardware
+// prefetchers stop at page boundaries). Only a hint: without transparent
+// huge pages the buffer keeps small pages.
+template <typename T>
+void assign_on_huge_pages(std::vector<T>& buffer, size_t count, T value) {
+  buffer.clear();
+  buffer.shrink_to_fit();
+  buffer.reserve(count);
+#ifdef MADV_HUGEPAGE
+  constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
+  const uintptr_t begin =
+      (reinterpret_cast<uintptr_t>(buffer.data()) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(buffer.data() + count)) & ~(kHugePage - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+  buffer.assign(count, value);
+}
 
 inline bool is_liquid(uint8_t node) {
   const uint8_t kind = node & kKindMask;
@@ -149,10 +170,10 @@ class FreeSurfaceLbm final : public LbmEngine {
   // from the rest state (better resolved in float, and all arithmetic stays
   // on deviations so that round-off scales with them).
   double load_shifted(int b, int q, size_t c) const {
-    return static_cast<double>(f_[b][q * cells_ + c]);
+    return static_cast<double>(f_[b][q * plane_ + c]);
   }
   void store_shifted(int b, int q, size_t c, double value) {
-    f_[b][q * cells_ + c] = static_cast<Real>(value);
+    f_[b][q * plane_ + c] = static_cast<Real>(value);
   }
   CellMoments moments(int b, size_t c) const;
   void set_equilibrium(int b, size_t c, double rho, double ux, double uy, bool at_rest_under_force);
@@ -220,6 +241,7 @@ class FreeSurfaceLbm final : public LbmEngine {
   RelaxationParameters relaxation_;
   int nx_, ny_;
   size_t width_, height_, cells_;
+  size_t plane_;  // stride between the distributions' planes (cells_ padded)
   int tiles_x_, tiles_y_;
   int threads_;
   bool periodic_x_, periodic_y_;
@@ -330,12 +352,18 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
   width_ = static_cast<size_t>(nx_) + 2;
   height_ = static_cast<size_t>(ny_) + 2;
   cells_ = width_ * height_;
+  // Planes a whole number of 64-byte lines apart share one alignment, so the
+  // bulk kernel's vector stores to all nine can be aligned at once; a plane
+  // of a multiple of 4 KiB would alias the planes' addresses in the caches.
+  const size_t per_line = 64 / sizeof(Real);
+  plane_ = (cells_ + per_line - 1) / per_line * per_line;
+  if (plane_ * sizeof(Real) % 4096 == 0) plane_ += per_line;
   tiles_x_ = (nx_ + kTileX - 1) / kTileX;
   tiles_y_ = (ny_ + kTileY - 1) / kTileY;
   threads_ = config.threads > 0 ? config.threads : omp_get_max_threads();
   for (int i = 0; i < kQ; ++i) offset_[i] = kCx[i] + kCy[i] * static_cast<int64_t>(width_);
 
-  for (auto& buffer : f_) buffer.assign(kQ * cells_, Real(0));
+  for (auto& buffer : f_) assign_on_huge_pages(buffer, kQ * plane_, Real(0));
   for (auto& buffer : fill_) buffer.assign(cells_, 0.0);
   mass_.assign(cells_, 0.0);
   node_.assign(cells_, kNodeGas);
@@ -437,7 +465,7 @@ void FreeSurfaceLbm<Real>::sync_periodic_ghosts(int b) {
     node_[ghost] = node_[partner];
     owner_[ghost] = owner_[partner];
     fill_[b][ghost] = fill_[b][partner];
-    for (int q = 0; q < kQ; ++q) f_[b][q * cells_ + ghost] = f_[b][q * cells_ + partner];
+    for (int q = 0; q < kQ; ++q) f_[b][q * plane_ + ghost] = f_[b][q * plane_ + partner];
   }
 }
 
@@ -765,7 +793,7 @@ template <CollisionKind Op, bool Smag>
 double FreeSurfaceLbm<Real>::bulk_run(size_t begin, size_t end) {
   const Real* __restrict src = f_[cur_].data();
   Real* __restrict dst = f_[1 - cur_].data();
-  const size_t n = cells_;
+  const size_t n = plane_;
   const int64_t w = static_cast<int64_t>(width_);
   const RelaxationParameters p = relaxation_;
   double peak2 = 0;

@@ -40,6 +40,13 @@ struct CellMoments {
 // deviation, not to w_i: total mass then drifts by round-off of the
 // deviations only (about 1e-4 of what unshifted arithmetic gives).
 // Returns the density and the Guo velocity.
+//
+// Both operators work on the four pairs (i, opposite i): the even part of
+// the equilibrium and of the source needs one c.u per pair, and the odd part
+// is 3 w (rho c.u) and 3 w (c.F). Computing the nine equilibria and sources
+// direction by direction did the same arithmetic twice; the bulk kernel is
+// bound by the work per cell as much as by memory (docs/models.md). BGK is
+// the pair form with omega- = omega+.
 template <CollisionKind Op, bool Smagorinsky>
 inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p) {
   using namespace d2q9;
@@ -55,58 +62,53 @@ inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p)
   const double uu15 = 1.5 * (ux * ux + uy * uy);
   const double uf = ux * force_x + uy * force_y;
 
-  double feq[kQ];
-  double source[kQ];
-  for (int i = 0; i < kQ; ++i) {
-    const double cu = kCx[i] * ux + kCy[i] * uy;
-    const double cf = kCx[i] * force_x + kCy[i] * force_y;
-    feq[i] = kWeight[i] * (delta_rho + rho * (3.0 * cu + 4.5 * cu * cu - uu15));
-    source[i] = kWeight[i] * (3.0 * (cf - uf) + 9.0 * cu * cf);
+  // Pairs k = (1,3), (2,4), (5,7), (6,8): c = (1,0), (0,1), (1,1), (-1,1).
+  constexpr int kFirst[4] = {1, 2, 5, 6};
+  constexpr int kSecond[4] = {3, 4, 7, 8};
+  constexpr double kPairWeight[4] = {1.0 / 9, 1.0 / 9, 1.0 / 36, 1.0 / 36};
+  const double cu[4] = {ux, uy, ux + uy, uy - ux};
+  const double cf[4] = {force_x, force_y, force_x + force_y, force_y - force_x};
+  double even_neq[4], odd_neq[4], s_even[4], s_odd[4];
+  for (int k = 0; k < 4; ++k) {
+    const double w = kPairWeight[k];
+    const double fi = f[kFirst[k]], fo = f[kSecond[k]];
+    even_neq[k] = 0.5 * (fi + fo) - w * (delta_rho + rho * (4.5 * cu[k] * cu[k] - uu15));
+    odd_neq[k] = 0.5 * (fi - fo) - 3.0 * w * rho * cu[k];
+    s_even[k] = w * (9.0 * cu[k] * cf[k] - 3.0 * uf);
+    s_odd[k] = 3.0 * w * cf[k];
   }
+  const double rest_neq = f[0] - kWeight[0] * (delta_rho - rho * uu15);
+  const double rest_source = -3.0 * kWeight[0] * uf;
 
   double tau = p.tau;
   if constexpr (Smagorinsky) {
-    double pxx = 0, pyy = 0, pxy = 0;
-    for (int i = 1; i < kQ; ++i) {
-      const double neq = f[i] - feq[i];
-      pxx += kCx[i] * kCx[i] * neq;
-      pyy += kCy[i] * kCy[i] * neq;
-      pxy += kCx[i] * kCy[i] * neq;
-    }
+    // Pi = sum c c (f - feq): only the even parts carry it, twice per pair.
+    const double pxx = 2.0 * (even_neq[0] + even_neq[2] + even_neq[3]);
+    const double pyy = 2.0 * (even_neq[1] + even_neq[2] + even_neq[3]);
+    const double pxy = 2.0 * (even_neq[2] - even_neq[3]);
     const double pi_norm = std::sqrt(pxx * pxx + pyy * pyy + 2.0 * pxy * pxy);
     tau =
         0.5 *
         (tau + std::sqrt(tau * tau + 18.0 * std::sqrt(2.0) * p.smagorinsky_c2 * pi_norm * inv_rho));
   }
 
-  if constexpr (Op == CollisionKind::kBgk) {
-    const double omega = 1.0 / tau;
-    const double source_factor = 1.0 - 0.5 * omega;
-    for (int i = 0; i < kQ; ++i) f[i] += omega * (feq[i] - f[i]) + source_factor * source[i];
-  } else {
-    const double omega_plus = 1.0 / tau;
+  const double omega_plus = 1.0 / tau;
+  double omega_minus = omega_plus;
+  if constexpr (Op == CollisionKind::kTrt) {
     double tau_minus = 0.5 + p.trt_magic / (tau - 0.5);
     // Without Smagorinsky tau is fixed and the engine folds the bound into
     // trt_magic, so this hot loop stays as it was.
     if constexpr (Smagorinsky) tau_minus = std::min(tau_minus, p.trt_max_tau_minus);
-    const double omega_minus = 1.0 / tau_minus;
-    const double source_plus = 1.0 - 0.5 * omega_plus;
-    const double source_minus = 1.0 - 0.5 * omega_minus;
-    f[0] += omega_plus * (feq[0] - f[0]) + source_plus * source[0];
-    // Pairs (i, opposite i) with i in {1, 2, 5, 6}.
-    constexpr int kFirst[4] = {1, 2, 5, 6};
-    for (int k = 0; k < 4; ++k) {
-      const int i = kFirst[k];
-      const int o = kOpposite[i];
-      const double even = 0.5 * (f[i] + f[o]) - 0.5 * (feq[i] + feq[o]);
-      const double odd = 0.5 * (f[i] - f[o]) - 0.5 * (feq[i] - feq[o]);
-      const double s_even = 0.5 * (source[i] + source[o]);
-      const double s_odd = 0.5 * (source[i] - source[o]);
-      const double delta_even = -omega_plus * even + source_plus * s_even;
-      const double delta_odd = -omega_minus * odd + source_minus * s_odd;
-      f[i] += delta_even + delta_odd;
-      f[o] += delta_even - delta_odd;
-    }
+    omega_minus = 1.0 / tau_minus;
+  }
+  const double source_plus = 1.0 - 0.5 * omega_plus;
+  const double source_minus = 1.0 - 0.5 * omega_minus;
+  f[0] += -omega_plus * rest_neq + source_plus * rest_source;
+  for (int k = 0; k < 4; ++k) {
+    const double delta_even = -omega_plus * even_neq[k] + source_plus * s_even[k];
+    const double delta_odd = -omega_minus * odd_neq[k] + source_minus * s_odd[k];
+    f[kFirst[k]] += delta_even + delta_odd;
+    f[kSecond[k]] += delta_even - delta_odd;
   }
   return {rho, ux, uy};
 }

@@ -440,10 +440,22 @@ std::vector<double> initial_fill_from_scene(const scene::Scene& scene, const Lat
   const double wave_amplitude = wave ? scene.fluid().surface_wave().amplitude() / units.dx : 0.0;
   const double wave_number =
       wave ? 2.0 * std::numbers::pi * units.dx / scene.fluid().surface_wave().wavelength() : 0.0;
+  // The lattice spans a whole number of cells, so its edges can lie up to half
+  // a cell from the domain's. A box edge on a domain edge means "up to the
+  // wall": it goes to the lattice's edge. Taken literally it left a sliver of
+  // air along the wall (0.8 of a column at the collapse scenes' right wall at
+  // 8 cells per diameter) whose collapse sent a wave of its own into the tank.
+  const double length = scene.domain().length() / units.dx;
+  const double height = scene.domain().height() / units.dx;
+  auto snap = [](double edge, double domain_edge, int lattice_edge) {
+    return std::abs(edge - domain_edge) < 0.5 ? static_cast<double>(lattice_edge) : edge;
+  };
   for (const auto& box : scene.fluid().water()) {
     // Box edges in cells; each cell gets the area it shares with the box.
-    const double x0 = box.x0() / units.dx, x1 = box.x1() / units.dx;
-    const double y0 = box.y0() / units.dx, box_top = box.y1() / units.dx;
+    const double x0 = snap(box.x0() / units.dx, length, nx);
+    const double x1 = snap(box.x1() / units.dx, length, nx);
+    const double y0 = box.y0() / units.dx;
+    const double box_top = snap(box.y1() / units.dx, height, ny);
     const int ix0 = std::max(0, static_cast<int>(std::floor(x0)));
     const int ix1 = std::min(nx, static_cast<int>(std::ceil(x1)));
     const int iy0 = std::max(0, static_cast<int>(std::floor(y0)));

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "fluid_model.h"
+#include "lbm_model.h"
 #include "test_lbm_support.h"
 
 namespace cosim::fluid {
@@ -130,6 +131,34 @@ TEST(LbmModel, FloatStorageRunsAndConservesMass) {
   std::printf("float mass drift after 1000 steps: %.3e\n",
               (d.total_mass - d.initial_mass) / d.initial_mass);
   EXPECT_LE(std::fabs(d.total_mass - d.initial_mass) / d.initial_mass, 1e-6);
+}
+
+// A water box that reaches the domain's edge fills the lattice up to the wall,
+// even where the domain is not a whole number of cells long (the lattice then
+// rounds it). The collapse scenes at 8 cells per diameter had 0.8 of their last
+// column filled, a sliver of air along the right wall whose collapse made a
+// wave of its own (docs/paper.md, "Right wall").
+TEST(LbmModel, WaterBoxToTheDomainEdgeFillsUpToTheWall) {
+  // 0.5 m at 20 cells per 0.1 m is 100 cells; 0.4985 m is 99.7, which the
+  // lattice rounds to 100, 0.3 of a cell past the domain's edge.
+  scene::Scene scene =
+      lbm_test::parse_scene(lbm_test::dam_break_scene_text("TRT", 20, "DOUBLE", 0.4985));
+  scene.mutable_fluid()->mutable_water(0)->set_x1(0.4985);
+  scene.mutable_fluid()->mutable_water(0)->set_y1(0.05);
+  const LatticeUnits units = derive_lattice_units(scene);
+  ASSERT_EQ(units.nx, 100);
+  const std::vector<double> fill = initial_fill_from_scene(scene, units);
+  for (int y = 0; y < units.ny; ++y) {
+    const double expected = y < 10 ? 1.0 : 0.0;
+    EXPECT_EQ(fill[static_cast<size_t>(y) * units.nx + units.nx - 1], expected) << "row " << y;
+    EXPECT_EQ(fill[static_cast<size_t>(y) * units.nx + units.nx - 2], expected) << "row " << y;
+  }
+  // A box edge inside the domain keeps its place: a box to x = 0.4925 m
+  // (98.5 cells) half fills column 98.
+  scene.mutable_fluid()->mutable_water(0)->set_x1(0.4925);
+  const std::vector<double> inner = initial_fill_from_scene(scene, units);
+  EXPECT_NEAR(inner[98], 0.5, 1e-9);
+  EXPECT_EQ(inner[99], 0.0);
 }
 
 TEST(LbmModel, ShallowWaterSceneDispatchesToTheOneDimensionalModel) {
