@@ -16,6 +16,10 @@ the section DOCS/paper/beyond.md. The groups, in the order they run:
   kappa      spl09 at three hydraulic-radius factors, at --kappa-resolution (at 5
              cells per diameter the kappa floor 0.5 and the two-cell gap leave
              kappa in [0.5, 0.504]);
+  viscosity  spl05 and spl09 at the scenes' resolution under the two viscosity
+             policies: the scenes' (water's viscosity, TRT with Smagorinsky) and a
+             raised viscosity (--raised-tau at the scenes' lattice, BGK, no
+             subgrid model), in a --short-length tank to --short-end-T;
   gauges     --gauge-samples in a tank --gauge-length h0 long to --gauge-end-T, with
              gauges at 1, 2, 4 and 8 h0 (the 1 and 8 h0 gauges are appended to the
              scenes' probes with --set outputs.probes[4]...: one past the end appends).
@@ -38,6 +42,8 @@ Options:
   --gauge-samples LIST, --gauge-length L, --gauge-end-T T   (default 09,05; 10 h0; 10)
   --kappa LIST, --kappa-resolution N, --kappa-length L, --kappa-end-T T
                        (default 0.5,0.6,0.69; 8 cells; 4 h0; T = 1.5)
+  --raised-tau TAU, --viscosity-resolution N, --viscosity-samples LIST
+                       (default 0.55; 8 cells; 05,09)
   --make-samples       regenerate the four further samples with grain_make_samples first
 """
 
@@ -62,7 +68,7 @@ H0 = 0.0412  # m, every collapse scene's fluid.h0
 GRAVITY = 9.81
 SAMPLES = ["05", "06", "07", "08", "09"]
 # In the order they run: the short runs first, the long gauge runs last.
-GROUPS = ["amplitude", "engines", "aspect", "gsd", "kappa", "gauges"]
+GROUPS = ["amplitude", "engines", "aspect", "gsd", "kappa", "viscosity", "gauges"]
 GAUGE_MEDIAN_POINTS = 5  # probes every 0.01 in T: a window of 0.05
 FRONT_WINDOW_T = 0.5  # the front jumps by a grain now and then: a window of several jumps
 COARSE_KAPPA = 0.5
@@ -98,6 +104,9 @@ def parse_args():
     p.add_argument("--kappa-length", type=float, default=4)
     p.add_argument("--kappa", default="0.5,0.6,0.69")
     p.add_argument("--kappa-resolution", type=float, default=8)
+    p.add_argument("--raised-tau", type=float, default=0.55)
+    p.add_argument("--viscosity-resolution", type=float, default=8)
+    p.add_argument("--viscosity-samples", default="05,09")
     p.add_argument("--make-samples", action="store_true")
     p.add_argument("--report-only", action="store_true",
                    help="run nothing: charts and report from the runs already in --out")
@@ -108,6 +117,9 @@ def parse_args():
             sys.exit(f"beyond: --only: unknown group {g} (choose among {','.join(GROUPS)})")
     a.kappa = [float(k) for k in a.kappa.split(",")]
     a.gauge_samples = [x.strip().replace("spl", "") for x in a.gauge_samples.split(",")]
+    a.viscosity_samples = [x.strip().replace("spl", "") for x in a.viscosity_samples.split(",")]
+    if not a.raised_tau > 0.5:
+        sys.exit(f"beyond: --raised-tau: {a.raised_tau:g} must exceed 1/2")
     return a
 
 
@@ -316,12 +328,28 @@ def run_group(a, group):
         sets = tank_sets(a.kappa_resolution, a.kappa_length, a.kappa_end_T)
         for k in a.kappa:
             one(f"spl09_kappa{k:g}", "spl09", sets + [f"coupling.hydraulic_radius_factor={k:g}"])
+    elif group == "viscosity":
+        sets = tank_sets(a.viscosity_resolution, a.short_length, a.short_end_T)
+        for s in a.viscosity_samples:
+            one(f"spl{s}_water", f"spl{s}", sets)
+            if f"spl{s}_water" not in results:
+                continue
+            nu = raised_viscosity(results[f"spl{s}_water"], a.raised_tau)
+            one(f"spl{s}_raised", f"spl{s}", sets + [f"fluid.kinematic_viscosity={nu:.6g}", "fluid.collision.op=BGK",
+                                                     "fluid.collision.smagorinsky=false"])
     elif group in ("aspect", "gsd"):
         sets = short
         for name, spec in FURTHER.items():
             if spec["group"] == group:
                 one(name, name, sets)
     return results
+
+
+def raised_viscosity(water_run, tau):
+    """Kinematic viscosity (m^2/s) that puts WATER_RUN's lattice (the same dx and dt,
+    from its summary.json) at relaxation time TAU: nu = (tau - 1/2) dx^2 / (3 dt)."""
+    lattice = water_run["summary"]["lattice"]
+    return (tau - 0.5) / 3.0 * lattice["dx_m"] ** 2 / lattice["dt_s"]
 
 
 def make_samples():
@@ -510,6 +538,54 @@ def chart_kappa(res, folder):
                 r.get("gauge2_crest"), r.get("gauge2_crest_T"), r.get("gauge1_trough"), r["froude"],
                 r["front_end_h0"], r["T_end"], r["status"]] for r in runs])
     return runs
+
+
+def chart_viscosity(res, folder):
+    """Profiles, the 2 h0 gauge and the pile's front under both viscosity policies."""
+    pairs = sorted({r["scene_name"] for r in res.values()})
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    for k, name in enumerate(pairs):
+        for policy, style in (("water", "-"), ("raised", "--")):
+            r = res.get(f"{name}_{policy}")
+            if r is None:
+                continue
+            tag = f"{name}, {policy} (tau = {r['summary']['lattice']['tau']:.4f})"
+            for T, shade in ((1, 0), (2, 1)):
+                path = os.path.join(r["out"], "profiles", f"surface_T{T:g}.csv")
+                if os.path.exists(path):
+                    q = read_csv(path)
+                    axes[0].plot([x / H0 for x in q["x"]], [h / H0 - 1 for h in q["h"]], style,
+                                 color=f"C{2 * k + shade}", lw=0.9, label=f"{tag}, T = {T:g}")
+            pr = r["probes"]
+            axes[1].plot(pr["T"], [h - 1 for h in running_median(pr["gauge2_H"], GAUGE_MEDIAN_POINTS)], style,
+                         color=f"C{2 * k}", lw=0.9, label=tag)
+            axes[2].plot(pr["T"], [x / H0 for x in pr["grains_front"]], style, color=f"C{2 * k}", lw=0.9, label=tag)
+    axes[0].set_xlim(0, 3)
+    axes[0].set_xlabel("x/h0")
+    axes[0].set_ylabel("h/h0 - 1")
+    axes[0].set_title("Free surface at T = 1 and 2")
+    axes[0].legend(fontsize=6)
+    axes[1].set_xlabel("T")
+    axes[1].set_ylabel("h/h0 - 1 at x = 2 h0")
+    axes[1].set_title("Gauge at 2 h0")
+    axes[1].legend(fontsize=7)
+    axes[2].set_xlabel("T")
+    axes[2].set_ylabel("pile front x/h0")
+    axes[2].set_title("Granular front")
+    axes[2].legend(fontsize=7)
+    save(fig, os.path.join(folder, "viscosity.png"))
+    rows = []
+    for label, r in sorted(res.items()):
+        e1, e2 = profile_extremes(r, 1), profile_extremes(r, 2)
+        lat = r["summary"]["lattice"]
+        rows.append([label, lat["tau"], (lat["tau"] - 0.5) / 3.0 * lat["dx_m"] ** 2 / lat["dt_s"],
+                     r.get("gauge1_crest"), r.get("gauge1_crest_T"), r.get("gauge2_crest"), r.get("gauge2_crest_T"),
+                     r.get("gauge1_trough"), e1[0] - e1[1], e2[0] - e2[1], r["froude"], r["froude_mean"],
+                     r["front_end_h0"], r["T_end"], r["status"]])
+    write_csv(os.path.join(folder, "viscosity.csv"),
+              ["run", "tau", "nu_m2_s", "crest_1h0", "crest_1h0_T", "crest_2h0", "crest_2h0_T", "trough_1h0",
+               "range_T1", "range_T2", "froude", "froude_mean", "front_end_h0", "T_end", "status"], rows)
+    return rows
 
 
 def chart_further(res, reference, folder, group):
@@ -773,8 +849,40 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
         at_end_note(results[group])
         w(NOTES.get(group, ""))
 
+    if "viscosity" in results:
+        rows = results["viscosity_rows"]
+        w("## 6. The viscosity policy: water's viscosity with TRT and Smagorinsky, or a raised viscosity\n")
+        w(f"spl{' and spl'.join(a.viscosity_samples)} at the scenes' own **{a.viscosity_resolution:g} cells per "
+          f"diameter** (kappa at its default), in a {a.short_length:g} h0 tank to T = {a.short_end_T:g}, under "
+          "the two policies a lattice Boltzmann study of lab-scale water can take: *water*, the scenes' policy "
+          "(nu = 1e-6 m^2/s, tau a few thousandths above 1/2, TRT with the Smagorinsky model, constant 0.2), and "
+          f"*raised*, the same lattice and time step at tau = {a.raised_tau:g} (`--set fluid.kinematic_viscosity=NU "
+          "fluid.collision.op=BGK fluid.collision.smagorinsky=false`), the classic way to keep BGK stable, which "
+          "makes the fluid about 18 times as viscous as water.\n")
+        w(NOTES.get("viscosity_setup", ""))
+        w("![viscosity](beyond/viscosity.png)\n")
+        run_table(results["viscosity"], "viscosity")
+        w("| run | tau | nu (m^2/s) | crest 1 h0 (T) | crest 2 h0 (T) | trough 1 h0 | max - min of h/h0, "
+          "x <= 2 h0, T = 1 | the same, T = 2 | Fr: peak, mean (T < 2) | front at the end (x/h0) |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            w(f"| {r[0]} | {r[1]:.4f} | {r[2]:.3g} | {f4(r[3])} ({f2(r[4])}) | {f4(r[5])} ({f2(r[6])}) | "
+              f"{f4(r[7])} | {r[8]:.4f} | {r[9]:.4f} | {r[10]:.3f}, {r[11]:.3f} | {r[12]:.3f} |")
+        by = {r[0]: r for r in rows}
+        changes = []
+        for s in a.viscosity_samples:
+            wr, rr = by.get(f"spl{s}_water"), by.get(f"spl{s}_raised")
+            if wr and rr:
+                def pct(i):
+                    return f"{100 * (rr[i] / wr[i] - 1):+.0f} %" if wr[i] else "-"
+                changes.append(f"spl{s}: crest at 1 h0 {pct(3)}, at 2 h0 {pct(5)}, max - min at T = 1 {pct(8)} "
+                               f"and T = 2 {pct(9)}, mean front speed {pct(11)}, front at the end {pct(12)}")
+        if changes:
+            w("\nRaised against water: " + "; ".join(changes) + ".\n")
+        w(NOTES.get("viscosity", ""))
+
     w("## Resolution\n")
-    w(f"Everything above except section 4 is at {a.resolution:g} cells per mean diameter with kappa = "
+    w(f"Everything above except sections 4 and 6 is at {a.resolution:g} cells per mean diameter with kappa = "
       f"{COARSE_KAPPA:g}. docs/paper.md (issue 8's main report) found the wave amplitude max - min of h/h0 at "
       "T = 0.5 and 1 to differ by 1 to 16 % between 6 and 8 cells per diameter; 5 cells is coarser still, and "
       "its kappa is lower (0.5 against 0.69 at 8 cells), which section 4 shows to matter by itself.\n")
@@ -943,6 +1051,8 @@ def main():
         results["engines_rows"] = chart_engines(results["engines"], results.get("amplitude", {}), folder)
     if "kappa" in results:
         results["kappa_runs"] = chart_kappa(results["kappa"], folder)
+    if "viscosity" in results:
+        results["viscosity_rows"] = chart_viscosity(results["viscosity"], folder)
     reference = results.get("amplitude", {}).get("spl07_dem")
     for group in ("aspect", "gsd"):
         if group in results:

@@ -368,6 +368,52 @@ def kv_table(d, keys=None):
     return "\n".join(lines)
 
 
+def write_viscosity_policy(w, docs):
+    """The viscosity-policy comparison (scripts/beyond_paper.py --only viscosity):
+    its table, read from docs/paper/beyond/viscosity.csv when that exists."""
+    w("## Viscosity policy\n")
+    w("Water at this scale puts tau within 0.003 of 1/2 at 8 cells per diameter. The scenes keep water's "
+      "viscosity (nu = 1e-6 m^2/s) and make it stable with TRT and the Smagorinsky model (constant 0.2), so "
+      "that the grains settle and the pores drain at the right Reynolds number. The other policy, raising the "
+      "viscosity until BGK alone is stable (tau = 0.55 on the same lattice: nu about 18 times water's), is "
+      "cheaper to trust numerically but makes a different fluid.")
+    path = os.path.join(docs, "paper", "beyond", "viscosity.csv")
+    if not os.path.exists(path):
+        w("The comparison of the two is made by `scripts/cosim paper --beyond --only viscosity` "
+          "([paper/beyond.md](paper/beyond.md), section 6); it has not been run into this checkout.\n")
+        return
+    with open(path) as f:
+        rows = {r["run"]: r for r in csv.DictReader(f)}
+    w("How the wave changes between the two, from `scripts/cosim paper --beyond --only viscosity` "
+      "([paper/beyond.md](paper/beyond.md), section 6: a 5 h0 tank to T = 3.5, at 8 cells per diameter):\n")
+    w("| run | tau | nu (m^2/s) | crest at 1 h0 | crest at 2 h0 | max - min of h/h0 (x <= 2 h0), T = 1 | "
+      "the same, T = 2 | mean front Froude number (T < 2) | front at the end (x/h0) |")
+    w("|---|---|---|---|---|---|---|---|---|")
+
+    def num(r, k):
+        try:
+            return float(r[k])
+        except (KeyError, ValueError):
+            return float("nan")
+    for name in sorted(rows):
+        r = rows[name]
+        w(f"| {name} | {num(r, 'tau'):.4f} | {num(r, 'nu_m2_s'):.3g} | {num(r, 'crest_1h0'):+.4f} | "
+          f"{num(r, 'crest_2h0'):+.4f} | {num(r, 'range_T1'):.4f} | {num(r, 'range_T2'):.4f} | "
+          f"{num(r, 'froude_mean'):.3f} | {num(r, 'front_end_h0'):.3f} |")
+    changes = []
+    for name in sorted(rows):
+        if name.endswith("_water") and name[:-6] + "_raised" in rows:
+            wr, rr = rows[name], rows[name[:-6] + "_raised"]
+            parts = []
+            for key, label in (("crest_1h0", "crest at 1 h0"), ("crest_2h0", "crest at 2 h0"),
+                               ("range_T1", "max - min at T = 1"), ("froude_mean", "mean front speed")):
+                if num(wr, key):
+                    parts.append(f"{label} {100 * (num(rr, key) / num(wr, key) - 1):+.0f} %")
+            changes.append(f"{name[:-6]}: " + ", ".join(parts))
+    if changes:
+        w("\nRaised viscosity against water's: " + "; ".join(changes) + ".\n")
+
+
 def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     L = []
     w = L.append
@@ -526,6 +572,7 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
       "cannot be compared number for number, and the paper gives none in a table.")
     w("- The paper gives no grain or fluid properties; ours are glass discs (2500 kg/m^3, d = 0.8-1.2 mm) in water "
       "(nu = 1e-6 m^2/s) with TRT and Smagorinsky (constant 0.2) at the physical viscosity (scenes/collapse/*.pbtxt).\n")
+    write_viscosity_policy(w, a.docs)
 
     if a.compare:
         w("## Resolution comparison\n")
@@ -548,19 +595,25 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
         w("")
 
     w("## Right wall\n")
-    w("The free-slip right wall at x = 8 h0 makes a disturbance of its own before the collapse's wave reaches it "
-      "(right-most profile cell, h/h0):\n")
+    w("The free-slip right wall at x = 8 h0, seen by the right-most profile cell (h/h0). The collapse's wave "
+      "travels at about sqrt(g h0), one h0 per unit of T, so over this window any change there is the tank's own:\n")
     w("| sample | " + " | ".join(f"T = {fmt_T(T)}" for T in [0] + later) + " |")
     w("|---|" + "---|" * (1 + len(later)))
+    worst = 0.0
     for sname in a.samples:
         vals = []
         for T in [0] + later:
             prof = read_profile(runs[sname]["out"], T)
+            if prof:
+                worst = max(worst, abs(prof[1][-1] / h0 - 1))
             vals.append(f"{prof[1][-1] / h0:.4f}" if prof else "-")
         w(f"| spl{sname} | " + " | ".join(vals) + " |")
-    w("\nIt travels left at about sqrt(g h0), one h0 per unit of T, and so enters the window x <= 6 h0 near "
-      "T = 2: the extremes at T >= 2 may include it. A fault of the free-surface LBM at a free-slip wall "
-      "(to be looked at in the fluid engine; not changed here).\n")
+    w(f"\nLargest departure from h0: {worst:.1e} h0. Earlier reports had 0.8000 at T = 0 and 0.9993 at "
+      "T = 0.08 here, and a disturbance travelling left at about sqrt(g h0) into the window from T = 2. It was "
+      "not the wall: the tank is 2636.8 cells long at 8 cells per diameter, the lattice rounds it to 2637, and "
+      "the water box, which ends at the domain's edge, filled only 0.8 of the last column. That sliver of air "
+      "collapsed. A box edge on a domain edge now goes to the lattice's edge "
+      "(fluid_service/engine/lbm_model.cpp, tests/fluid/test_lbm_model.cpp).\n")
 
     w("## Resolution\n")
     w(f"This report was made at {a.resolution:g} cells per mean diameter. The hydraulic-radius factor kappa and the "
