@@ -654,12 +654,10 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
     w(f"Written by `{cmd}` (scripts/beyond_paper.py{how}) from runs through the real services "
       f"(`scripts/cosim run`, not `--in-process`), in `{os.path.relpath(a.out, ROOT)}`. Charts and the CSV files "
       "behind them: `docs/paper/beyond/`.\n")
-    w(f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes use 8; the hydraulic-radius "
+    w(f"**Resolution: {a.resolution:g} cells per mean grain diameter** (the scenes use 8; the hydraulic-radius and viscosity "
       f"runs use {a.kappa_resolution:g}, see below). At 5 cells the default kappa is the floor, 0.5, against "
-      "0.69 at 8 cells. These are not converged numbers: docs/paper.md found the wave amplitudes at 6 and 8 "
-      "cells per diameter 1 to 16 % apart (max - min of h/h0 at T = 0.5 and 1), and 5 cells is coarser "
-      "still (the paper-resolution comparison is in *Resolution* below). Trends between runs at one "
-      "resolution are what these charts show.\n")
+      "0.69 at 8 cells. These are not converged numbers: *Resolution* below compares spl09 at 5 and 8 cells "
+      "per diameter. Trends between runs at one resolution are what these charts show.\n")
     w("Definitions:\n")
     w("- **Leading-wave amplitude** A(x) = max over the run of h/h0 - 1 at the gauge at x (the probes are written "
       f"every 0.01 in T), after a running median over {GAUGE_MEDIAN_POINTS} probe rows: a gauge reads the surface "
@@ -883,9 +881,10 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
 
     w("## Resolution\n")
     w(f"Everything above except sections 4 and 6 is at {a.resolution:g} cells per mean diameter with kappa = "
-      f"{COARSE_KAPPA:g}. docs/paper.md (issue 8's main report) found the wave amplitude max - min of h/h0 at "
-      "T = 0.5 and 1 to differ by 1 to 16 % between 6 and 8 cells per diameter; 5 cells is coarser still, and "
-      "its kappa is lower (0.5 against 0.69 at 8 cells), which section 4 shows to matter by itself.\n")
+      f"{COARSE_KAPPA:g}. An earlier main report (docs/paper.md at commit a0ba789, Smagorinsky constant 0.1) "
+      "found the wave amplitude max - min of h/h0 at T = 0.5 and 1 to differ by 1 to 16 % between 6 and 8 "
+      "cells per diameter; 5 cells is coarser still, and its kappa is lower (0.5 against 0.69 at 8 cells), "
+      "which section 4 shows to matter by itself.\n")
     coarse = results.get("amplitude", {}).get("spl09_dem")
     fine = [r for r in results.get("kappa_runs", []) if abs(r["kappa"] - 0.69) < 1e-9]
     if coarse and fine:
@@ -920,8 +919,8 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
     w("## Cost\n")
     all_runs = [r for g in GROUPS for r in results.get(g, {}).values()]
     w(f"All the runs above: {sum(r['cpu_s'] for r in all_runs) / 60:.1f} CPU-minutes and "
-      f"{sum(r['wall_s'] for r in all_runs) / 60:.1f} minutes of wall time ({len(all_runs)} runs, one at a time, "
-      "on the shared 2-core machine under a load of 5 to 12; the CPU time is the launcher's and its services'). "
+      f"{sum(r['wall_s'] for r in all_runs) / 60:.1f} minutes of wall time ({len(all_runs)} runs, "
+      "on the shared 2-core machine, up to three at a time; the CPU time is the launcher's and its services'). "
       + ("" if a.report_only else f"This invocation ran {total_cpu / 60:.1f} CPU-minutes in "
          f"{total_wall / 60:.1f} minutes. ")
       + "Every run's own figures are in its run table.\n")
@@ -943,35 +942,37 @@ NOTES = {
         "would need 12.5 cells per diameter, about 4 times the cost of 8 cells per unit of T, over this budget. "
         "So the brief's 0.6 / 0.69 / 0.8 became 0.5 / 0.6 / 0.69.\n"),
     "amplitude": (
-        "Reading: the crest that reaches 2 h0 grows steadily with the column height, as the paper's Figure 6 says "
-        "of the extremes; at 1 h0 the crest is set while the column is still collapsing (T = 1 to 1.8) and the "
-        "order of the three middle samples is within the gauge's noise (about half a cell, 0.0025 h0). The front's "
-        "Froude number is small (0.2 to 0.25 on the mean, 0.33 to 0.47 at the peak) and varies much less than the "
-        "wave (a factor 1.2 to 1.4 against 3.7): in this range of hc/h0 the wave follows the volume and height of "
-        "the column that slumps more than the speed of its front. The peak Fr is set by the moments when a grain "
-        "joins the front of the pile (its steps), so it does not order the samples; the mean over T < 2 does, "
-        "loosely.\n"),
+        "Reading: the leading wave grows steadily with the column height at both gauges, as the paper's "
+        "Figure 6 says of the extremes: at 2 h0 by a factor 2.7 from spl05 to spl09 (0.0080 to 0.0212 h0), at "
+        "1 h0 by a factor 5.2 (0.0045 to 0.0235), where the crest is set while the column is still collapsing "
+        "(T = 1 to 2). The front's Froude number is small (0.20 to 0.24 on the mean over T < 2, 0.31 to 0.50 at "
+        "the peak) and varies much less than the wave (a factor 1.2 on the mean against 2.7 to 5.2): in this "
+        "range of hc/h0 the wave follows the height and volume of the column that slumps more than the speed of "
+        "its front. The mean Fr orders the samples exactly as hc/h0 does; the peak Fr, set by the moments when "
+        "a grain joins the pile's front (its steps), does not (spl08 peaks highest).\n"),
     "engines": (
-        "Reading: both engines give a wave that grows with hc/h0 and agree at the two ends (spl05, spl09) within "
-        "20 %; in between Box2D's crest at 2 h0 is 16 to 36 % lower. Box2D's front runs 6 to 26 % slower (mean Fr) "
-        "and ends 3 to 29 % shorter. A likely reason, not tested here: Box2D's contacts are rigid, with Coulomb "
-        "friction from the first contact (no spring-dashpot, no regularised creep at about force/beta), so its "
-        "column keeps more of its shape. The differences between engines are of the "
-        "size of the differences between neighbouring samples: at 5 cells per diameter the engine choice matters "
-        "as much as a tenth of hc/h0.\n"),
+        "Reading: both engines give a wave that grows with hc/h0 at 2 h0, and agree there within 12 % sample by "
+        "sample (Box2D over DEM 0.89 to 1.12, no sign that one engine is higher). Near the column (1 h0) they "
+        "differ more for the short columns (Box2D 1.4 to 1.6 times the DEM's 0.0045 and 0.0070, one to two "
+        "cells of difference) and agree within 10 % for the three tall ones. Box2D's front runs 8 to 27 % "
+        "slower (mean Fr) and ends 4 to 12 % shorter. A likely reason, not tested here: Box2D's contacts are "
+        "rigid, with Coulomb friction from the first contact (no spring-dashpot, no regularised creep at about "
+        "force/beta), so its column keeps more of its shape; the wave at 2 h0 hardly notices. At 5 cells per "
+        "diameter the engine choice moves A(2 h0) by about as much as the resolution does (see *Resolution*).\n"),
     "aspect_setup": (
         "The same 316 grains as spl07 (the same diameters), compacted in columns 17.03 mm and 8.57 mm wide "
         "(`grain_make_samples --name spl07_a1 --count 316 --aspect 1 --seed 20070103`, and `--aspect 4`): aspect "
         "ratios a = hc/L of 1.00, 2.94 (spl07) and 4.01. The grain volume is the same, so hc/h0 changes with a "
         "(0.41, 0.71, 0.83): this series is at a fixed volume, not at a fixed height.\n"),
     "aspect": (
-        "Reading: at a fixed grain volume a squat column (a = 1) makes a wave at 2 h0 of at least 0.57 times "
-        "spl07's (its crest reaches 2 h0 only as the run ends) "
-        "and a trough above itself a third as deep; from a = 2.9 to 4 the crest at 2 h0 no longer grows (0.0141 to "
-        "0.0144, within the gauge's noise) while the trough keeps deepening (0.025 to 0.033 h0). A taller, narrower "
-        "column falls from higher and empties the water above it more, but its front runs no faster (the front "
-        "at the end is shortest for a = 4). The paper's own five samples change height at a fixed width, so they "
-        "change volume and aspect ratio together; this series separates the two partly.\n"),
+        "Reading: at a fixed grain volume the squat column (a = 1) makes half spl07's wave at 2 h0 (0.0078 "
+        "against 0.0155) and half its trough above the column (-0.011 against -0.023). From a = 2.9 to 4 the "
+        "trough keeps deepening (-0.023 to -0.025) but the crest at 2 h0 falls by 17 % (0.0155 to 0.0128) and "
+        "arrives later (T = 2.65 against 2.03): the taller, narrower column falls from higher and empties more "
+        "water above itself, but its front runs no faster (peak Fr 0.39 against 0.43) and the wave it sends is "
+        "lower. So the wave peaks at an intermediate aspect ratio near spl07's, not at the tallest column. The "
+        "paper's own five samples change height at a fixed width, so they change volume and aspect ratio "
+        "together; this series separates the two partly.\n"),
     "gsd_setup": (
         "Two columns of spl07's width and height (hc = 29.30 and 29.31 mm against 29.37) with diameters on the same "
         "[0.8, 1.2] mm, from beta(a = b = 8) (narrow, nearly one size; sd/mean by area 0.048) and beta(a = b = 0.5) "
@@ -981,10 +982,23 @@ NOTES = {
         "kappa = 0.5.\n"),
     "gsd": (
         "Reading: the nearly single-sized column packs denser (0.849 against 0.825: in 2D, equal discs order "
-        "into a lattice) and collapses more slowly (peak Fr 0.34 against 0.47; front 1.09 h0 against 1.11 at the "
-        "end), and its wave at 2 h0 is about 20 % lower (0.0114 against 0.0141), its trough 20 % shallower. "
-        "Widening the distribution beyond spl07's changes nothing that the gauges can tell (0.0142 against "
-        "0.0141). So the spread matters below spl07's, through the packing.\n"),
+        "into a lattice) and collapses more slowly (peak Fr 0.33 against 0.43; front 1.05 h0 against 1.09 at "
+        "the end), yet its wave at 2 h0 and its trough are spl07's within 4 % (0.0158 against 0.0155; -0.024 "
+        "against -0.023). The wide distribution's crest is 12 % lower (0.0136) and comes later (T = 2.8 against "
+        "2.0). Both differences are at the level this section can resolve (about 10 %, see *Resolution*): over "
+        "this range of spreads the grain-size distribution changes how fast the column spreads more than the "
+        "wave it makes.\n"),
+    "viscosity": (
+        "Reading: the raised viscosity makes a different flow, not a smoother copy of the same one. The pile's "
+        "front runs a third to a half slower (mean Fr over T < 2: 0.11 against 0.16 for spl05, 0.12 against "
+        "0.24 for spl09) and ends 27 to 33 % shorter at T = 3.5, since every grain settles and every pore "
+        "drains against 18 times the viscosity (the grains' Reynolds number falls by more than an order of "
+        "magnitude). The wave it makes at 2 h0 is 35 % (spl09) and 51 % (spl05) lower, and the trough above the column "
+        "a quarter to a half shallower; the shapes of the profiles and of the gauge's record stay alike "
+        "(chart). The growth of the wave with the column's height survives the raised viscosity. The "
+        "raised runs cost a third of the CPU (BGK without the subgrid model, and a slower, smaller "
+        "disturbance). The scenes keep water's viscosity: a raised one would shift every amplitude in this "
+        "report by a third or more.\n"),
     "kappa": (
         "Reading: kappa changes the water depth near the column (max - min over x <= 2 h0, made mostly of the "
         "trough above the column) by about 15 % at T = 1 and 5 % at T = 1.5, but the crest at 1 h0 by under 2 %: "
@@ -1017,12 +1031,11 @@ NOTES = {
         "pile's front passes it (T of about 3.5): its later readings in the long runs (spl09: -0.053 at T = 4.1, "
         "+0.063 at T = 5.9) are of water over moving grains, not of a free wave.\n"),
     "gauges_setup": (
-        "The tank is 10 h0 long rather than 16 (cost: a run of 16 h0 to T = 10 would take about 7.5 CPU-minutes "
-        "and 15 to 20 minutes of wall time on the loaded machine): the 8 h0 gauge stands 2 h0 from the right wall. "
-        "The wave's own reflection is back at 8 h0 only after T of about 12 (it travels about 1 h0 per unit of T), "
-        "but the free-slip wall's own small disturbance (docs/paper.md, *Right wall*) reaches the 8 h0 gauge from "
-        "about T = 2. Of the five samples, only the two extremes were run to T = 10 (the CPU budget of the brief: "
-        "the other three would take about 12 CPU-minutes more).\n"),
+        "The tank is 10 h0 long rather than 16 (a run of 10 h0 to T = 10 at 5 cells per diameter takes about "
+        "10 CPU-minutes; 16 h0 would take about 16): the 8 h0 gauge stands 2 h0 from the right wall. The wave "
+        "travels at about 1 h0 per unit of T, so its reflection from the wall is back at 8 h0 only after T of "
+        "about 12, past the end of the runs. At 5 cells per diameter the 10 h0 tank is a whole number of cells "
+        "(2060), so the water reaches the wall with no sliver of air (docs/paper.md, *Right wall*).\n"),
 }
 
 

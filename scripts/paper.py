@@ -18,8 +18,8 @@ Options:
   --docs DIR       where paper/ and paper.md go (default docs/)
   --reuse          keep a run whose summary.json says completed with the same settings
   --set path=value an extra override for every collapse scene (repeatable)
-  --window X       the extremes of h/h0 are taken over x <= X h0 (default 6; the right wall
-                   makes a disturbance of its own, see docs/paper.md)
+  --window X       the extremes of h/h0 are taken over x <= X h0 (default 6: the part of
+                   the tank the wave reaches by T = 4)
   --compare DIR    the run folders of another `paper` run (say at another resolution): the
                    report sets its wave amplitudes beside these
   --check          exit 1 when a check of the issue fails (wave amplitude grows with the
@@ -50,10 +50,10 @@ ALL_SAMPLES = ["05", "06", "07", "08", "09"]
 # The times the collapse scenes write profiles and snapshots at.
 SCENE_TIMES = [0, 0.04, 0.08, 0.5, 1, 2, 4]
 DAM_TIMES = [0, 0.88, 1.57]
-# The extremes of h/h0 are taken over x <= X_WINDOW h0: the free-slip right wall
-# (at 8 h0) starts a small disturbance of its own (about 1% of h0 at T = 0.5,
-# before the collapse's wave arrives; docs/paper.md), which would otherwise be
-# the minimum.
+# The extremes of h/h0 are taken over x <= X_WINDOW h0, the part of the 8 h0
+# tank the wave reaches by T = 4 (it travels about 1 h0 per unit of T). The
+# window once also kept out a disturbance from the right wall, which was an
+# artefact of the initial fill (docs/paper.md, "Right wall"; fixed).
 X_WINDOW = 6.0
 # Figure 5 shows the left part of the tank (the snapshots span 8 h0).
 SNAPSHOT_CROP = 2.0 / 8.0
@@ -488,8 +488,8 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0):
     for T in later:
         w(f"![h/h0 at T = {fmt_T(T)}](paper/fig6_left_T{fmt_T(T)}.png)\n")
     w("![min and max of h/h0 against hc/h0](paper/fig6_right.png)\n")
-    w(f"Table behind Figure 6 (extremes over x <= {X_WINDOW:g} h0, x from the left wall; the right wall's own "
-      "disturbance is left out, see *Right wall* below):\n")
+    w(f"Table behind Figure 6 (extremes over x <= {X_WINDOW:g} h0, x from the left wall: the part of the tank "
+      "the wave reaches by T = 4):\n")
     w("| T | sample | hc/h0 | max h/h0 | x_max/h0 | min h/h0 | x_min/h0 | amplitude max-min |")
     w("|---|---|---|---|---|---|---|---|")
     for T in later:
