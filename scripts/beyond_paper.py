@@ -1001,17 +1001,19 @@ NOTES = {
         "report by a third or more.\n"),
     "kappa": (
         "Reading: kappa changes the water depth near the column (max - min over x <= 2 h0, made mostly of the "
-        "trough above the column) by about 15 % at T = 1 and 5 % at T = 1.5, but the crest at 1 h0 by under 2 %: "
-        "with a larger kappa each grain displaces more water (pi (kappa r)^2 of its pi r^2) and the pores "
-        "narrow, and the trough above the collapsing column deepens; the leading wave hardly notices. At 5 cells per diameter the runs "
-        "above are at kappa = 0.5, so near the column their troughs are probably about 15 % shallower than the "
-        "8-cell default would give, for kappa alone.\n"),
+        "trough above the column) steadily, by 14 % from 0.5 to 0.69 at both T = 1 and T = 1.5 (8 % from 0.6), "
+        "but the crest at 1 h0 by under 7 % and not in order (0.0206, 0.0201, 0.0215: within half a cell). "
+        "With a larger kappa each grain displaces more water (pi (kappa r)^2 of its pi r^2) and the pores "
+        "narrow, and the trough above the collapsing column deepens; the leading wave hardly notices. At 5 "
+        "cells per diameter the runs of sections 1 to 3 and 5 are at kappa = 0.5, so near the column their "
+        "troughs are probably about 14 % shallower than the 8-cell default would give, for kappa alone.\n"),
     "resolution": (
-        "So at 5 against 8 cells per diameter (each at its default kappa) spl09's crest at 1 h0 differs by about "
-        "5 % and the depth range near the column by about 14 %, the same size as the kappa effect above and as "
-        "docs/paper.md's 6 against 8 cells spread (1 to 16 %). Differences between runs of under about 10 % "
-        "(or under half a cell, 0.0025 h0) in this section are within what the resolution, kappa and the gauge's "
-        "reading can move.\n"),
+        "So at 5 against 8 cells per diameter (each at its default kappa) spl09's crest at 1 h0 differs by "
+        "11 %, the depth range near the column by 4 % and the pile's front by 3 %: less than the kappa effect "
+        "at one resolution (14 %); how much of it is the coarser discs and how much the lower kappa is not "
+        "separated here. "
+        "Differences between runs of under about 10 % (or under half a cell, 0.0025 h0) in this section are "
+        "within what the resolution, kappa and the gauge's reading can move.\n"),
     "gauges": (
         "Reading. spl09: its crest passes 2 h0 at T = 2.6 (+0.021 h0) and 4 h0 at T = 4.7 (+0.017): it travels "
         "at about 0.93 sqrt(g h0), as a long wave should, and loses a fifth of its height over 2 h0; a trough "
