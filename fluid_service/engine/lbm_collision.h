@@ -47,8 +47,12 @@ struct CellMoments {
 // direction by direction did the same arithmetic twice; the bulk kernel is
 // bound by the work per cell as much as by memory (docs/models.md). BGK is
 // the pair form with omega- = omega+.
+// Always inlined: called out of line, the bulk kernel's loop cannot be
+// vectorised (with the Smagorinsky model GCC judged it too large to inline,
+// and the dam break ran at half speed).
 template <CollisionKind Op, bool Smagorinsky>
-inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p) {
+[[gnu::always_inline]] inline CellMoments collide(double (&f)[d2q9::kQ],
+                                                  const RelaxationParameters& p) {
   using namespace d2q9;
   const double delta_rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
   const double rho = 1.0 + delta_rho;
@@ -62,30 +66,38 @@ inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p)
   const double uu15 = 1.5 * (ux * ux + uy * uy);
   const double uf = ux * force_x + uy * force_y;
 
-  // Pairs k = (1,3), (2,4), (5,7), (6,8): c = (1,0), (0,1), (1,1), (-1,1).
-  constexpr int kFirst[4] = {1, 2, 5, 6};
-  constexpr int kSecond[4] = {3, 4, 7, 8};
-  constexpr double kPairWeight[4] = {1.0 / 9, 1.0 / 9, 1.0 / 36, 1.0 / 36};
-  const double cu[4] = {ux, uy, ux + uy, uy - ux};
-  const double cf[4] = {force_x, force_y, force_x + force_y, force_y - force_x};
-  double even_neq[4], odd_neq[4], s_even[4], s_odd[4];
-  for (int k = 0; k < 4; ++k) {
-    const double w = kPairWeight[k];
-    const double fi = f[kFirst[k]], fo = f[kSecond[k]];
-    even_neq[k] = 0.5 * (fi + fo) - w * (delta_rho + rho * (4.5 * cu[k] * cu[k] - uu15));
-    odd_neq[k] = 0.5 * (fi - fo) - 3.0 * w * rho * cu[k];
-    s_even[k] = w * (9.0 * cu[k] * cf[k] - 3.0 * uf);
-    s_odd[k] = 3.0 * w * cf[k];
-  }
+  // Pairs (1,3), (2,4), (5,7), (6,8), with c = (1,0), (0,1), (1,1), (-1,1).
+  // Written out pair by pair in scalars: as a loop over index tables, the
+  // single-cell (interface) collision was vectorised across the four pairs
+  // with gathers and scatters and ran four times slower.
+  const double cu2 = ux + uy, cu3 = uy - ux;
+  const double cf2 = force_x + force_y, cf3 = force_y - force_x;
+  constexpr double kW1 = 1.0 / 9, kW2 = 1.0 / 36;
+  const double even0 = 0.5 * (f[1] + f[3]) - kW1 * (delta_rho + rho * (4.5 * ux * ux - uu15));
+  const double even1 = 0.5 * (f[2] + f[4]) - kW1 * (delta_rho + rho * (4.5 * uy * uy - uu15));
+  const double even2 = 0.5 * (f[5] + f[7]) - kW2 * (delta_rho + rho * (4.5 * cu2 * cu2 - uu15));
+  const double even3 = 0.5 * (f[6] + f[8]) - kW2 * (delta_rho + rho * (4.5 * cu3 * cu3 - uu15));
+  const double odd0 = 0.5 * (f[1] - f[3]) - 3.0 * kW1 * rho * ux;
+  const double odd1 = 0.5 * (f[2] - f[4]) - 3.0 * kW1 * rho * uy;
+  const double odd2 = 0.5 * (f[5] - f[7]) - 3.0 * kW2 * rho * cu2;
+  const double odd3 = 0.5 * (f[6] - f[8]) - 3.0 * kW2 * rho * cu3;
+  const double s_even0 = kW1 * (9.0 * ux * force_x - 3.0 * uf);
+  const double s_even1 = kW1 * (9.0 * uy * force_y - 3.0 * uf);
+  const double s_even2 = kW2 * (9.0 * cu2 * cf2 - 3.0 * uf);
+  const double s_even3 = kW2 * (9.0 * cu3 * cf3 - 3.0 * uf);
+  const double s_odd0 = 3.0 * kW1 * force_x;
+  const double s_odd1 = 3.0 * kW1 * force_y;
+  const double s_odd2 = 3.0 * kW2 * cf2;
+  const double s_odd3 = 3.0 * kW2 * cf3;
   const double rest_neq = f[0] - kWeight[0] * (delta_rho - rho * uu15);
   const double rest_source = -3.0 * kWeight[0] * uf;
 
   double tau = p.tau;
   if constexpr (Smagorinsky) {
     // Pi = sum c c (f - feq): only the even parts carry it, twice per pair.
-    const double pxx = 2.0 * (even_neq[0] + even_neq[2] + even_neq[3]);
-    const double pyy = 2.0 * (even_neq[1] + even_neq[2] + even_neq[3]);
-    const double pxy = 2.0 * (even_neq[2] - even_neq[3]);
+    const double pxx = 2.0 * (even0 + even2 + even3);
+    const double pyy = 2.0 * (even1 + even2 + even3);
+    const double pxy = 2.0 * (even2 - even3);
     const double pi_norm = std::sqrt(pxx * pxx + pyy * pyy + 2.0 * pxy * pxy);
     tau =
         0.5 *
@@ -104,12 +116,22 @@ inline CellMoments collide(double (&f)[d2q9::kQ], const RelaxationParameters& p)
   const double source_plus = 1.0 - 0.5 * omega_plus;
   const double source_minus = 1.0 - 0.5 * omega_minus;
   f[0] += -omega_plus * rest_neq + source_plus * rest_source;
-  for (int k = 0; k < 4; ++k) {
-    const double delta_even = -omega_plus * even_neq[k] + source_plus * s_even[k];
-    const double delta_odd = -omega_minus * odd_neq[k] + source_minus * s_odd[k];
-    f[kFirst[k]] += delta_even + delta_odd;
-    f[kSecond[k]] += delta_even - delta_odd;
-  }
+  const double de0 = -omega_plus * even0 + source_plus * s_even0;
+  const double de1 = -omega_plus * even1 + source_plus * s_even1;
+  const double de2 = -omega_plus * even2 + source_plus * s_even2;
+  const double de3 = -omega_plus * even3 + source_plus * s_even3;
+  const double do0 = -omega_minus * odd0 + source_minus * s_odd0;
+  const double do1 = -omega_minus * odd1 + source_minus * s_odd1;
+  const double do2 = -omega_minus * odd2 + source_minus * s_odd2;
+  const double do3 = -omega_minus * odd3 + source_minus * s_odd3;
+  f[1] += de0 + do0;
+  f[3] += de0 - do0;
+  f[2] += de1 + do1;
+  f[4] += de1 - do1;
+  f[5] += de2 + do2;
+  f[7] += de2 - do2;
+  f[6] += de3 + do3;
+  f[8] += de3 - do3;
   return {rho, ux, uy};
 }
 
