@@ -39,7 +39,7 @@ Options:
   --only LIST          groups, e.g. amplitude,engines (default all)
   --resolution N       cells per mean diameter (default 5)
   --short-length L, --short-end-T T   the short tank (default 5 h0, T = 3.5)
-  --gauge-samples LIST, --gauge-length L, --gauge-end-T T   (default 09,05; 10 h0; 10)
+  --gauge-samples LIST, --gauge-length L, --gauge-end-T T   (default all five; 10 h0; 10)
   --kappa LIST, --kappa-resolution N, --kappa-length L, --kappa-end-T T
                        (default 0.5,0.6,0.69; 8 cells; 4 h0; T = 1.5)
   --raised-tau TAU, --viscosity-resolution N, --viscosity-samples LIST
@@ -97,7 +97,7 @@ def parse_args():
     p.add_argument("--resolution", type=float, default=5)
     p.add_argument("--gauge-end-T", type=float, default=10)
     p.add_argument("--gauge-length", type=float, default=10)
-    p.add_argument("--gauge-samples", default="09,05")
+    p.add_argument("--gauge-samples", default="09,08,07,06,05")
     p.add_argument("--short-end-T", type=float, default=3.5)
     p.add_argument("--short-length", type=float, default=5)
     p.add_argument("--kappa-end-T", type=float, default=1.5)
@@ -924,6 +924,7 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
       + ("" if a.report_only else f"This invocation ran {total_cpu / 60:.1f} CPU-minutes in "
          f"{total_wall / 60:.1f} minutes. ")
       + "Every run's own figures are in its run table.\n")
+    w(NOTES.get("provenance", ""))
     with open(path, "w") as f:
         f.write("\n".join(L) + "\n")
 
@@ -1015,23 +1016,29 @@ NOTES = {
         "Differences between runs of under about 10 % (or under half a cell, 0.0025 h0) in this section are "
         "within what the resolution, kappa and the gauge's reading can move.\n"),
     "gauges": (
-        "Reading. spl09: its crest passes 2 h0 at T = 2.6 (+0.021 h0) and 4 h0 at T = 4.7 (+0.017): it travels "
-        "at about 0.93 sqrt(g h0), as a long wave should, and loses a fifth of its height over 2 h0; a trough "
-        "(-0.035 at 2 h0, T = 5.4) follows it, the water drawn towards the deposit. It reaches 8 h0 as the run "
-        "fails (T = 7.9; +0.010 and rising: a lower bound). **spl09 went unstable at T = 7.88** at 5 cells per "
-        "diameter (Mach 0.51 in a cell near the bed at x = 9.7 mm, at the foot of the collapsed column; at 8 cells "
-        "it fails at T = 1.89 the same way, the case another branch is fixing): its series stop there and are "
-        "used up to there. spl05: its wave is about 0.006 to 0.009 h0 at every gauge, one to two cells, the same "
-        "as the tank's own signals at 8 h0, so beyond 2 h0 it cannot be told from them. Those signals: "
-        "the lattice's sound wave (weakly compressible LBM; at Mach 0.1 on 0.5 m/s, c_s = 7.8 sqrt(g h0)) reaches "
-        "each gauge at T = x/7.8 h0 and steps it by about +0.002 h0 (at T = 0.12, 0.24, 0.50 and 1.01 at 1, 2, 4 and "
-        "8 h0: the steps in every series), and the right wall's disturbance reaches 8 h0 near T = 2. The peak Fr "
-        "of spl05 here (1.27 at T = 7.9) is one such jump of the pile's front (a grain reconnecting it), not a "
-        "speed; the short-run table above compares over the same span. The tank length (5 against 10 h0) leaves "
-        "A(2 h0) within 3 % for both samples, but changes spl05's crest at 1 h0 by 28 % (0.0079 against 0.0109, "
-        "1.6 against 2.2 cells: within the tank's own signals). The 1 h0 gauge stands over the deposit once the "
-        "pile's front passes it (T of about 3.5): its later readings in the long runs (spl09: -0.053 at T = 4.1, "
-        "+0.063 at T = 5.9) are of water over moving grains, not of a free wave.\n"),
+        "Reading. All five runs reach T = 10 (with the Smagorinsky constant 0.1, spl09 went unstable at "
+        "T = 7.88 here). The leading crest passes 2 h0 at T = 2.5 to 3.5 and grows with the column height, from "
+        "about 0.007 h0 (spl05) to 0.022 h0 (spl09); spl07's first crest there (about 0.012) is beaten in the "
+        "table by a later one (T = 7.9). It passes 4 h0 at T = 4.2 to 5.7, lower by a fifth to a half, and "
+        "8 h0 at T = 8 to 9.7 (0.006 to 0.0135 h0; spl05's maximum there, at T = 6, is a spike of the gauge: its "
+        "wave is within the tank's own signals of about 0.005 h0 at 8 h0). From 2 to 8 h0 the crest "
+        "travels at 0.9 to 1.2 sqrt(g h0), as a long wave should, and flattens as it goes; at 4 h0 the record "
+        "is broad and its maximum is not always the same crest's. A trough follows at every gauge (-0.012 to -0.035 h0 at 2 h0 near T = 5 to 5.5), the water drawn "
+        "back towards the deposit, and a second crest at 2 h0 near T = 8. The tank's own signals: the "
+        "lattice's sound wave (weakly compressible LBM; at Mach 0.1 on 0.5 m/s, c_s = 7.8 sqrt(g h0)) reaches "
+        "each gauge at T = x/7.8 h0 and steps it by about +0.002 h0 (the first steps in every series). The peak "
+        "Fr of the long runs (up to 0.87) is a jump of the pile's front when a grain reconnects it, not a "
+        "speed; the mean over T < 2 agrees with the short runs within 7 %. Against the 5 h0 tank over the same "
+        "span, A(2 h0) agrees within 2 % for spl08 and spl09 and is 14 to 21 % lower for the three others "
+        "(0.001 to 0.003 h0, under a cell). The 1 h0 gauge stands over the deposit once the pile's front "
+        "passes it (T of about 3.5): its later readings (spl09: -0.060 at T = 4.1, +0.076 at T = 5.9) are of "
+        "water over moving grains, not of a free wave.\n"),
+    "provenance": (
+        "Provenance of this copy: the runs of sections 1 to 3, 5 and 6 were made with the fluid engine of "
+        "commit 5035e2b, those of section 4 with that of commit 8a927e0 (the pair-form collision, and water "
+        "boxes that reach a domain edge filled to the lattice's edge: only section 4's 4 h0 tank at 8 cells "
+        "per diameter is not a whole number of cells). The two collisions agree to round-off, and every fluid "
+        "test passes with both.\n"),
     "gauges_setup": (
         "The tank is 10 h0 long rather than 16 (a run of 10 h0 to T = 10 at 5 cells per diameter takes about "
         "10 CPU-minutes; 16 h0 would take about 16): the 8 h0 gauge stands 2 h0 from the right wall. The wave "
