@@ -4,10 +4,9 @@
 # mean grain diameter (the coarsest the kappa floor accepts) to T = 1, in a
 # tank cut to 3.5 h0 long and 1.1 h0 high (the surface stays below 1.03 h0).
 # (Three samples, spl07 added, took 97 s on 2 cores: over the default suite's budget.)
-# The wave travels at about sqrt(g h0), one h0 per unit of T, and the wave
-# reflected by the right wall could reach 2.5 h0 by T = 1, so the extremes are
-# taken over x <= 2 h0 (the paper run's maxima lie near 1 h0, its minima above
-# the column, x < 0.2 h0). The x = 4 h0 gauge is moved into the
+# The wave travels at about sqrt(g h0), one h0 per unit of T, so by T = 1 it
+# has reached about 1.5 h0: the extremes are taken over x <= 2 h0 (the paper
+# run's maxima lie near 1 h0, its minima above the column, x < 0.2 h0). The x = 4 h0 gauge is moved into the
 # tank (x = 0.13 m); the test does not read the gauges.
 # paper.py --check fails when, at T = 0.5 and T = 1:
 #   - the wave amplitude, max(h/h0) - min(h/h0) over the profile, does not grow
