@@ -256,6 +256,8 @@ class FreeSurfaceLbm final : public LbmEngine {
   std::vector<int> tile_liquid_;
   std::vector<TileOutput> tile_out_;
   std::vector<size_t> active_tiles_;
+  // Runs [first, last) of active_tiles_ that share a tile row (run_kernel).
+  std::vector<std::pair<size_t, size_t>> tile_bands_;
   std::vector<size_t> changed_;
   // Grains: owner per node (-1 outside grains; periodic ghosts mirror their
   // partner), the list of grain cells, and the previous owner map (all -1
@@ -822,11 +824,22 @@ double FreeSurfaceLbm<Real>::bulk_run(size_t begin, size_t end) {
 template <typename Real>
 template <CollisionKind Op, bool Smag>
 void FreeSurfaceLbm<Real>::run_kernel() {
-  const int64_t tile_count = static_cast<int64_t>(active_tiles_.size());
-  const bool parallel = tile_count * kTileX * kTileY >= config_.parallel_min_cells;
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 2) if (parallel)
-  for (int64_t t = 0; t < tile_count; ++t) {
-    const size_t tile = active_tiles_[t];
+  // One task per band: the active tiles of one tile row, swept a lattice row
+  // at a time from the first active tile to the last. A run of bulk cells
+  // then goes on across tile edges in one call, and the nine pull streams
+  // run the length of the row, as the hardware prefetchers like; with one
+  // call per 128-cell tile segment the kernel reached 0.33-0.36 of the
+  // roofline against 0.55 for whole rows (bench/bench_fluid). Cells between
+  // active tiles are gas and are skipped. Every cell still reports to its own
+  // tile, in the same order as before, so the sums do not depend on threads.
+  tile_bands_.clear();
+  for (size_t i = 0; i < active_tiles_.size(); ++i) {
+    if (i == 0 || active_tiles_[i] / tiles_x_ != active_tiles_[i - 1] / tiles_x_)
+      tile_bands_.push_back({i, i + 1});
+    else
+      tile_bands_.back().second = i + 1;
+  }
+  for (const size_t tile : active_tiles_) {
     TileOutput& out = tile_out_[tile];
     out.peak_speed2 = 0;
     out.inflow = 0;
@@ -835,24 +848,45 @@ void FreeSurfaceLbm<Real>::run_kernel() {
     out.updates = 0;
     out.to_fluid.clear();
     out.to_gas.clear();
-    const int tx = static_cast<int>(tile % tiles_x_);
-    const int ty = static_cast<int>(tile / tiles_x_);
-    const int x0 = tx * kTileX, x1 = std::min(nx_, x0 + kTileX);
+  }
+  const int64_t band_count = static_cast<int64_t>(tile_bands_.size());
+  const bool parallel =
+      static_cast<int64_t>(active_tiles_.size()) * kTileX * kTileY >= config_.parallel_min_cells;
+#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (parallel)
+  for (int64_t b = 0; b < band_count; ++b) {
+    const auto [first, last] = tile_bands_[static_cast<size_t>(b)];
+    const size_t row_tile = active_tiles_[first] / tiles_x_ * tiles_x_;
+    const int ty = static_cast<int>(active_tiles_[first] / tiles_x_);
+    const int x_begin = static_cast<int>(active_tiles_[first] % tiles_x_) * kTileX;
+    const int x_end =
+        std::min(nx_, (static_cast<int>(active_tiles_[last - 1] % tiles_x_) + 1) * kTileX);
     const int y0 = ty * kTileY, y1 = std::min(ny_, y0 + kTileY);
     for (int y = y0; y < y1; ++y) {
-      const size_t row_end = index(x1 - 1, y) + 1;
-      size_t c = index(x0, y);
+      const size_t row_begin = index(0, y);
+      const size_t row_end = index(x_end - 1, y) + 1;
+      size_t c = index(x_begin, y);
       while (c < row_end) {
         const uint8_t node = node_[c];
         if (node == kBulkFluid) {
           const size_t run_begin = c;
           while (c < row_end && node_[c] == kBulkFluid) ++c;
           const double speed2 = bulk_run<Op, Smag>(run_begin, c);
-          if (!(speed2 <= out.peak_speed2)) out.peak_speed2 = speed2;
-          out.updates += static_cast<int64_t>(c - run_begin);
+          // The run's updates go to each tile it crosses; its peak to the
+          // first (only the maximum over all tiles is used).
+          const size_t x0 = run_begin - row_begin, x1 = c - row_begin;
+          TileOutput& head = tile_out_[row_tile + x0 / kTileX];
+          if (!(speed2 <= head.peak_speed2)) head.peak_speed2 = speed2;
+          for (size_t x = x0; x < x1;) {
+            const size_t tile_end = std::min(x1, (x / kTileX + 1) * kTileX);
+            tile_out_[row_tile + x / kTileX].updates += static_cast<int64_t>(tile_end - x);
+            x = tile_end;
+          }
           continue;
         }
-        if (is_liquid(node)) update_cell<Op, Smag>(c, out);
+        if (is_liquid(node)) {
+          const size_t x = c - row_begin;
+          update_cell<Op, Smag>(c, tile_out_[row_tile + x / kTileX]);
+        }
         ++c;
       }
     }
