@@ -827,11 +827,12 @@ void FreeSurfaceLbm<Real>::run_kernel() {
   // One task per band: the active tiles of one tile row, swept a lattice row
   // at a time from the first active tile to the last. A run of bulk cells
   // then goes on across tile edges in one call, and the nine pull streams
-  // run the length of the row, as the hardware prefetchers like; with one
-  // call per 128-cell tile segment the kernel reached 0.33-0.36 of the
-  // roofline against 0.55 for whole rows (bench/bench_fluid). Cells between
-  // active tiles are gas and are skipped. Every cell still reports to its own
-  // tile, in the same order as before, so the sums do not depend on threads.
+  // run the length of the row, as the hardware prefetchers like: with one
+  // call per 128-cell tile segment bench/bench_fluid's periodic lattice ran
+  // at 0.36-0.39 of the roofline on 2 threads, with whole rows at 0.49-0.60.
+  // Cells between active tiles are gas and are skipped. Every cell still
+  // reports to its own tile, in the same order as before, so the sums do not
+  // depend on threads.
   tile_bands_.clear();
   for (size_t i = 0; i < active_tiles_.size(); ++i) {
     if (i == 0 || active_tiles_[i] / tiles_x_ != active_tiles_[i - 1] / tiles_x_)
