@@ -17,7 +17,6 @@
 #include "free_surface_lbm.h"
 
 #include <omp.h>
-#include <sys/mman.h>
 
 #include <algorithm>
 #include <cmath>
@@ -60,26 +59,6 @@ constexpr uint8_t kBulkFluid = kNodeFluid | kBulkBit;
 // Tiles of the activity map. Wide tiles keep the streams of the pull kernel long.
 constexpr int kTileX = 128;
 constexpr int kTileY = 8;
-
-// Asks for 2 MiB pages for a large buffer before its first touch. The pull
-// kernel walks nine planes of each lattice at once; with 4 KiB pages every
-// stream crosses a page each 512 doubles (a TLB miss, and the hardware
-// prefetchers stop at page boundaries). Only a hint: without transparent
-// huge pages the buffer keeps small pages.
-template <typename T>
-void assign_on_huge_pages(std::vector<T>& buffer, size_t count, T value) {
-  buffer.clear();
-  buffer.shrink_to_fit();
-  buffer.reserve(count);
-#ifdef MADV_HUGEPAGE
-  constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
-  const uintptr_t begin =
-      (reinterpret_cast<uintptr_t>(buffer.data()) + kHugePage - 1) & ~(kHugePage - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(buffer.data() + count)) & ~(kHugePage - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#endif
-  buffer.assign(count, value);
-}
 
 inline bool is_liquid(uint8_t node) {
   const uint8_t kind = node & kKindMask;
@@ -365,7 +344,7 @@ FreeSurfaceLbm<Real>::FreeSurfaceLbm(const LbmConfig& config)
   threads_ = config.threads > 0 ? config.threads : omp_get_max_threads();
   for (int i = 0; i < kQ; ++i) offset_[i] = kCx[i] + kCy[i] * static_cast<int64_t>(width_);
 
-  for (auto& buffer : f_) assign_on_huge_pages(buffer, kQ * plane_, Real(0));
+  for (auto& buffer : f_) buffer.assign(kQ * plane_, Real(0));
   for (auto& buffer : fill_) buffer.assign(cells_, 0.0);
   mass_.assign(cells_, 0.0);
   node_.assign(cells_, kNodeGas);
