@@ -455,7 +455,13 @@ void FreeSurfaceLbm<Real>::setup_ghosts() {
 
 template <typename Real>
 void FreeSurfaceLbm<Real>::sync_periodic_ghosts(int b) {
-  for (const auto& [ghost, partner] : periodic_ghosts_) {
+  // Shared out among the team when called from run_kernel's parallel region
+  // (serial, the copy of a 1024^2 lattice's ghosts was 3% of its step, with
+  // the other thread waiting); each ghost copies from a real cell only.
+  const int64_t count = static_cast<int64_t>(periodic_ghosts_.size());
+#pragma omp for schedule(static)
+  for (int64_t i = 0; i < count; ++i) {
+    const auto [ghost, partner] = periodic_ghosts_[static_cast<size_t>(i)];
     node_[ghost] = node_[partner];
     owner_[ghost] = owner_[partner];
     fill_[b][ghost] = fill_[b][partner];
@@ -845,42 +851,47 @@ void FreeSurfaceLbm<Real>::run_kernel() {
   const int64_t band_count = static_cast<int64_t>(tile_bands_.size());
   const bool parallel =
       static_cast<int64_t>(active_tiles_.size()) * kTileX * kTileY >= config_.parallel_min_cells;
-#pragma omp parallel for num_threads(threads_) schedule(dynamic, 1) if (parallel)
-  for (int64_t b = 0; b < band_count; ++b) {
-    const auto [first, last] = tile_bands_[static_cast<size_t>(b)];
-    const size_t row_tile = active_tiles_[first] / tiles_x_ * tiles_x_;
-    const int ty = static_cast<int>(active_tiles_[first] / tiles_x_);
-    const int x_begin = static_cast<int>(active_tiles_[first] % tiles_x_) * kTileX;
-    const int x_end =
-        std::min(nx_, (static_cast<int>(active_tiles_[last - 1] % tiles_x_) + 1) * kTileX);
-    const int y0 = ty * kTileY, y1 = std::min(ny_, y0 + kTileY);
-    for (int y = y0; y < y1; ++y) {
-      const size_t row_begin = index(0, y);
-      const size_t row_end = index(x_end - 1, y) + 1;
-      size_t c = index(x_begin, y);
-      while (c < row_end) {
-        const uint8_t node = node_[c];
-        if (node == kBulkFluid) {
-          const size_t run_begin = c;
-          c = end_of_bulk(c, row_end);
-          const double speed2 = bulk_run<Op, Smag>(run_begin, c);
-          // The run's updates go to each tile it crosses; its peak to the
-          // first (only the maximum over all tiles is used).
-          const size_t x0 = run_begin - row_begin, x1 = c - row_begin;
-          TileOutput& head = tile_out_[row_tile + x0 / kTileX];
-          if (!(speed2 <= head.peak_speed2)) head.peak_speed2 = speed2;
-          for (size_t x = x0; x < x1;) {
-            const size_t tile_end = std::min(x1, (x / kTileX + 1) * kTileX);
-            tile_out_[row_tile + x / kTileX].updates += static_cast<int64_t>(tile_end - x);
-            x = tile_end;
+#pragma omp parallel num_threads(threads_) if (parallel)
+  {
+    // The bands pull from the ghosts: the loop's closing barrier comes first.
+    sync_periodic_ghosts(cur_);
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t b = 0; b < band_count; ++b) {
+      const auto [first, last] = tile_bands_[static_cast<size_t>(b)];
+      const size_t row_tile = active_tiles_[first] / tiles_x_ * tiles_x_;
+      const int ty = static_cast<int>(active_tiles_[first] / tiles_x_);
+      const int x_begin = static_cast<int>(active_tiles_[first] % tiles_x_) * kTileX;
+      const int x_end =
+          std::min(nx_, (static_cast<int>(active_tiles_[last - 1] % tiles_x_) + 1) * kTileX);
+      const int y0 = ty * kTileY, y1 = std::min(ny_, y0 + kTileY);
+      for (int y = y0; y < y1; ++y) {
+        const size_t row_begin = index(0, y);
+        const size_t row_end = index(x_end - 1, y) + 1;
+        size_t c = index(x_begin, y);
+        while (c < row_end) {
+          const uint8_t node = node_[c];
+          if (node == kBulkFluid) {
+            const size_t run_begin = c;
+            c = end_of_bulk(c, row_end);
+            const double speed2 = bulk_run<Op, Smag>(run_begin, c);
+            // The run's updates go to each tile it crosses; its peak to the
+            // first (only the maximum over all tiles is used).
+            const size_t x0 = run_begin - row_begin, x1 = c - row_begin;
+            TileOutput& head = tile_out_[row_tile + x0 / kTileX];
+            if (!(speed2 <= head.peak_speed2)) head.peak_speed2 = speed2;
+            for (size_t x = x0; x < x1;) {
+              const size_t tile_end = std::min(x1, (x / kTileX + 1) * kTileX);
+              tile_out_[row_tile + x / kTileX].updates += static_cast<int64_t>(tile_end - x);
+              x = tile_end;
+            }
+            continue;
           }
-          continue;
+          if (is_liquid(node)) {
+            const size_t x = c - row_begin;
+            update_cell<Op, Smag>(c, tile_out_[row_tile + x / kTileX]);
+          }
+          ++c;
         }
-        if (is_liquid(node)) {
-          const size_t x = c - row_begin;
-          update_cell<Op, Smag>(c, tile_out_[row_tile + x / kTileX]);
-        }
-        ++c;
       }
     }
   }
@@ -1099,7 +1110,6 @@ void FreeSurfaceLbm<Real>::convert_cells() {
 
 template <typename Real>
 void FreeSurfaceLbm<Real>::step() {
-  sync_periodic_ghosts(cur_);
   active_tiles_.clear();
   for (size_t t = 0; t < tile_liquid_.size(); ++t)
     if (tile_liquid_[t] > 0) active_tiles_.push_back(t);
