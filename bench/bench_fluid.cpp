@@ -73,8 +73,9 @@ class StreamCopy {
 // The kernel's memory traffic without its arithmetic: the nine pulls of a
 // D2Q9 lattice (planes of (n + 2)^2 doubles, six of them shifted by a cell)
 // copied cell by cell to the nine destination planes with ordinary stores,
-// rows in bands of 8 handed out like the engine's tile rows. Its rate is the ceiling of
-// any kernel with this access pattern and ordinary stores on this machine.
+// rows in bands of 8 handed out like the engine's tile rows. Its rate is the
+// ceiling of any kernel with this access pattern and ordinary stores on this
+// machine. Its roofline counts 18 values per cell (no node byte).
 class PullStream {
  public:
   PullStream(int n, int threads)

@@ -170,7 +170,7 @@ class FreeSurfaceLbm final : public LbmEngine {
   // First cell from c (at most end) that is not bulk fluid.
   size_t end_of_bulk(size_t c, size_t end) const {
     // Eight node bytes at a time: byte by byte, this scan took 5% of a
-    // pure-fluid step on the periodic 1024^2 lattice (perf), now 2.5%.
+    // pure-fluid step on the periodic 1024^2 lattice (perf), now 2.8%.
     constexpr uint64_t kEightBulk = 0x0101010101010101ull * kBulkFluid;
     for (uint64_t word; c + 8 <= end; c += 8) {
       std::memcpy(&word, &node_[c], sizeof word);
