@@ -827,7 +827,8 @@ void FreeSurfaceLbm<Real>::run_kernel() {
   // then goes on across tile edges in one call, and the nine pull streams
   // run the length of the row, as the hardware prefetchers like: with one
   // call per 128-cell tile segment bench/bench_fluid's periodic lattice ran
-  // at 0.36-0.39 of the roofline on 2 threads, with whole rows at 0.49-0.60.
+  // at 0.36-0.39 of the roofline on 2 threads, with whole rows at 0.49-0.60
+  // (single-pass bench of the time; docs/fluid-kernel-speed.md has today's).
   // Cells between active tiles are gas and are skipped. Every cell still
   // reports to its own tile, in the same order as before, so the sums do not
   // depend on threads.

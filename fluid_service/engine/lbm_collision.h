@@ -46,8 +46,7 @@ struct CellMoments {
 // is 3 w (rho c.u) and 3 w (c.F). Computing the nine equilibria and sources
 // direction by direction did the same arithmetic twice (bench/bench_fluid,
 // together with the padded planes: x1.2 on the periodic lattice, x1.25 on
-// the dam break). BGK is the pair form
-// with omega- = omega+.
+// the dam break). BGK is the pair form with omega- = omega+.
 // Always inlined: called out of line, the bulk kernel's loop cannot be
 // vectorised (with the Smagorinsky model GCC judged it too large to inline,
 // and the dam break ran at half speed).

@@ -6,8 +6,9 @@
 # (Three samples, spl07 added, took 97 s on 2 cores: over the default suite's budget.)
 # The wave travels at about sqrt(g h0), one h0 per unit of T, so by T = 1 it
 # has reached about 1.5 h0: the extremes are taken over x <= 2 h0 (the paper
-# run's maxima lie near 1 h0, its minima above the column, x < 0.2 h0). The x = 4 h0 gauge is moved into the
-# tank (x = 0.13 m); the test does not read the gauges.
+# run's maxima lie near 1 h0, its minima above the column, x < 0.2 h0). The
+# x = 4 h0 gauge is moved into the tank (x = 0.13 m); the test does not read
+# the gauges.
 # paper.py --check fails when, at T = 0.5 and T = 1:
 #   - the wave amplitude, max(h/h0) - min(h/h0) over the profile, does not grow
 #     strictly with hc/h0 (0.516 < 0.914);

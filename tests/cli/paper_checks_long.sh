@@ -8,7 +8,8 @@
 #     with hc/h0 across the five samples (0.516 to 0.914);
 #   - each sample's maximum and minimum of h lie at different abscissae;
 #   - every run completes with |relative mass drift| < 1e-10.
-# The window: the part of the tank the wave reaches by T = 4 (docs/paper.md).
+# The window is paper.py's default, 6 h0: the part of the tank the wave
+# reaches by T = 4 (docs/paper.md), so a run to T = 2 keeps the whole wave in it.
 # tests/cli/paper_checks.sh is the default suite's two-sample, T = 1 variant.
 set -u
 source "$(dirname "$0")/cosim_common.bash"
