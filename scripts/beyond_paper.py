@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Issue 8, "Beyond the paper": `scripts/cosim paper --beyond`.
+"""Beyond the paper: `scripts/cosim paper --beyond`.
 
 Runs the underwater collapses through the real services (scripts/cosim run,
 not --in-process), at a reduced resolution (5 cells per mean diameter, kappa
@@ -649,7 +649,7 @@ def write_report(a, path, results, cmd, total_cpu, total_wall):
     L = []
     w = L.append
     gauges = results.get("gauges", {})
-    w("# Beyond the paper (issue 8)\n")
+    w("# Beyond the paper\n")
     how = "; this copy was written with --report-only from the runs already made" if a.report_only else ""
     w(f"Written by `{cmd}` (scripts/beyond_paper.py{how}) from runs through the real services "
       f"(`scripts/cosim run`, not `--in-process`), in `{os.path.relpath(a.out, ROOT)}`. Charts and the CSV files "

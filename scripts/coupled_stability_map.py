@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Coupled stability map (issue 9): density ratio x DEM sub-steps x force.
+"""Coupled stability map: density ratio x DEM sub-steps x force.
 
     scripts/coupled_stability_map.py [--build DIR] [--jobs 2] [--plot-only]
 

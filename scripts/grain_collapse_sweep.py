@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Dry granular column collapse: run-out against aspect ratio, both engines,
-flat and rough beds and a few rolling-resistance coefficients (issue 10).
+flat and rough beds and a few rolling-resistance coefficients.
 
 Runs scenes/dry_collapse.pbtxt through scripts/cosim run (in-process: the
 same lockstep code as the services, bit-identical, without process start-up)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Issue 5, validation 1: a single disc settling in a closed tank (paper Figure 4).
+"""Validation: a single disc settling in a closed tank (paper Figure 4).
 
 Runs scenes/settling/settling_grain.pbtxt in-process (the same lockstep code
 as the services) at tank widths of 20, 40 and 80 grain diameters and at 10,

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Stability maps (issue 9): runs the map tools and charts their CSVs.
+"""Stability maps: runs the map tools and charts their CSVs.
 
     scripts/stability_maps.py [--build DIR] [--plot-only]
 

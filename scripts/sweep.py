@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Speed against accuracy (issue 9): `scripts/cosim sweep SWEEP_FILE... [--out DIR] [--quick]`.
+"""Speed against accuracy: `scripts/cosim sweep SWEEP_FILE... [--out DIR] [--quick]`.
 
 A sweep file (JSON, bench/sweeps/<case>.json) names a scene, the case kind
 (which error metric against which reference), the axes and the grid:
@@ -535,7 +535,7 @@ def write_report(figures):
         sweeps[s["case"]] = (os.path.relpath(path, ROOT), s)
     lines = ["# Speed against accuracy", "",
              "What each modelling choice costs (CPU time) and buys (error against the case's own",
-             "reference), measured by `scripts/cosim sweep` (issue 9). Regenerate with",
+             "reference), measured by `scripts/cosim sweep`. Regenerate with",
              "", "```sh"]
     lines += ["scripts/cosim sweep bench/sweeps/*.json   # every case, in one command"]
     lines += [f"scripts/cosim sweep {sweeps[c][0]}" for c in sweeps]

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Wet-bed dam break, 2D free-surface LBM against the 1D shallow-water model.
 
-Runs the validation test build/tests/fluid_test_lbm_wet_dam_break (issue 3,
-validation 2: h_r/h_l = 0.5, free-slip bed, 48 h_l, 20 cells per h_l, TRT and
+Runs the validation test build/tests/fluid_test_lbm_wet_dam_break
+(h_r/h_l = 0.5, free-slip bed, 48 h_l, 20 cells per h_l, TRT and
 BGK; with --long the 40-cell variant fluid_test_lbm_wet_dam_break_long),
 which writes the profiles it compares and its measures when
 COSIM_WET_DAM_BREAK_PROFILES names a folder, and charts both models at
