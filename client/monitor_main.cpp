@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "command_line.h"
 #include "frame_subscriber.h"
 
 namespace {
@@ -39,40 +40,20 @@ struct Options {
   std::string server_key;
 };
 
-double parse_seconds(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !(value > 0)) {
-    std::fprintf(stderr, "cosim_monitor: %s needs a positive number of seconds, got '%s'\n",
-                 flag.c_str(), text.c_str());
-    std::exit(2);
-  }
-  return value;
-}
-
 Options parse(int argc, char** argv) {
+  cosim::client::CommandLine line("cosim_monitor", kUsage, argc, argv);
   Options options;
   bool endpoint_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "cosim_monitor: %s needs a value\n", arg.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (arg == "--silence") {
-      options.silence_seconds = parse_seconds(arg, value());
+  while (line.next()) {
+    const std::string& arg = line.word();
+    if (arg == "--silence") {
+      options.silence_seconds = line.positive_value();
     } else if (arg == "--give-up") {
-      options.give_up_seconds = parse_seconds(arg, value());
+      options.give_up_seconds = line.positive_value();
     } else if (arg == "--server-key") {
-      options.server_key = value();
+      options.server_key = line.value();
     } else if (arg == "--keygen") {
-      const std::string prefix = value();
+      const std::string prefix = line.value();
       try {
         cosim::client::write_key_pair(prefix);
       } catch (const std::exception& e) {
@@ -84,9 +65,8 @@ Options parse(int argc, char** argv) {
           "viewers' --server-key)\n",
           prefix.c_str(), prefix.c_str());
       std::exit(0);
-    } else if (arg.rfind("--", 0) == 0 || endpoint_given) {
-      std::fprintf(stderr, "cosim_monitor: unexpected argument %s (see --help)\n", arg.c_str());
-      std::exit(2);
+    } else if (line.is_flag() || endpoint_given) {
+      line.fail("unexpected argument " + arg);
     } else {
       options.endpoint = arg;
       endpoint_given = true;
@@ -136,16 +116,8 @@ std::string status_line(const cosim::wire::MonitorFrame& f) {
 int main(int argc, char** argv) {
   const Options options = parse(argc, argv);
   const bool terminal = isatty(STDOUT_FILENO) != 0;
-  std::unique_ptr<cosim::client::FrameSubscriber> connection;
-  try {
-    connection = std::make_unique<cosim::client::FrameSubscriber>(
-        options.endpoint, options.server_key.empty()
-                              ? std::string()
-                              : cosim::client::read_server_key(options.server_key));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "cosim_monitor: %s\n", e.what());
-    return 2;
-  }
+  const auto connection =
+      cosim::client::subscribe_or_exit("cosim_monitor", options.endpoint, options.server_key);
   cosim::client::FrameSubscriber& subscriber = *connection;
   std::printf("cosim_monitor: waiting for frames on %s\n", options.endpoint.c_str());
   std::fflush(stdout);

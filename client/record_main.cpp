@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "command_line.h"
 #include "frame_subscriber.h"
 
 namespace fs = std::filesystem;
@@ -52,42 +53,24 @@ struct Options {
   std::string server_key;
 };
 
-[[noreturn]] void bad(const std::string& message) {
-  std::fprintf(stderr, "cosim_record: %s (see --help)\n", message.c_str());
-  std::exit(2);
-}
-
-double positive(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !(value > 0)) bad(flag + " needs a positive number");
-  return value;
-}
-
 Options parse(int argc, char** argv) {
+  cosim::client::CommandLine line("cosim_record", kUsage, argc, argv);
   Options options;
   int positional = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) bad(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (arg == "--width") {
-      options.width = static_cast<int>(positive(arg, value()));
+  while (line.next()) {
+    const std::string& arg = line.word();
+    if (arg == "--width") {
+      options.width = static_cast<int>(line.positive_value());
     } else if (arg == "--fps") {
-      options.fps = positive(arg, value());
+      options.fps = line.positive_value();
     } else if (arg == "--max-frames") {
-      options.max_frames = static_cast<long>(positive(arg, value()));
+      options.max_frames = static_cast<long>(line.positive_value());
     } else if (arg == "--silence") {
-      options.silence_seconds = positive(arg, value());
+      options.silence_seconds = line.positive_value();
     } else if (arg == "--server-key") {
-      options.server_key = value();
-    } else if (arg.rfind("--", 0) == 0) {
-      bad("unknown option " + arg);
+      options.server_key = line.value();
+    } else if (line.is_flag()) {
+      line.fail("unknown option " + arg);
     } else if (positional == 0) {
       options.endpoint = arg;
       ++positional;
@@ -95,11 +78,11 @@ Options parse(int argc, char** argv) {
       options.folder = arg;
       ++positional;
     } else {
-      bad("unexpected argument " + arg);
+      line.fail("unexpected argument " + arg);
     }
   }
-  if (positional < 2) bad("give ENDPOINT and OUTDIR");
-  if (options.width < 16 || options.width > 8192) bad("--width must be between 16 and 8192");
+  if (positional < 2) line.fail("give ENDPOINT and OUTDIR");
+  if (options.width < 16 || options.width > 8192) line.fail("--width must be between 16 and 8192");
   return options;
 }
 
@@ -147,15 +130,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  std::unique_ptr<cosim::client::FrameSubscriber> connection;
-  try {
-    connection = std::make_unique<cosim::client::FrameSubscriber>(
-        options.endpoint, options.server_key.empty()
-                              ? std::string()
-                              : cosim::client::read_server_key(options.server_key));
-  } catch (const std::exception& e) {
-    bad(e.what());
-  }
+  const auto connection =
+      cosim::client::subscribe_or_exit("cosim_record", options.endpoint, options.server_key);
   cosim::client::FrameSubscriber& subscriber = *connection;
   std::printf("cosim_record: recording %s into %s\n", options.endpoint.c_str(),
               options.folder.c_str());

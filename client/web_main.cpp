@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "command_line.h"
 #include "frame_subscriber.h"
 #include "web_page.h"
 
@@ -43,40 +44,29 @@ struct Options {
   std::string server_key;
 };
 
-[[noreturn]] void bad(const std::string& message) {
-  std::fprintf(stderr, "cosim_web: %s (see --help)\n", message.c_str());
-  std::exit(2);
-}
-
 Options parse(int argc, char** argv) {
+  cosim::client::CommandLine line("cosim_web", kUsage, argc, argv);
   Options options;
   bool endpoint_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) bad(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (arg == "--port") {
-      const std::string text = value();
+  while (line.next()) {
+    const std::string& arg = line.word();
+    if (arg == "--port") {
+      const std::string text = line.value();
       char* end = nullptr;
       const long port = std::strtol(text.c_str(), &end, 10);
-      if (end == text.c_str() || *end != '\0' || port < 0 || port > 65535)
-        bad("--port needs a port number");
+      if (text.empty() || end == text.c_str() || *end != '\0' || port < 0 || port > 65535)
+        line.fail("--port needs a port number from 0 to 65535, got '" + text + "'");
       options.port = static_cast<int>(port);
     } else if (arg == "--bind") {
-      options.bind = value();
+      options.bind = line.value();
     } else if (arg == "--server-key") {
       try {
-        options.server_key = cosim::client::read_server_key(value());
+        options.server_key = cosim::client::read_server_key(line.value());
       } catch (const std::exception& e) {
-        bad(e.what());
+        line.fail(e.what());
       }
-    } else if (arg.rfind("--", 0) == 0 || endpoint_given) {
-      bad("unexpected argument " + arg);
+    } else if (line.is_flag() || endpoint_given) {
+      line.fail("unexpected argument " + arg);
     } else {
       options.endpoint = arg;
       endpoint_given = true;
