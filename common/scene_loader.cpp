@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "input_limits.h"
 #include "scene_validation.h"
 #include "stability_guard.h"
 
@@ -43,9 +44,15 @@ std::vector<PathSegment> split_field_path(const std::string& path, const std::st
       }
       const std::string digits = part.substr(open + 1, close - open - 1);
       char* end = nullptr;
+      errno = 0;
       const long index = std::strtol(digits.c_str(), &end, 10);
-      if (digits.empty() || *end != '\0' || index < 0) {
+      if (digits.empty() || *end != '\0' || index < 0 || errno == ERANGE) {
         throw BadInput(context + ": index must be a non-negative integer in '" + part + "'");
+      }
+      if (index > limits::kRepeatedEntries) {
+        throw BadInput(context + ": index " + digits + " out of range in '" + part +
+                       "' (a list holds at most " + std::to_string(limits::kRepeatedEntries) +
+                       " entries)");
       }
       seg.index = static_cast<int>(index);
       part = part.substr(0, open);
@@ -276,6 +283,12 @@ LoadedScene parse_scene(const std::string& path, const std::vector<std::string>&
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw BadInput(path + ": scene file not found");
+  }
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes > limits::kSceneFileBytes) {
+    throw BadInput(path + ": scene file of " + std::to_string(bytes) +
+                   " bytes is larger than the " + std::to_string(limits::kSceneFileBytes) +
+                   " this product reads");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw BadInput(path + ": cannot read scene file");

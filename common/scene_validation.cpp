@@ -1,11 +1,16 @@
 #include "scene_validation.h"
 
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
 #include <set>
+#include <unordered_map>
 
 #include "grain_file.h"
+#include "input_limits.h"
 #include "units.h"
 
 namespace cosim {
@@ -41,19 +46,170 @@ class Problems {
   std::vector<std::string> list_;
 };
 
+// An interval must be longer than zero: a zero interval would write an
+// output (a ParaView frame, a probe row) every step without saying so.
+enum class TimeKind { kInstant, kInterval };
+
 void check_time(Problems& problems, const scene::Scene& scene, const std::string& field,
-                const scene::Time& time, bool required) {
+                const scene::Time& time, bool required, TimeKind kind = TimeKind::kInstant) {
   if (!time.has_t() && !time.has_seconds()) {
     if (required) problems.add(field, "a time is required: give T (= t*sqrt(g/h0)) or seconds");
     return;
   }
-  if (time.has_t() && !(scene.has_fluid() && scene.fluid().h0() > 0)) {
-    problems.add(field, "T = t*sqrt(g/h0) needs fluid.h0; give seconds instead");
+  if (time.has_t() && !(scene.has_fluid() && scene.fluid().h0() > 0 && scene_gravity(scene) > 0)) {
+    problems.add(field, "T = t*sqrt(g/h0) needs fluid.h0 and gravity; give seconds instead");
   }
   const double value = time.has_t() ? time.t() : time.seconds();
-  if (!(value >= 0) || !std::isfinite(value)) {
+  if (kind == TimeKind::kInterval && !(value > 0)) {
+    problems.add(field, "an interval must be longer than zero, got " + Problems::format(value) +
+                            " (one shorter than the time step gives an output every step)");
+  } else if (!(value >= 0) || !std::isfinite(value)) {
     problems.add(field, "must be zero or positive, got " + Problems::format(value));
   }
+  if (to_seconds(time, scene) > limits::kRunSeconds) {
+    problems.add(field, Problems::format(to_seconds(time, scene)) + " s is longer than the " +
+                            Problems::format(limits::kRunSeconds) + " s this product accepts");
+  }
+}
+
+// Well-formed UTF-8: no stray continuation bytes, no overlong forms, no
+// surrogates, nothing above U+10FFFF. Names end up in JSON and file names.
+bool valid_utf8(const std::string& text) {
+  size_t i = 0;
+  const size_t n = text.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    int extra = 0;
+    uint32_t code = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1;
+      code = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2;
+      code = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3;
+      code = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + static_cast<size_t>(extra) >= n) return false;
+    for (int k = 1; k <= extra; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + static_cast<size_t>(k)]);
+      if ((next & 0xC0) != 0x80) return false;
+      code = (code << 6) | (next & 0x3F);
+    }
+    const uint32_t smallest[] = {0, 0x80, 0x800, 0x10000};
+    if (code < smallest[extra] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
+      return false;
+    }
+    i += static_cast<size_t>(extra) + 1;
+  }
+  return true;
+}
+
+// What every field of the schema must satisfy, whatever it means: numbers
+// finite, enum values among those the schema defines (a number given for an
+// enum is otherwise kept as it is), strings well-formed and bounded, lists
+// bounded. Field-specific rules come after, on a scene that passed these.
+void check_every_field(Problems& problems, const google::protobuf::Message& message,
+                       const std::string& prefix) {
+  namespace pb = google::protobuf;
+  const pb::Reflection* reflection = message.GetReflection();
+  std::vector<const pb::FieldDescriptor*> fields;
+  reflection->ListFields(message, &fields);
+  for (const pb::FieldDescriptor* field : fields) {
+    const std::string name = prefix.empty() ? field->name() : prefix + "." + field->name();
+    const int count = field->is_repeated() ? reflection->FieldSize(message, field) : 1;
+    if (count > limits::kRepeatedEntries) {
+      problems.add(name, "has " + std::to_string(count) + " entries, more than the " +
+                             std::to_string(limits::kRepeatedEntries) + " this product accepts");
+      continue;
+    }
+    for (int i = 0; i < count; ++i) {
+      const std::string path = field->is_repeated() ? name + "[" + std::to_string(i) + "]" : name;
+      const bool repeated = field->is_repeated();
+      switch (field->cpp_type()) {
+        case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+        case pb::FieldDescriptor::CPPTYPE_FLOAT: {
+          const double v = field->cpp_type() == pb::FieldDescriptor::CPPTYPE_DOUBLE
+                               ? (repeated ? reflection->GetRepeatedDouble(message, field, i)
+                                           : reflection->GetDouble(message, field))
+                               : (repeated ? reflection->GetRepeatedFloat(message, field, i)
+                                           : reflection->GetFloat(message, field));
+          if (!std::isfinite(v))
+            problems.add(path, "must be a finite number, got " + Problems::format(v));
+          break;
+        }
+        case pb::FieldDescriptor::CPPTYPE_ENUM: {
+          const int v = repeated ? reflection->GetRepeatedEnumValue(message, field, i)
+                                 : reflection->GetEnumValue(message, field);
+          if (field->enum_type()->FindValueByNumber(v) == nullptr) {
+            std::string names;
+            for (int k = 1; k < field->enum_type()->value_count(); ++k) {
+              if (!names.empty()) names += ", ";
+              names += field->enum_type()->value(k)->name();
+            }
+            problems.add(path,
+                         "value " + std::to_string(v) + " is not defined; give one of " + names);
+          }
+          break;
+        }
+        case pb::FieldDescriptor::CPPTYPE_STRING: {
+          std::string scratch;
+          const std::string& v =
+              repeated ? reflection->GetRepeatedStringReference(message, field, i, &scratch)
+                       : reflection->GetStringReference(message, field, &scratch);
+          if (v.size() > limits::kStringBytes) {
+            problems.add(path, "is " + std::to_string(v.size()) + " bytes long, more than " +
+                                   std::to_string(limits::kStringBytes));
+          } else if (!valid_utf8(v)) {
+            problems.add(path, "is not valid UTF-8 text");
+          } else if (v.find('\0') != std::string::npos) {
+            problems.add(path, "holds a NUL character");
+          }
+          break;
+        }
+        case pb::FieldDescriptor::CPPTYPE_MESSAGE:
+          check_every_field(problems,
+                            repeated ? reflection->GetRepeatedMessage(message, field, i)
+                                     : reflection->GetMessage(message, field),
+                            path);
+          break;
+        default:
+          break;
+      }
+    }
+  }
+}
+
+// Names that become file names (the run folder) or CSV columns: a safe set of
+// characters, so that no name is a path, an option or a control sequence.
+bool is_file_name(const std::string& name) {
+  if (name.empty() || name.size() > limits::kNameBytes) return false;
+  if (!std::isalnum(static_cast<unsigned char>(name[0]))) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+// At most `bytes` bytes of text for a message, cut at a character boundary.
+std::string shorten(const std::string& text, size_t bytes) {
+  if (text.size() <= bytes) return text;
+  size_t cut = bytes;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "...";
+}
+
+bool is_column_name(const std::string& name) {
+  if (name.empty() || name.size() > limits::kNameBytes) return false;
+  if (!std::isalpha(static_cast<unsigned char>(name[0]))) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
 }
 
 bool inside(double v, double lo, double hi) {
@@ -162,6 +318,10 @@ void check_fluid(Problems& problems, const scene::Scene& scene) {
   if (fluid.model() == scene::SHALLOW_WATER) {
     if (fluid.shallow_water_cells() < 2) {
       problems.add("fluid.shallow_water_cells", "the shallow-water model needs at least 2 cells");
+    } else if (fluid.shallow_water_cells() > limits::kShallowWaterCells) {
+      problems.add("fluid.shallow_water_cells",
+                   std::to_string(fluid.shallow_water_cells()) + " cells is more than the " +
+                       std::to_string(limits::kShallowWaterCells) + " this product accepts");
     }
     if (scene.has_grains()) {
       problems.add("fluid.model", "the shallow-water model cannot carry grains; use LBM");
@@ -191,6 +351,27 @@ void check_fluid(Problems& problems, const scene::Scene& scene) {
   }
   if (collision.has_smagorinsky_constant() && !(collision.smagorinsky_constant() > 0)) {
     problems.add("fluid.collision.smagorinsky_constant", "must be positive (about 0.1)");
+  }
+  // The time step follows from the expected peak speed, by default
+  // 2 sqrt(g h0): without gravity it would be infinite.
+  if (!res.has_peak_velocity() && !(scene_gravity(scene) > 0)) {
+    problems.add("domain.gravity",
+                 "water without gravity has no expected peak speed to size the time step on; "
+                 "give domain.gravity > 0 or fluid.resolution.peak_velocity");
+  }
+  // The lattice size, in floating point before any integer holds it.
+  const double reference_length = res.has_reference_length() ? res.reference_length() : fluid.h0();
+  const double dx = reference_length / res.cells_per_reference();
+  if (dx > 0 && std::isfinite(dx)) {
+    const double nx = domain.length() / dx, ny = domain.height() / dx;
+    if (!(nx <= limits::kCellsPerSide && ny <= limits::kCellsPerSide &&
+          nx * ny <= limits::kCells)) {
+      problems.add("fluid.resolution.cells_per_reference",
+                   "the lattice would be " + Problems::format(nx) + " x " + Problems::format(ny) +
+                       " cells, beyond what any machine can hold (at most " +
+                       Problems::format(limits::kCellsPerSide) + " a side and " +
+                       Problems::format(limits::kCells) + " in all)");
+    }
   }
 }
 
@@ -251,6 +432,28 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
     if (s.count() <= 0)
       problems.require_positive("grains.sample.column_height", s.column_height(), "m");
     if (s.count() < 0) problems.add("grains.sample.count", "must be zero (derived) or positive");
+    if (s.count() > limits::kGrains) {
+      problems.add("grains.sample.count", std::to_string(s.count()) + " grains is more than the " +
+                                              std::to_string(limits::kGrains) +
+                                              " this product accepts");
+    }
+    // Derived from the column's size: its area over the smallest grain's.
+    if (s.count() <= 0 && s.d_min() > 0 && s.column_width() > 0 && s.column_height() > 0) {
+      const double most =
+          s.column_width() * s.column_height() / (0.25 * M_PI * s.d_min() * s.d_min());
+      if (!(most <= static_cast<double>(limits::kGrains))) {
+        problems.add("grains.sample.d_min",
+                     "the column would hold up to " + Problems::format(most) +
+                         " grains of d_min, more than the " + std::to_string(limits::kGrains) +
+                         " this product accepts");
+      }
+    }
+    if (grains.has_gate_x() && s.x0() < grains.gate_x() &&
+        grains.gate_x() < s.x0() + s.column_width()) {
+      problems.add("grains.gate_x", "the gate at x = " + Problems::format(grains.gate_x()) +
+                                        " m cuts through the column [" + Problems::format(s.x0()) +
+                                        ", " + Problems::format(s.x0() + s.column_width()) + "] m");
+    }
     if (s.x0() < 0 || s.x0() + s.column_width() > domain.length()) {
       problems.add("grains.sample.column_width", "the column [" + Problems::format(s.x0()) + ", " +
                                                      Problems::format(s.x0() + s.column_width()) +
@@ -273,6 +476,28 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
                        "grain " + std::to_string(g.id) + " at (" + Problems::format(g.x) + ", " +
                            Problems::format(g.y) + ") m lies outside the domain");
           break;
+        }
+      }
+      // The same allowance between grains as against the walls, with margin:
+      // the shipped samples overlap by at most 1.4% of the smaller radius.
+      constexpr double kOverlapTolerance = 0.05;
+      const auto overlap = deepest_overlap(records);
+      if (overlap && overlap->relative_depth > kOverlapTolerance) {
+        problems.add("grains.grain_file",
+                     path + ": grains " + std::to_string(overlap->id_a) + " and " +
+                         std::to_string(overlap->id_b) + " overlap by " +
+                         Problems::format(100 * overlap->relative_depth) +
+                         "% of the smaller radius (at most " +
+                         Problems::format(100 * kOverlapTolerance) + "% is a contact)");
+      }
+      if (grains.has_gate_x()) {
+        for (const auto& g : records) {
+          if (std::abs(g.x - grains.gate_x()) < (1 - kOverlapTolerance) * g.r) {
+            problems.add("grains.gate_x", "the gate at x = " + Problems::format(grains.gate_x()) +
+                                              " m cuts through grain " + std::to_string(g.id) +
+                                              " of " + path);
+            break;
+          }
         }
       }
     } catch (const BadInput& e) {
@@ -300,8 +525,10 @@ void check_coupling(Problems& problems, const scene::Scene& scene) {
 
 void check_outputs(Problems& problems, const scene::Scene& scene) {
   const auto& outputs = scene.outputs();
-  check_time(problems, scene, "outputs.probe_interval", outputs.probe_interval(), false);
-  check_time(problems, scene, "outputs.field_interval", outputs.field_interval(), false);
+  check_time(problems, scene, "outputs.probe_interval", outputs.probe_interval(), false,
+             TimeKind::kInterval);
+  check_time(problems, scene, "outputs.field_interval", outputs.field_interval(), false,
+             TimeKind::kInterval);
   for (int i = 0; i < outputs.profiles_size(); ++i) {
     const std::string field = "outputs.profiles[" + std::to_string(i) + "]";
     check_time(problems, scene, field, outputs.profiles(i), true);
@@ -310,14 +537,16 @@ void check_outputs(Problems& problems, const scene::Scene& scene) {
     const std::string field = "outputs.snapshots[" + std::to_string(i) + "]";
     check_time(problems, scene, field, outputs.snapshots(i), true);
   }
-  const std::regex name_pattern("[A-Za-z][A-Za-z0-9_]*");
   std::set<std::string> names;
   for (int i = 0; i < outputs.probes_size(); ++i) {
     const auto& probe = outputs.probes(i);
     const std::string field = "outputs.probes[" + std::to_string(i) + "]";
-    if (!std::regex_match(probe.name(), name_pattern)) {
-      problems.add(field + ".name",
-                   "'" + probe.name() + "' is not a valid column name (letters, digits and _)");
+    if (!is_column_name(probe.name())) {
+      const std::string shown = shorten(probe.name(), 40);
+      problems.add(field + ".name", "'" + shown +
+                                        "' is not a valid column name (a letter, then letters, "
+                                        "digits and _, at most " +
+                                        std::to_string(limits::kNameBytes) + " characters)");
     } else if (!names.insert(probe.name()).second) {
       problems.add(field + ".name", "probe name '" + probe.name() + "' is used twice");
     }
@@ -336,6 +565,12 @@ void check_outputs(Problems& problems, const scene::Scene& scene) {
   }
 }
 
+[[noreturn]] void throw_problems(const Problems& problems) {
+  std::string message = problems.list().front();
+  for (size_t i = 1; i < problems.list().size(); ++i) message += "\n" + problems.list()[i];
+  throw BadInput(message);
+}
+
 }  // namespace
 
 std::string resolve_scene_path(const LoadedScene& loaded, const std::string& relative) {
@@ -347,7 +582,16 @@ std::string resolve_scene_path(const LoadedScene& loaded, const std::string& rel
 void validate_scene(const LoadedScene& loaded) {
   const auto& scene = loaded.scene;
   Problems problems(loaded);
-  if (scene.name().empty()) problems.add("name", "every scene needs a name");
+  check_every_field(problems, scene, "");
+  if (!problems.list().empty()) throw_problems(problems);
+  if (scene.name().empty()) {
+    problems.add("name", "every scene needs a name");
+  } else if (!is_file_name(scene.name())) {
+    problems.add("name", "'" + shorten(scene.name(), 40) +
+                             "' cannot name a run folder: use letters, digits, _, - and . "
+                             "(starting with a letter or digit), at most " +
+                             std::to_string(limits::kNameBytes) + " characters");
+  }
   problems.require_positive("domain.length", scene.domain().length(), "m");
   problems.require_positive("domain.height", scene.domain().height(), "m");
   if (scene.domain().has_gravity()) {
@@ -371,10 +615,16 @@ void validate_scene(const LoadedScene& loaded) {
     }
   }
   check_outputs(problems, scene);
-  if (!problems.list().empty()) {
-    std::string message = problems.list().front();
-    for (size_t i = 1; i < problems.list().size(); ++i) message += "\n" + problems.list()[i];
-    throw BadInput(message);
+  if (!problems.list().empty()) throw_problems(problems);
+  // The step count, in floating point before any integer holds it.
+  if (scene.has_fluid() && scene.fluid().model() != scene::SHALLOW_WATER) {
+    const double steps = to_seconds(scene.run().end(), scene) / derive_lattice_units(scene).dt;
+    if (!(steps <= limits::kSteps)) {
+      problems.add("run.end", "the run would take " + Problems::format(steps) +
+                                  " fluid steps, more than the " +
+                                  Problems::format(limits::kSteps) + " this product accepts");
+      throw_problems(problems);
+    }
   }
 }
 

@@ -51,6 +51,13 @@ expect_refusal set_index_out_of_range "out of range" \
   "$root/scripts/cosim" run "$good" --set outputs.probes[9].x=0.1
 expect_refusal set_makes_scene_unstable "fluid.resolution.mach" \
   "$root/scripts/cosim" run "$good" --set fluid.resolution.mach=0.6
+# An index past 32 bits once wrapped to 0 and edited the wrong entry.
+expect_refusal set_index_wraps_32_bits "index 4294967296 out of range" \
+  "$root/scripts/cosim" run "$good" --set "outputs.probes[4294967296].x=0.1"
+expect_refusal set_not_finite "must be a finite number" \
+  "$root/scripts/cosim" check "$good" --set fluid.density=nan
+expect_refusal set_string_not_utf8 "name: is not valid UTF-8" \
+  "$root/scripts/cosim" check "$good" --set "name=$(printf 'bad\377')"
 expect_refusal unknown_option "unknown option --fast" \
   "$root/scripts/cosim" run "$good" --fast
 

@@ -94,7 +94,7 @@ TEST(Lockstep, SameSceneTwiceGivesIdenticalProbes) {
 }
 
 TEST(Lockstep, AFailingServiceStopsTheRunWithExit3AndKeepsOutputsValid) {
-  const auto loaded = short_dam_break({"outputs.probe_interval.seconds=0"});
+  const auto loaded = short_dam_break({"outputs.probe_interval.seconds=1e-9"});
   const fs::path folder = fresh_folder("failure");
   cosim::RunOptions options{folder.string(), false};
   auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
