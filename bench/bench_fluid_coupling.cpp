@@ -1,5 +1,5 @@
-// Cost of the fluid-grain coupling per step, as a fraction of the fluid step
-// (issue 5, speed): 400 grains of hydraulic radius 3.5 cells (a packed
+// Cost of the fluid-grain coupling per step, as a fraction of the fluid step:
+// 400 grains of hydraulic radius 3.5 cells (a packed
 // column at 10 cells per diameter with kappa = 0.7) moving through a tank
 // of 800 x 480 cells, 400 deep. Three timings in the same process, on the
 // same lattice and thread count:

@@ -1,4 +1,4 @@
-// Stability map of the fluid operators over (tau, Mach) (issue 9): the
+// Stability map of the fluid operators over (tau, Mach): the
 // decaying shear wave and the dry dam break, for BGK and TRT with and
 // without Smagorinsky (see stability_map_fluid.h for the flows, references
 // and classification). Writes one CSV row per point and prints key=value

@@ -1,5 +1,5 @@
 // Stability map of the custom DEM over (dt / critical dt, restitution)
-// (issue 9; cases and classification in stability_map_dem.h). Writes one CSV
+// (cases and classification in stability_map_dem.h). Writes one CSV
 // row per point and prints key=value lines: for each restitution, the
 // largest dt fraction that is not unstable and the largest that is stable.
 //

@@ -393,7 +393,7 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
   problems.require_non_negative("grains.contact.mu", contact.mu());
   problems.require_non_negative("grains.contact.k_t", contact.k_t());
   problems.require_non_negative("grains.contact.mu_wall", contact.mu_wall());
-  // Rolling resistance and the rough bed (issue 10).
+  // Rolling resistance and the rough bed.
   problems.require_non_negative("grains.contact.mu_r", contact.mu_r());
   if (contact.rolling_model() == scene::Contact::EPSD && contact.mu_r() > 0.47) {
     // Its rolling spring 2.25*k_n*mu_r^2*R^2 would then set the critical step,
