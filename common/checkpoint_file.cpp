@@ -1,5 +1,9 @@
 #include "checkpoint_file.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <zlib.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -7,6 +11,64 @@
 #include "io/atomic_file.h"
 
 namespace cosim {
+
+namespace {
+
+namespace pb = google::protobuf;
+
+std::string deterministic_bytes(const pb::Message& message) {
+  std::string bytes;
+  {
+    pb::io::StringOutputStream stream(&bytes);
+    pb::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    if (!message.SerializeToCodedStream(&coded)) return {};
+  }
+  return bytes;
+}
+
+uint32_t crc32_of(const std::string& bytes) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  size_t done = 0;
+  // zlib takes lengths as uInt: feed large states in pieces.
+  while (done < bytes.size()) {
+    const size_t piece = std::min<size_t>(bytes.size() - done, 1u << 30);
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(bytes.data() + done), static_cast<uInt>(piece));
+    done += piece;
+  }
+  return static_cast<uint32_t>(crc);
+}
+
+const pb::FieldDescriptor* checksum_field(const pb::Message& message) {
+  const pb::FieldDescriptor* field = message.GetDescriptor()->FindFieldByName("checksum");
+  if (field == nullptr || field->cpp_type() != pb::FieldDescriptor::CPPTYPE_UINT32) {
+    throw std::logic_error(message.GetDescriptor()->name() + " has no checksum field");
+  }
+  return field;
+}
+
+}  // namespace
+
+std::string sealed_bytes(pb::Message& message) {
+  const pb::FieldDescriptor* field = checksum_field(message);
+  const pb::Reflection* reflection = message.GetReflection();
+  reflection->SetUInt32(&message, field, 0);
+  const std::string open = deterministic_bytes(message);
+  reflection->SetUInt32(&message, field, crc32_of(open));
+  return deterministic_bytes(message);
+}
+
+bool parse_sealed(const std::string& bytes, pb::Message& message) {
+  if (!message.ParseFromString(bytes)) return false;
+  const pb::FieldDescriptor* field = checksum_field(message);
+  const pb::Reflection* reflection = message.GetReflection();
+  const uint32_t stored = reflection->GetUInt32(message, field);
+  reflection->SetUInt32(&message, field, 0);
+  const bool intact = message.GetReflection()->GetUnknownFields(message).empty() &&
+                      crc32_of(deterministic_bytes(message)) == stored;
+  reflection->SetUInt32(&message, field, stored);
+  return intact;
+}
 
 wire::ServiceState service_state_header(const std::string& role, const std::string& digest,
                                         const std::string& engine, int64_t step,
@@ -25,8 +87,9 @@ wire::ServiceState service_state_header(const std::string& role, const std::stri
 }
 
 uint64_t write_service_state(const std::string& path, const wire::ServiceState& state) {
-  std::string bytes;
-  if (!state.SerializeToString(&bytes)) throw RunFailure(path + ": cannot encode the checkpoint");
+  wire::ServiceState sealed = state;
+  const std::string bytes = sealed_bytes(sealed);
+  if (bytes.empty()) throw RunFailure(path + ": cannot encode the checkpoint");
   std::string error;
   if (!io::write_file_atomic(path, bytes, &error)) throw RunFailure(error);
   return bytes.size();
@@ -40,7 +103,12 @@ wire::ServiceState read_service_state(const std::string& path, const std::string
   std::stringstream bytes;
   bytes << in.rdbuf();
   wire::ServiceState state;
-  if (!state.ParseFromString(bytes.str()) || state.format() != wire::CHECKPOINT_FORMAT_CURRENT) {
+  if (!parse_sealed(bytes.str(), state)) {
+    throw BadInput(path + ": the " + role +
+                   " checkpoint is damaged (its checksum does not match its contents) or "
+                   "not a checkpoint of this version");
+  }
+  if (state.format() != wire::CHECKPOINT_FORMAT_CURRENT) {
     throw BadInput(path + ": not a " + role + " checkpoint of this version");
   }
   if (state.role() != role) {

@@ -10,7 +10,18 @@
 #include "checkpoint.pb.h"
 #include "io/vtk.h"
 
+namespace google::protobuf {
+class Message;
+}
+
 namespace cosim {
+
+// A checkpoint message's bytes with its `checksum` field set to the CRC-32
+// of the message serialized (deterministically) with checksum 0.
+std::string sealed_bytes(google::protobuf::Message& message);
+// Parses bytes into message and checks its checksum; false when the bytes do
+// not parse or the checksum does not match (the file is damaged).
+bool parse_sealed(const std::string& bytes, google::protobuf::Message& message);
 
 // Writes the state to path atomically (temporary file, then rename).
 // Returns the bytes written; throws RunFailure naming the path on failure.

@@ -307,7 +307,7 @@ TEST(Checkpoint, ResumingWithAnotherSceneIsBadInput) {
     run(loaded, folder, true);
     FAIL() << "resumed a damaged checkpoint";
   } catch (const cosim::BadInput& e) {
-    EXPECT_NE(std::string(e.what()).find("grain.state: not a grain checkpoint"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("grain.state: the grain checkpoint is damaged"), std::string::npos)
         << e.what();
   }
   EXPECT_EQ(read(folder / "probes.csv"), probes);

@@ -140,8 +140,8 @@ PY
 }
 
 # Checkpoint files hold, besides the state, the wall-clock time of the run so
-# far (the orchestrator's clocks, the LBM model's compute time): those are
-# zeroed in a copy, the rest must match byte for byte.
+# far (the orchestrator's clocks, the LBM model's compute time) and a checksum
+# that covers it: those are zeroed in a copy, the rest must match byte for byte.
 python_wire="$work/python_wire"
 mkdir -p "$python_wire"
 protoc --python_out="$python_wire" -I "$root/proto" "$root/proto/cosim.proto" \
@@ -155,11 +155,14 @@ def canonical(path):
     if path.endswith("orchestrator.state"):
         m = checkpoint_pb2.OrchestratorState()
         m.ParseFromString(data)
-        for field in ("fluid_clock", "grain_clock", "wall_s"):
-            m.ClearField(field)
+        for field in ("fluid_clock", "grain_clock", "wall_s", "checksum"):
+            if field in m.DESCRIPTOR.fields_by_name:
+                m.ClearField(field)
         return m.SerializeToString(deterministic=True)
     m = checkpoint_pb2.ServiceState()
     m.ParseFromString(data)
+    if "checksum" in m.DESCRIPTOR.fields_by_name:
+        m.ClearField("checksum")  # covers the wall-clock fields, and is new since some references
     if m.role == "fluid" and m.engine == "lbm":
         blob = bytearray(m.engine_state)
         (n,) = struct.unpack_from("<Q", blob, 0)
