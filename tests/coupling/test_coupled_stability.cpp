@@ -1,14 +1,17 @@
-// Issue 9, the coupled stability map (docs/stability.md, "Coupled map";
-// scripts/coupled_stability_map.py): two discs settling in
-// scenes/settling/settling_grain.pbtxt made small and short, in process
+// Regression: the coupled stability map (docs/stability.md, "Coupled map";
+// scripts/coupled_stability_map.py) at two of its points: two discs settling
+// in scenes/settling/settling_grain.pbtxt made small and short, in process
 // through the lockstep orchestrator. One point the map shows unstable and one
 // it shows stable are rerun here and their outcome asserted with the map's
 // own criteria:
 // - unstable: run_scene returns kExitRunFailure, or the peak fluid speed
 //   exceeds 5 times the bound sqrt(2 E_k / m) on the largest grain speed;
 // - stable: the run completes, the fluid stays below that bound, and the
-//   last-row settling velocity matches the map's committed value within 10%
-//   (the map's accuracy tolerance).
+//   last-row settling velocity matches the map's reference run (50 sub-steps,
+//   the same treatment) within 10% (the map's accuracy line). That velocity
+//   is a golden value (tests/regression/golden/coupled_stability_reference.csv)
+//   which tests/regression/regenerate_golden.sh makes by running the
+//   reference.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "golden_values.h"
 #include "lockstep.h"
 #include "scene_loader.h"
 
@@ -111,15 +115,33 @@ TEST(CoupledStability, LightGrainsWithTheForceHeldBlowUp) {
 // same light grains, the force averaged over two LBM steps, to the map's
 // 0.03 s: no detector stop, the fluid no faster than the grains (peak vmax
 // 2.1 mm/s against a bound of 3.1 mm/s in the map), and the last-row mean
-// velocity within 10% of the map's reference (50 sub-steps, the same
-// treatment): 6.324e-4 m/s, docs/figures/stability_coupled.csv.
+// velocity within 10% of the map's reference run (50 sub-steps, the same
+// treatment; docs/figures/stability_coupled.csv has 6.324e-4 m/s).
 TEST(CoupledStability, LightGrainsWithTheTwoStepMeanStayStable) {
+  const std::string golden_name = "coupled_stability_reference.csv";
+  if (!cosim::golden::regenerating_at_commit().empty()) {
+    const Outcome reference = run_point(1010, 50, "AVERAGE_TWO_STEPS", 0.03);
+    ASSERT_EQ(reference.exit_code, cosim::kExitDone);
+    cosim::golden::Table table;
+    table.columns = {"density", "substeps", "force", "end_s", "vy_end_m_per_s"};
+    table.rows.push_back(
+        {"1010", "50", "AVERAGE_TWO_STEPS", "0.03", cosim::golden::exact(reference.vy_end)});
+    cosim::golden::write(golden_name,
+                         "The coupled stability map's reference run "
+                         "(tests/coupling/test_coupled_stability.cpp, run_point): two discs\n"
+                         "settling, the force averaged over two steps, 50 DEM sub-steps; the "
+                         "last-row mean grain velocity.",
+                         table);
+  }
   const Outcome o = run_point(1010, 10, "AVERAGE_TWO_STEPS", 0.03);
   ASSERT_EQ(o.exit_code, cosim::kExitDone);
   EXPECT_GT(o.rows, 50u);
   EXPECT_GT(o.speed_bound, 0.0);
   EXPECT_LE(o.vmax_peak, 5 * o.speed_bound);
-  const double vy_reference = 6.324e-4;  // m/s, the map's 50 sub-step run
+  const cosim::golden::Table golden = cosim::golden::read(golden_name);
+  ASSERT_EQ(golden.rows.size(), 1u);
+  const double vy_reference =
+      std::stod(golden.rows[0][static_cast<size_t>(golden.column("vy_end_m_per_s"))]);
   EXPECT_NEAR(o.vy_end, vy_reference, 0.10 * std::abs(vy_reference));
   std::printf("average_1010: exit=%d rows=%zu vmax_peak=%.4g speed_bound=%.4g vy_end=%.5g\n",
               o.exit_code, o.rows, o.vmax_peak, o.speed_bound, o.vy_end);

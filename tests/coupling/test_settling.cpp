@@ -1,11 +1,11 @@
-// Issue 5, validation 1, fast variant: a single glass disc (d = 1 mm,
-// rho_s = 2500 kg/m^3) settling in a closed tank of liquid (rho_f =
-// 1000 kg/m^3, nu = 5.3e-6 m^2/s, Galileo number 22.9), coupled in-process
-// through the lockstep orchestrator: scenes/settling/settling_grain.pbtxt at
-// 10 cells per diameter, 20 diameters wide, for the first 40 ms of the fall.
-// The terminal velocity, the width trend, the resolution study and the
-// paper's Newton model are scripts/settling_validation.py (docs/coupling.md):
-// the grain needs well over 0.1 s to reach its plateau, too long for ctest.
+// A single glass disc (d = 1 mm, rho_s = 2500 kg/m^3) settling in a closed
+// tank of liquid (rho_f = 1000 kg/m^3, nu = 5.3e-6 m^2/s, Galileo number
+// 22.9), coupled in-process through the lockstep orchestrator:
+// scenes/settling/settling_grain.pbtxt at 10 cells per diameter, 20 diameters
+// wide, for the first 40 ms of the fall. The terminal velocity, the width
+// trend, the resolution study and the paper's Newton model are
+// scripts/settling_validation.py (docs/coupling.md): the grain needs well
+// over 0.1 s to reach its plateau, too long for ctest.
 //
 // Asserted here:
 // - the fall stays slower than the paper's Newton model with the added mass
@@ -13,22 +13,16 @@
 //   u = U_ref tanh(t / tau): walls and the wake's history force slow it, and
 //   nothing may speed it up;
 // - it does not slow down (beyond the ripple of staircase cell crossings);
-// - the velocity at 40 ms, against the value the script measures;
-// - the water mass is conserved within 1e-10 relative (issue 5).
+// - the Reynolds number at 40 ms lies in the drag correlation's range;
+// - the water mass is conserved within 1e-10 relative.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "lockstep.h"
-#include "scene_loader.h"
-
-namespace fs = std::filesystem;
+#include "settling_run.h"
 
 namespace {
 
@@ -61,50 +55,14 @@ double reference_velocity() {
   return 0.5 * (lo + hi);
 }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(Settling, SingleGrainFallsWithTheAddedMassAndBelowTheDragLimit) {
-  const std::string scene = std::string(COSIM_SOURCE_DIR) + "/scenes/settling/settling_grain.pbtxt";
   const double end = 0.04;         // s
   const double interval = 2.5e-4;  // s, probe rows (about 15 fluid steps)
-  const auto loaded = cosim::load_scene(
-      scene, {"fluid.resolution.cells_per_reference=10", "run.end.seconds=" + std::to_string(end),
-              "outputs.probe_interval.seconds=" + std::to_string(interval)});
-  const fs::path folder = fs::temp_directory_path() / "cosim_coupling_settling";
-  fs::remove_all(folder);
-  cosim::RunOptions options{folder.string(), false};
-  auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
-  ASSERT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitDone);
-
-  // probes.csv: step,t,T,...,grains_mean_vy,...
-  std::ifstream probes(folder / "probes.csv");
-  std::string line;
-  ASSERT_TRUE(std::getline(probes, line));
-  int t_column = -1, vy_column = -1;
-  {
-    std::stringstream header(line);
-    std::string name;
-    for (int i = 0; std::getline(header, name, ','); ++i) {
-      if (name == "t") t_column = i;
-      if (name == "grains_mean_vy") vy_column = i;
-    }
-  }
-  ASSERT_GE(t_column, 0);
-  ASSERT_GE(vy_column, 0);
-  std::vector<double> t, u;
-  while (std::getline(probes, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (int i = 0; std::getline(row, cell, ','); ++i) {
-      if (i == t_column) t.push_back(std::stod(cell));
-      if (i == vy_column) u.push_back(-std::stod(cell));  // downward speed
-    }
-  }
+  const cosim::settling_test::SettlingRun run =
+      cosim::settling_test::run_settling(end, interval, "cosim_coupling_settling");
+  ASSERT_EQ(run.exit_code, cosim::kExitDone);
+  const std::vector<double>& t = run.t;
+  const std::vector<double>& u = run.u;
   ASSERT_EQ(t.size(), u.size());
   ASSERT_GT(t.size(), 150u);
   EXPECT_NEAR(t.back(), end, interval);
@@ -131,17 +89,18 @@ TEST(Settling, SingleGrainFallsWithTheAddedMassAndBelowTheDragLimit) {
   EXPECT_EQ(faster, 0) << "rows faster than the unbounded Newton model";
   EXPECT_EQ(slowing, 0) << "rows where the grain slows down by more than 2%";
 
-  // The velocity at 40 ms in the 20 d tank at 10 cells/d, against the
-  // script's run of the same case (docs/coupling.md: 0.0722 m/s, 0.68 U_ref),
-  // within 3%: a change in the coupling that moves it is a change in the
-  // physics. It is still rising: the plateau needs far longer (the script).
-  EXPECT_NEAR(u.back() / u_ref, 0.68, 0.03 * 0.68);
+  // At 40 ms the grain is still rising to its plateau (0.68 U_ref here; the
+  // plateau needs far longer, scripts/settling_validation.py), in the
+  // steady-wake regime the drag correlation above covers: Re 10 to 40. The
+  // velocity itself is pinned by test_settling_regression.cpp.
   const double re = u.back() * kD / kNu;
-  EXPECT_GT(re, 10.0);  // steady-wake regime of issue 5: Re 10 to 40
+  EXPECT_GT(re, 10.0);
   EXPECT_LT(re, 40.0);
 
-  // Water mass conserved within 1e-10 relative (issue 5).
-  const std::string summary = read(folder / "summary.json");
+  // Water mass conserved within 1e-10 relative, the requirement; the drift is
+  // round-off (measured -5.7e-15), whose size the compiler and the step
+  // count set.
+  const std::string& summary = run.summary;
   const std::regex drift_pattern("\"relative_mass_drift\": *([-+0-9.eE]+)");
   std::smatch match;
   ASSERT_TRUE(std::regex_search(summary, match, drift_pattern));

@@ -10,9 +10,9 @@
 namespace cosim::grain {
 namespace {
 
-// Reference: the five samples share one packing fraction within 0.01, each
-// at rest (mean kinetic energy per grain below 1e-8 m g d, the threshold of
-// generate_sample); the same parameters as grain_make_samples.
+// The five samples share one packing fraction within 0.01 (the paper's
+// samples share one), that of random close packing, each at rest (mean kinetic energy per grain
+// below 1e-8 m g d, the threshold of generate_sample); the same parameters as grain_make_samples.
 TEST(PaperSamplesLong, FiveSamplesReachOnePackingFractionAtRest) {
   const int counts[] = {229, 275, 316, 360, 407};
   const CompactionSettings settings;
@@ -31,6 +31,9 @@ TEST(PaperSamplesLong, FiveSamplesReachOnePackingFractionAtRest) {
   }
   const auto [lo, hi] = std::minmax_element(fractions.begin(), fractions.end());
   EXPECT_LT(*hi - *lo, 0.01);
+  // Reference: random close packing of discs in 2D, 0.82 +- 0.02 (Berryman
+  // 1983, Phys. Rev. A 28, 1053), the reference's own spread as tolerance.
+  for (const double fraction : fractions) EXPECT_NEAR(fraction, 0.82, 0.02);
 }
 
 }  // namespace
