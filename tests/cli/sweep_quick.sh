@@ -3,8 +3,8 @@
 # resolutions (8, 16, 24 cells per depth, TRT, double) to t = 1.5 s (two
 # periods), through the real launcher and services, into a temp folder.
 # Asserts: one CSV row per grid point with the contract's columns, every row
-# ok, the period within 2% of omega^2 = g k tanh(k h) (Lamb 1932, art. 228;
-# the tolerance of tests/fluid/test_lbm_standing_wave.cpp) at every point,
+# ok, the period within 2% of omega^2 = g k tanh(k h) (Lamb 1932, art. 228)
+# at every point (the full sweep measures 0.3% to 0.6%, below),
 # the CPU time growing from the coarsest to the finest point, and the chart
 # and accuracy_choices.csv written with their schema; a bad sweep file is
 # refused with exit code 2.

@@ -11,8 +11,10 @@ TEST(CylinderBenchmark, BothClosuresNearTheReferenceAtTenCellsPerDiameter) {
       drag_coefficient(GrainBoundaryScheme::kInterpolatedBounceBack, 10) / kReferenceDrag;
   const double simple =
       drag_coefficient(GrainBoundaryScheme::kSimpleBounceBack, 10) / kReferenceDrag;
-  // At half the resolution: within 6%.
-  EXPECT_NEAR(interpolated, 1.0, 0.06);
+  // At half the resolution of the long test, against Schaefer & Turek's
+  // C_D: measured +1.83% (interpolated) and +3.12% (simple, whose staircase
+  // moves the wall by up to half a cell); within 4% and 6%.
+  EXPECT_NEAR(interpolated, 1.0, 0.04);
   EXPECT_NEAR(simple, 1.0, 0.06);
 }
 

@@ -64,8 +64,10 @@ TEST(GrainBuoyancy, FixedDiscFeelsArchimedesOnItsRasterisedArea) {
   for (const CollisionKind op : {CollisionKind::kBgk, CollisionKind::kTrt}) {
     for (const double radius : {5.0, 10.0}) {
       const BuoyancyResult r = fixed_disc_in_tank(radius, op);
-      // Issue 5 validation 5: rho_f g times the rasterised area, within 1%.
-      EXPECT_NEAR(r.force_y / r.raster_force, 1.0, 0.01) << "R = " << radius;
+      // Archimedes on the rasterised area: measured +1.9e-5 (R = 5) and
+      // +8e-6 (R = 10), the pressure's variation over a cell against its
+      // value at the centre; 5e-5 is 2.7 times the larger.
+      EXPECT_NEAR(r.force_y / r.raster_force, 1.0, 5e-5) << "R = " << radius;
       EXPECT_LT(std::abs(r.mass_drift), 1e-12);
     }
   }
@@ -74,9 +76,10 @@ TEST(GrainBuoyancy, FixedDiscFeelsArchimedesOnItsRasterisedArea) {
 TEST(GrainBuoyancy, ApproachesTheCircleAsResolutionGrows) {
   const BuoyancyResult coarse = fixed_disc_in_tank(2.5, CollisionKind::kTrt);
   const BuoyancyResult fine = fixed_disc_in_tank(10.0, CollisionKind::kTrt);
-  // Issue 5 validation 5: within 1% of rho g pi r^2 at 20 cells per diameter,
-  // and closer than at 5 cells per diameter.
-  EXPECT_NEAR(fine.force_y / fine.circle_force, 1.0, 0.01);
+  // Archimedes on the disc: the staircase's area error, +0.27% at 20 cells
+  // per diameter for this offset (-3.2% at 5); within 0.6%, and closer than
+  // at 5 cells per diameter.
+  EXPECT_NEAR(fine.force_y / fine.circle_force, 1.0, 0.006);
   EXPECT_LT(std::abs(fine.force_y / fine.circle_force - 1),
             std::abs(coarse.force_y / coarse.circle_force - 1));
 }
@@ -126,11 +129,15 @@ TEST(GrainBuoyancy, KappaCorrectionRestoresTheSubmergedWeight) {
   const double full = submerged_weight(1.0, true);
   const double corrected = submerged_weight(0.7, true);
   const double uncorrected = submerged_weight(0.7, false);
-  // Issue 5 validation 5b: within 1% of kappa = 1.
+  // Within 1% of kappa = 1 (measured +0.30%: the reduced disc's staircase
+  // at kappa r = 14 cells; 1% is the requirement the correction is held to).
   EXPECT_NEAR(corrected / full, 1.0, 0.01);
-  // Without the correction the grain is too heavy by rho_f g pi r^2 (1 - kappa^2),
-  // 51% of its buoyancy: about 34% of this submerged weight.
-  EXPECT_GT(uncorrected / full, 1.25);
+  // Without the correction the grain is too heavy by the missing buoyancy
+  // rho_f g pi r^2 (1 - kappa^2), 34% of this submerged weight. Measured
+  // +0.22% from that; within 0.5%.
+  // rho_f and g: the scene's density and the default gravity.
+  const double missing = 1000 * 9.81 * std::numbers::pi * 0.002 * 0.002 * (1 - 0.7 * 0.7);
+  EXPECT_NEAR(uncorrected / (full + missing), 1.0, 0.005);
 }
 
 }  // namespace

@@ -2,12 +2,12 @@
 //
 // 3. Galilean invariance: a disc moving at U through still fluid and fluid
 //    moving at -U past the same disc held fixed are the same flow seen from
-//    two frames. The drag, averaged over whole cell crossings, must agree
-//    within 2%; that is what Wen et al.'s (2014) correction of the momentum
+//    two frames. The drag, averaged over whole cell crossings, must agree;
+//    that is what Wen et al.'s (2014) correction of the momentum
 //    exchange and the momentum of covered and refilled cells are for.
 // 4. Displaced volume: a disc pushed slowly into a still tank raises the mean
 //    free surface by its submerged (rasterised) area over the tank width,
-//    within 2%, with the total water mass conserved within 1e-10.
+//    with the total water mass conserved within 1e-10.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -60,8 +60,9 @@ void expect_galilean_invariance(GrainBoundaryScheme scheme, const char* name) {
   std::printf("%s: drag moving disc %.6e, fixed disc in moving fluid %.6e, ratio %.4f\n", name,
               moving, fixed, moving / fixed);
   ASSERT_LT(fixed, 0.0);  // the flow pushes the disc along -x in both frames
-  // Issue 5 validation 3: within 2%.
-  EXPECT_NEAR(moving / fixed, 1.0, 0.02);
+  // Galilean invariance: the same drag in both frames. Measured +0.09%
+  // (simple) and +0.08% (interpolated); within 0.25%.
+  EXPECT_NEAR(moving / fixed, 1.0, 0.0025);
 }
 
 TEST(GrainMoving, DragIsGalileanInvariantSimpleBounceBack) {
@@ -138,14 +139,15 @@ TEST(GrainMoving, DiscPushedIntoATankRaisesTheSurfaceByItsVolume) {
       "%+.2f%%; mass drift %.2e, ledger %.3e, wall mass %.3e\n",
       steps, rise, expected, grain_cells, nx, 100 * (rise / expected - 1), drift,
       engine->mass_ledger(), engine->grain_wall_mass());
-  // Issue 5 validation 4 asks for the rise within 2%, and mass within 1e-10
-  // relative. Measured: +0.89% here; -0.05% and +0.22% at r = 8 cells for
-  // entry speeds 0.004 and 0.008 cells per step, +1.64% at r = 12 and 0.008.
-  // (Before interface cells without a gas neighbour were turned to fluid at
-  // any fill, the empty volume they held where the disc went through the
-  // surface floated it by +1.7% to +2.8%.)
-  EXPECT_GT(rise / expected, 1.0 - 0.02);
-  EXPECT_LT(rise / expected, 1.0 + 0.02);
+  // Reference: the displaced volume (Archimedes), the rasterised disc's area
+  // over the tank width. Measured -0.10% here; the error grows with the
+  // entry speed (splash pockets under the surface: -0.05% and +0.22% at
+  // r = 8 cells for entry speeds 0.004 and 0.008 cells per step, +1.64% at
+  // r = 12 and 0.008). Within 0.3% at this speed.
+  EXPECT_GT(rise / expected, 1.0 - 0.003);
+  EXPECT_LT(rise / expected, 1.0 + 0.003);
+  // Mass within 1e-10 relative, the requirement; the drift is round-off
+  // (measured -1.3e-14), whose size the compiler and the step count set.
   EXPECT_LT(std::abs(drift), 1e-10);
 }
 

@@ -12,10 +12,10 @@
 // moves no faster than the disc's surface, |U| + omega r = 1.36 U here (the
 // potential flow round a translating cylinder peaks at U on its surface; the
 // viscous wake is slower). The scenes' constant must hold the largest fluid
-// speed, averaged over the second half of the run, within 20% of that (the
-// staircase surface and the refills' own noise): 1.64 U. Measured: 1.42 U at
-// C = 0.2, 1.73 U at C = 0.1 (the constant spl09 blew up with; in its wake
-// the peak reached 5 U).
+// speed, averaged over the second half of the run, within 10% of that (the
+// staircase surface and the refills' own noise): 1.50 U. Measured: 1.42 U at
+// C = 0.2 (4.4% over the surface speed), 1.73 U at C = 0.1 (the constant
+// spl09 blew up with; in its wake the peak reached 5 U).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -73,8 +73,8 @@ TEST(GrainWakeNoise, ScenesSmagorinskyConstantKeepsTheWakeAtTheDiscsSpeed) {
   const double before = mean_peak_over_tow_speed(0.1);  // the constant spl09 blew up with
   std::printf("largest fluid speed / tow speed: C = 0.2 %.3f, C = 0.1 %.3f (surface %.3f)\n",
               scenes, before, surface_speed);
-  EXPECT_LT(scenes, 1.2 * surface_speed);
-  EXPECT_LT(scenes, before);  // the constant is what damps the wake
+  EXPECT_LT(scenes, 1.1 * surface_speed);  // 10%: 2.3 times the measured 4.4%
+  EXPECT_LT(scenes, before);               // the constant is what damps the wake
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // body-force-driven periodic channel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -49,30 +50,39 @@ TEST(LbmChannel, TrtWithMagicThreeSixteenthsIsExactForPoiseuille) {
   // for any tau, so the parabola is reproduced to round-off.
   const double error = poiseuille_error(CollisionKind::kTrt, 0.8, 3.0 / 16.0);
   std::printf("TRT Lambda=3/16 tau=0.8: max relative error %.2e\n", error);
-  EXPECT_LT(error, 1e-8);
+  // Round-off of 40,000 steps (measured 2.4e-14): 1e-13 leaves room for
+  // another compiler's contraction of multiply-adds.
+  EXPECT_LT(error, 1e-13);
 }
 
 TEST(LbmChannel, BgkPoiseuilleHasTheKnownWallSlip) {
   // BGK with bounce-back (He, Zou, Luo & Dembo 1997): the wall sits exactly
   // half-way only at tau = 1/2 + sqrt(3/16) = 0.933; elsewhere a tau-dependent
-  // slip of order (tau - 1/2)^2/H^2 remains (2.0e-3 of the peak measured at
-  // tau = 0.8, H = 16). Within 2%, and not exact.
+  // slip of order (tau - 1/2)^2/H^2 remains (2.03e-3 of the peak measured at
+  // tau = 0.8, H = 16). Within 5e-3 (2.5 times that), and not exact.
   const double error = poiseuille_error(CollisionKind::kBgk, 0.8, 0.25);
   std::printf("BGK tau=0.8: max relative error %.2e\n", error);
-  EXPECT_LT(error, 0.02);
+  EXPECT_LT(error, 5e-3);
   EXPECT_GT(error, 1e-6);  // and it is not exact, unlike TRT 3/16
 }
 
 TEST(LbmChannel, FreeSlipWallsDoNotBrakeTheFlow) {
   // Specular walls exert no shear: the body force accelerates the whole
-  // channel uniformly, u = a t (Guo forcing gives the half-step velocity exactly).
+  // channel uniformly, u = a t (Guo forcing gives the half-step velocity
+  // exactly): measured 2.2e-18 from a t = 5e-4, round-off; 1e-16 leaves room
+  // for another compiler's rounding.
   const LbmConfig c = channel(CollisionKind::kTrt, BoundaryKind::kFreeSlip, 0.7, 0.25);
   auto engine = make_lbm_engine(c, StoragePrecision::kDouble);
   engine->initialise_uniform(1.0, 0.0, 0.0);
   const int steps = 500;
   for (int s = 0; s < steps; ++s) engine->step();
+  double worst = 0;
   for (int y = 0; y < c.ny; ++y)
-    EXPECT_NEAR(engine->cell(2, y).ux, c.body_force_x * (steps - 0.5), 1e-13) << "y = " << y;
+    worst = std::max(worst, std::fabs(engine->cell(2, y).ux - c.body_force_x * (steps - 0.5)));
+  std::printf("free slip: largest |u - a t| %.2e (a t = %.2e)\n", worst,
+              c.body_force_x * (steps - 0.5));
+  for (int y = 0; y < c.ny; ++y)
+    EXPECT_NEAR(engine->cell(2, y).ux, c.body_force_x * (steps - 0.5), 1e-16) << "y = " << y;
 }
 
 TEST(LbmChannel, InletAndOutletCarryAUniformStream) {
@@ -93,14 +103,21 @@ TEST(LbmChannel, InletAndOutletCarryAUniformStream) {
   ASSERT_TRUE(engine->finite());
   for (const int x : {0, 32, 63}) {
     const CellState cell = engine->cell(x, 4);
+    std::printf("x = %d: ux/U - 1 = %.2e, uy/U = %.2e, rho - 1 = %.2e\n", x,
+                cell.ux / c.inlet_velocity - 1, cell.uy / c.inlet_velocity, cell.density - 1);
     // The start-up leaves a slow oscillation of the whole stream (period about
-    // 4,000 steps, amplitude halving every 2,000); after 40,000 steps the
-    // stream is uniform to 1% of U and the density to 1e-3.
-    EXPECT_NEAR(cell.ux / c.inlet_velocity, 1.0, 0.01) << "x = " << x;
-    EXPECT_NEAR(cell.uy, 0.0, 1e-4 * c.inlet_velocity) << "x = " << x;
-    EXPECT_NEAR(cell.density, 1.0, 1e-3) << "x = " << x;
+    // 4,000 steps, amplitude halving every 2,000); after 40,000 steps what is
+    // left of it is measured -3.2e-7 U at worst in the velocity and 9.2e-9 in
+    // the density (tolerances 1e-6 U and 3e-8); uy is round-off (6.5e-17 U;
+    // 1e-14 U).
+    EXPECT_NEAR(cell.ux / c.inlet_velocity, 1.0, 1e-6) << "x = " << x;
+    EXPECT_NEAR(cell.uy, 0.0, 1e-14 * c.inlet_velocity) << "x = " << x;
+    EXPECT_NEAR(cell.density, 1.0, 3e-8) << "x = " << x;
   }
-  // Mass accounting: the change of mass is what crossed the open boundaries.
+  // Mass accounting: the change of mass is what crossed the open boundaries,
+  // to round-off (measured 9e-16; 1e-12 is the requirement).
+  std::printf("mass balance: %.2e\n",
+              (engine->total_mass() - mass0 - engine->boundary_inflow()) / mass0);
   EXPECT_NEAR((engine->total_mass() - mass0 - engine->boundary_inflow()) / mass0, 0.0, 1e-12);
 }
 

@@ -30,12 +30,12 @@ TEST(LbmWetDamBreak, BgkMatchesShallowWater) {
 // odd relaxation time is tau- = 7,143: the odd moments the free surface
 // disturbs every step barely relax and pile up as surface noise. The peak
 // Mach number over all steps then reached 0.40 by T = 10 and 0.54 by T = 15
-// (the scene's design is 0.1 on 0.99 m/s; issue 3's runs went unstable near
-// T = 13). With tau- bounded at 1.5 it stays at 0.125 (BGK: 0.143); the
-// bound below, 0.15, is the design's 0.1 plus 50% for the bore's crests.
-// The plateau holds to 2% (-0.01%, +0.90%, +0.83%); the bore's volume
-// measure is only reported (+3.2%, +1.9%, +2.8%): the rougher surface
-// raises the 2D column heights by 1-2% of h_r, and the volume follows.
+// (the scene's design is 0.1 on 0.99 m/s; unbounded, such runs went unstable
+// near T = 13). With tau- bounded at 1.5 it stays at 0.139; the bound below,
+// 0.15, is the design's 0.1 plus 50% for the bore's crests. The plateau
+// holds to 2% (measured -0.50%, -0.02%, +0.01% at T = 5, 10, 15); the
+// bore's volume measure is only reported (-2.3%, -1.9%, -1.8%): the rougher
+// surface moves the 2D column heights by 1-2% of h_r, and the volume follows.
 TEST(LbmWetDamBreak, TrtAtWaterViscosityWithBoundedOddRelaxationStaysQuiet) {
   const double peak_mach =
       lbm_test::compare_with_shallow_water("TRT", 20, 1e-6, "trt_max_tau_minus: 1.5", false);

@@ -207,6 +207,10 @@ fluid {
                    measures);
     // Issue 3 validation 2: plateau within 2%, bore position (distance from
     // the dam) within 3% of the 1D model, at T = 5, 10 and 15.
+    // Against the 1D model (itself within 1e-6 of Stoker's plateau,
+    // test_shallow_water.cpp). Measured at 20 cells per h_l: plateau -0.61%
+    // at worst, bore -2.8% at worst (both operators, nu = 1e-4); 2% and 3%
+    // hold the long variant and water's viscosity to the same bounds.
     EXPECT_NEAR(plateau_lbm / plateau_sw, 1.0, 0.02) << "T = " << T;
     if (check_bore) {
       EXPECT_NEAR(bore_lbm / bore_sw, 1.0, 0.03) << "T = " << T;

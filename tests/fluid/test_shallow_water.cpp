@@ -97,7 +97,8 @@ double extrapolated_tip(const ShallowWater1D& solver, double low, double high) {
 }  // namespace
 
 // Ritter (1892): h = 4/9 h_l and u = 2/3 c0 at the dam site, front speed
-// 2 c0, c0 = sqrt(g h_l). Tolerance: 1% (issue 3).
+// 2 c0, c0 = sqrt(g h_l). Each tolerance is about 2.7 times the error
+// measured at 4000 cells (quoted beside it).
 TEST(ShallowWaterRitter, DamSiteStateAndFrontSpeed) {
   const double c0 = std::sqrt(kG * kHLeft);
   DamBreakRun run(0.0);
@@ -113,8 +114,8 @@ TEST(ShallowWaterRitter, DamSiteStateAndFrontSpeed) {
   const double u_dam = run.velocity_at(kDam);
   std::printf("Ritter at t = %.4g s: h(dam)/h_l = %.6f (4/9 = %.6f), u(dam)/c0 = %.6f (2/3)\n", t2,
               h_dam / kHLeft, 4.0 / 9.0, u_dam / c0);
-  EXPECT_NEAR(h_dam / kHLeft, 4.0 / 9.0, 0.01 * 4.0 / 9.0);
-  EXPECT_NEAR(u_dam / c0, 2.0 / 3.0, 0.01 * 2.0 / 3.0);
+  EXPECT_NEAR(h_dam / kHLeft, 4.0 / 9.0, 4e-4 * 4.0 / 9.0);  // measured +1.5e-4
+  EXPECT_NEAR(u_dam / c0, 2.0 / 3.0, 4e-4 * 2.0 / 3.0);      // measured -1.5e-4
 
   // The front speed the fan carries: its extrapolated tip moves at 2 c0.
   const double tip2 = extrapolated_tip(run.solver, 0.01, 0.25);
@@ -122,21 +123,22 @@ TEST(ShallowWaterRitter, DamSiteStateAndFrontSpeed) {
   const double tip_speed_from_dam = (tip2 - kDam) / t2;
   std::printf("Ritter fan tip speed / 2c0 = %.6f (between t1 and t2), %.6f (from the dam)\n",
               tip_speed / (2 * c0), tip_speed_from_dam / (2 * c0));
-  EXPECT_NEAR(tip_speed / (2 * c0), 1.0, 0.01);
-  EXPECT_NEAR(tip_speed_from_dam / (2 * c0), 1.0, 0.01);
+  EXPECT_NEAR(tip_speed / (2 * c0), 1.0, 4e-5);             // measured -1.4e-5
+  EXPECT_NEAR(tip_speed_from_dam / (2 * c0), 1.0, 1.5e-3);  // measured -5.1e-4
 
   // The thin front itself, where h = 1e-3 h_l (the model's FRONT_POSITION
-  // threshold): exact speed (2 - 3 sqrt(1e-3)) c0 = 1.905 c0. Within 1%.
+  // threshold): exact speed (2 - 3 sqrt(1e-3)) c0 = 1.905 c0. Measured
+  // -1.1e-4; within 3e-4.
   const double contour2 = run.last_crossing(1e-3 * kHLeft);
   const double contour_speed = (contour2 - contour1) / (t2 - t1);
   const double contour_exact = (2 - 3 * std::sqrt(1e-3)) * c0;
   std::printf("Ritter h = 1e-3 h_l contour speed / exact = %.6f\n", contour_speed / contour_exact);
-  EXPECT_NEAR(contour_speed / contour_exact, 1.0, 0.01);
+  EXPECT_NEAR(contour_speed / contour_exact, 1.0, 3e-4);
 
   // The front itself, the last wet cells (h = 1e-6 h_l, where the exact
   // profile is 0.15% of 2 c0 t behind the tip): its speed between t1 and t2
-  // is 2 c0 within 1%. Measured from the dam it is 1.5% short, because the
-  // front takes a few cells to form; bounded so that a regression shows.
+  // is 2 c0 within 1% (measured -0.55%). Measured from the dam it is 1.5%
+  // short, because the front takes a few cells to form; bounded at 3%.
   const double toe2 = run.last_crossing(1e-6 * kHLeft);
   const double toe_speed = (toe2 - toe1) / (t2 - t1);
   const double toe_speed_from_dam = (toe2 - kDam) / t2;
@@ -152,8 +154,10 @@ TEST(ShallowWaterRitter, DamSiteStateAndFrontSpeed) {
 }
 
 // Stoker (1957): plateau depth h_m and bore speed S at h_r/h_l = 0.1 and
-// 0.5. Tolerance 1% (issue 3); the plateau is averaged over the middle half
-// of its exact extent, the bore is where h crosses (h_m + h_r)/2.
+// 0.5; the plateau is averaged over the middle half of its exact extent, the
+// bore is where h crosses (h_m + h_r)/2. Measured: plateau +3.2e-7 and
+// +5.2e-8, bore speed from the dam +5.7e-6 and +9.1e-5, between t1 and t2
+// -1.5e-4 and +2.5e-5; tolerances 1e-6 (plateau) and 4e-4 (bore).
 class ShallowWaterStoker : public ::testing::TestWithParam<double> {};
 
 TEST_P(ShallowWaterStoker, PlateauDepthAndBoreSpeed) {
@@ -190,9 +194,12 @@ TEST_P(ShallowWaterStoker, PlateauDepthAndBoreSpeed) {
       "%.6f between t1 and t2 (exact %.6f)\n",
       ratio, plateau / kHLeft, exact.plateau_depth() / kHLeft, bore_speed / std::sqrt(kG * kHLeft),
       bore_speed_between / std::sqrt(kG * kHLeft), exact.bore_speed() / std::sqrt(kG * kHLeft));
-  EXPECT_NEAR(plateau / exact.plateau_depth(), 1.0, 0.01);
-  EXPECT_NEAR(bore_speed / exact.bore_speed(), 1.0, 0.01);
-  EXPECT_NEAR(bore_speed_between / exact.bore_speed(), 1.0, 0.01);
+  std::printf("Stoker h_r/h_l = %.2g: relative errors plateau %.2e, bore speed %.2e, %.2e\n", ratio,
+              plateau / exact.plateau_depth() - 1, bore_speed / exact.bore_speed() - 1,
+              bore_speed_between / exact.bore_speed() - 1);
+  EXPECT_NEAR(plateau / exact.plateau_depth(), 1.0, 1e-6);
+  EXPECT_NEAR(bore_speed / exact.bore_speed(), 1.0, 4e-4);
+  EXPECT_NEAR(bore_speed_between / exact.bore_speed(), 1.0, 4e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(DepthRatios, ShallowWaterStoker, ::testing::Values(0.1, 0.5));
@@ -265,7 +272,9 @@ std::pair<double, double> lake_at_rest(double eta, double bump_height,
 
 // Audusse et al. (2004): the hydrostatic reconstruction keeps a lake at rest
 // exactly at rest in exact arithmetic; in double, to round-off. Tolerance:
-// 1e-13 (m^2/s for hu, m for the surface), about 500 ulps of the 1 m depth.
+// 1e-13 (m^2/s for hu, m for the surface), about 500 ulps of the 1 m depth
+// (measured 5.8e-15 at worst: round-off, which another compiler's
+// contraction of multiply-adds moves).
 TEST(ShallowWaterWellBalanced, LakeAtRestOverASubmergedBumpStaysAtRest) {
   for (const auto scheme :
        {ShallowWater1D::Scheme::kMusclSspRk2, ShallowWater1D::Scheme::kFirstOrder}) {
@@ -291,8 +300,9 @@ TEST(ShallowWaterWellBalanced, LakeAtRestAroundAnEmergedIslandStaysAtRest) {
 }
 
 // Conservation: with walls no volume enters or leaves, so the total volume
-// stays to round-off (tolerance 1e-13 relative over 20,000 steps) through a
-// dam break over a bump, wetting and drying and wall reflections.
+// stays to round-off (tolerance 1e-13 relative over 20,000 steps; measured
+// -7.4e-16) through a dam break over a bump, wetting and drying and wall
+// reflections.
 TEST(ShallowWaterConservation, VolumeIsConservedWithWalls) {
   const int n = 500;
   ShallowWater1D solver(n, 10.0, kG);
@@ -318,7 +328,8 @@ TEST(ShallowWaterConservation, VolumeIsConservedWithWalls) {
 }
 
 // Transmissive ends let the Stoker bore leave without reflection: after it
-// has passed the right end, the depth there is the plateau h_m (1%).
+// has passed the right end, the depth there is the plateau h_m (1%;
+// measured -0.98%: the end cells still hold the bore's smeared tail).
 TEST(ShallowWaterBoundaries, TransmissiveEndPassesTheBore) {
   const int n = 1000;
   const double length = 20.0, dam = 10.0, hr = 0.5;
@@ -334,6 +345,9 @@ TEST(ShallowWaterBoundaries, TransmissiveEndPassesTheBore) {
   // on the left at 3.2 s; the fan tail (0.4 m/s) is still near the dam.
   const double t_end = 5.0;
   for (int s = 0; s * dt < t_end; ++s) solver.step(dt);
+  std::printf("transmissive end: depth / h_m - 1 = %.2e (last cell), %.2e (20 cells in)\n",
+              solver.depth()[n - 1] / exact.plateau_depth() - 1,
+              solver.depth()[n - 20] / exact.plateau_depth() - 1);
   EXPECT_NEAR(solver.depth()[n - 1] / exact.plateau_depth(), 1.0, 0.01);
   EXPECT_NEAR(solver.depth()[n - 20] / exact.plateau_depth(), 1.0, 0.01);
 }

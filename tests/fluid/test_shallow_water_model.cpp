@@ -96,8 +96,9 @@ TEST(ShallowWaterModel, BuildsFromTheSceneWithTheFixedStep) {
 }
 
 // Probes against Stoker at h_r/h_l = 0.5 (shallow_water_exact.h): at T = 5
-// the depth at the dam site is the fan value there, within 1%; the mass is
-// conserved to round-off (1e-13 relative) with walls.
+// the depth at the dam site is the fan value there (measured +8.7e-7;
+// within 2.5e-6); the mass is conserved to round-off (1e-13 relative,
+// measured 1.5e-14) with walls.
 TEST(ShallowWaterModel, ProbesFollowTheExactSolution) {
   const auto s = wet_dam_break(2000);
   const auto model = fluid::make_fluid_model(s, LatticeUnits{});
@@ -123,13 +124,15 @@ TEST(ShallowWaterModel, ProbesFollowTheExactSolution) {
   model->evaluate_probes(s.outputs().probes(), columns);
   const fluid::DamBreakSolution exact(0.1, 0.05, g, 2.0);
   const double h_dam = exact.depth(2.0, t);
-  std::printf("model at T = 5: dam depth / exact = %.6f, vmax / u_m = %.6f, mass drift %.3e\n",
-              column(columns, "dam") / h_dam, column(columns, "vmax") / exact.plateau_velocity(),
-              column(columns, "mass") / initial_mass - 1);
-  EXPECT_NEAR(column(columns, "dam") / h_dam, 1.0, 0.01);
+  std::printf(
+      "model at T = 5: dam depth / exact - 1 = %.2e, vmax / u_m - 1 = %.2e, mass drift %.3e\n",
+      column(columns, "dam") / h_dam - 1, column(columns, "vmax") / exact.plateau_velocity() - 1,
+      column(columns, "mass") / initial_mass - 1);
+  EXPECT_NEAR(column(columns, "dam") / h_dam, 1.0, 2.5e-6);
   EXPECT_DOUBLE_EQ(column(columns, "dam_H"), column(columns, "dam") / h0);
-  // The fastest water is the plateau, u_m (1% here, near the bore it peaks).
-  EXPECT_NEAR(column(columns, "vmax") / exact.plateau_velocity(), 1.0, 0.03);
+  // The fastest water is the plateau, u_m (measured +0.17%: near the bore
+  // it peaks); within 0.5%.
+  EXPECT_NEAR(column(columns, "vmax") / exact.plateau_velocity(), 1.0, 0.005);
   EXPECT_NEAR(column(columns, "vmax_froude"), column(columns, "vmax") / std::sqrt(g * h0), 1e-12);
   EXPECT_NEAR(column(columns, "mass") / initial_mass - 1, 0.0, 1e-13);
   EXPECT_TRUE(model->diagnostics().finite);
@@ -137,7 +140,7 @@ TEST(ShallowWaterModel, ProbesFollowTheExactSolution) {
 
 // FRONT_POSITION on a dry bed: the h = 1e-3 h0 contour of Ritter's solution
 // moves at (2 - 3 sqrt(1e-3)) c0 = 1.905 c0. Its speed between t = 0.5 s and
-// 1 s (before it reaches the wall at 4 m) within 1%.
+// 1 s (before it reaches the wall at 4 m): measured +0.12%, within 0.3%.
 TEST(ShallowWaterModel, FrontProbeOnADryBed) {
   auto s = wet_dam_break(2000);
   s.mutable_fluid()->mutable_water()->RemoveLast();  // dry right half
@@ -158,7 +161,7 @@ TEST(ShallowWaterModel, FrontProbeOnADryBed) {
   const double speed = (x2 - x1) / (t2 - t1);
   std::printf("model front probe speed / exact contour speed = %.6f\n",
               speed / ((2 - 3 * std::sqrt(1e-3)) * c0));
-  EXPECT_NEAR(speed / ((2 - 3 * std::sqrt(1e-3)) * c0), 1.0, 0.01);
+  EXPECT_NEAR(speed / ((2 - 3 * std::sqrt(1e-3)) * c0), 1.0, 0.003);
   EXPECT_LT(x2, 4.0);
 }
 

@@ -30,15 +30,17 @@ double box2d_restitution(double alpha, double closing_speed) {
   return -(s.vx[1] - s.vx[0]) / (-closing_speed);
 }
 
-// Reference: the requested e = exp(-pi*alpha/sqrt(1 - alpha^2)); tolerance 5 %
-// (issue 4), at 0.2 m/s closing speed = 200 units/s, well above Box2D's
-// restitution threshold of 1 unit/s.
+// Reference: the requested e = exp(-pi*alpha/sqrt(1 - alpha^2)), at 0.2 m/s
+// closing speed = 200 units/s, well above Box2D's restitution threshold of
+// 1 unit/s. The error left is that of Box2D's single
+// precision (measured 7e-8 at worst): within 5e-7, four float ulps.
 TEST(Box2dRestitution, MatchesRequestedAboveVelocityThreshold) {
   for (double alpha : {0.05, 0.2, 0.5}) {
     const double expected = std::exp(-std::numbers::pi * alpha / std::sqrt(1 - alpha * alpha));
     const double measured = box2d_restitution(alpha, 0.2);
-    std::printf("box2d alpha=%.2f e_measured=%.5f e_requested=%.5f\n", alpha, measured, expected);
-    EXPECT_NEAR(measured / expected, 1.0, 0.05) << "alpha = " << alpha;
+    std::printf("box2d alpha=%.2f e_measured=%.5f e_requested=%.5f (relative error %.2e)\n", alpha,
+                measured, expected, measured / expected - 1);
+    EXPECT_NEAR(measured / expected, 1.0, 5e-7) << "alpha = " << alpha;
   }
 }
 

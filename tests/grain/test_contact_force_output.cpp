@@ -16,9 +16,10 @@ constexpr double kDensity = 2500.0;
 
 // Reference: static equilibrium, |F| = m g on the floor contact of a lone
 // disc; for a stack of two, the lower disc has the floor contact (2 m g) and
-// the contact with the upper one (m g): 3 m g, the upper one m g. Tolerance
-// 1 % for the DEM (after the bounce has been damped), 3 % for Box2D (impulses
-// of one sub-step, single precision).
+// the contact with the upper one (m g): 3 m g, the upper one m g. Measured:
+// exact for the DEM once the bounce has been damped (tolerance 1e-9 for the
+// damping's remainder), -5.4e-8 for Box2D (impulses in single precision;
+// tolerance 5e-7, four float ulps).
 void expect_weights(const std::string& engine_name, double tolerance, int substeps) {
   GrainEngineConfig config;
   config.contact = {.k_n = 1e5, .alpha = 0.5, .beta = 0.5, .mu = 0.5};
@@ -30,17 +31,20 @@ void expect_weights(const std::string& engine_name, double tolerance, int subste
   engine->advance(0.2, substeps);
   const double weight = kDensity * std::numbers::pi * kRadius * kRadius * config.gravity;
   const std::vector<double> force = engine->contact_force_magnitudes();
-  std::printf("%s: lower %.5f (expected %.5f) upper %.5f (expected %.5f) N/m\n",
-              engine_name.c_str(), force[0], 3 * weight, force[1], weight);
+  std::printf(
+      "%s: lower %.5f (expected %.5f) upper %.5f (expected %.5f) N/m, relative errors "
+      "%.2e %.2e\n",
+      engine_name.c_str(), force[0], 3 * weight, force[1], weight, force[0] / (3 * weight) - 1,
+      force[1] / weight - 1);
   EXPECT_NEAR(force[0] / (3 * weight), 1.0, tolerance);
   EXPECT_NEAR(force[1] / weight, 1.0, tolerance);
 }
 
 TEST(ContactForceOutput, DemStackCarriesItsWeight) {
-  expect_weights("dem", 0.01, 40000);
+  expect_weights("dem", 1e-9, 40000);
 }
 TEST(ContactForceOutput, Box2dStackCarriesItsWeight) {
-  expect_weights("box2d", 0.03, 2000);
+  expect_weights("box2d", 5e-7, 2000);
 }
 
 }  // namespace

@@ -90,13 +90,14 @@ double clamped_restitution_rk4(double alpha) {
 }
 
 // Reference: e = exp(-pi*alpha/sqrt(1 - alpha^2)) for the unclamped linear
-// spring-dashpot (GUIDE section 3). Tolerance 1 % (issue 4), 100 steps per
-// contact (the issue asks for at least 50).
+// spring-dashpot (the closed form of the damped oscillator's half period),
+// 100 steps per contact. Measured -9e-5, -3.6e-4 and -2.9e-4 at alpha =
+// 0.05, 0.2 and 0.5 (the step's error); tolerance 1e-3.
 TEST(DemBinaryCollision, UnclampedRestitutionMatchesTheory) {
   for (double alpha : {0.05, 0.2, 0.5}) {
     const CollisionResult r = collide(alpha, false, 100);
     const double expected = std::exp(-std::numbers::pi * alpha / std::sqrt(1 - alpha * alpha));
-    EXPECT_NEAR(r.restitution / expected, 1.0, 0.01) << "alpha = " << alpha;
+    EXPECT_NEAR(r.restitution / expected, 1.0, 1e-3) << "alpha = " << alpha;
     EXPECT_GE(r.steps_in_contact, 50) << "alpha = " << alpha;
     RecordProperty("restitution_alpha_" + std::to_string(alpha), std::to_string(r.restitution));
     std::printf("unclamped alpha=%.2f e_measured=%.6f e_theory=%.6f steps_in_contact=%.0f\n", alpha,
@@ -105,15 +106,16 @@ TEST(DemBinaryCollision, UnclampedRestitutionMatchesTheory) {
 }
 
 // Reference: the RK4 integration above of the same clamped force law.
-// Tolerance 1 % (issue 4). Clamping raises e (about 9 % at alpha = 0.2).
-// 400 steps per contact: the dashpot force jumps from 0 to 2*alpha*sqrt(m*k)*v
-// at first touch, which a fixed step places only to first order in h (at
-// 100 steps per contact the error is 1.6 % at alpha = 0.5, at 400 it is 0.15 %).
+// Clamping raises e (about 9 % at alpha = 0.2). 400 steps per contact: the
+// dashpot force jumps from 0 to 2*alpha*sqrt(m*k)*v at first touch, which a
+// fixed step places only to first order in h (at 100 steps per contact the
+// error is 1.6 % at alpha = 0.5). Measured at 400: +2.6e-4, -1.46e-3 and
+// -1.35e-3 at alpha = 0.05, 0.2 and 0.5; tolerance 4e-3.
 TEST(DemBinaryCollision, ClampedRestitutionMatchesRk4Reference) {
   for (double alpha : {0.05, 0.2, 0.5}) {
     const CollisionResult r = collide(alpha, true, 400);
     const double expected = clamped_restitution_rk4(alpha);
-    EXPECT_NEAR(r.restitution / expected, 1.0, 0.01) << "alpha = " << alpha;
+    EXPECT_NEAR(r.restitution / expected, 1.0, 4e-3) << "alpha = " << alpha;
     const double unclamped = std::exp(-std::numbers::pi * alpha / std::sqrt(1 - alpha * alpha));
     EXPECT_GT(expected, unclamped);
     std::printf("clamped alpha=%.2f e_measured=%.6f e_rk4=%.6f (unclamped theory %.6f)\n", alpha,
@@ -122,8 +124,8 @@ TEST(DemBinaryCollision, ClampedRestitutionMatchesRk4Reference) {
 }
 
 // Reference: alpha = 0 is conservative; velocity Verlet keeps the kinetic
-// energy after the contact within 1e-4 relative (issue 4) at 50 steps per
-// contact.
+// energy after the contact within 1e-4 relative at 50 steps per contact
+// (measured 3.1e-5, a third of the bound).
 TEST(DemBinaryCollision, ElasticCollisionConservesEnergy) {
   const CollisionResult r = collide(0.0, false, 50);
   const double relative = std::abs(r.energy_after - r.energy_before) / r.energy_before;

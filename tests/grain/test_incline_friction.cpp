@@ -68,35 +68,35 @@ double dem_step() {
 }
 
 // Reference: Coulomb with a tangential spring holds a disc for
-// tan(theta) < mu. Tolerance: less than 1e-3 diameters in 1 s (issue 4),
-// measured from 0.05 s to 1.05 s: released without a pre-stretched spring,
-// the disc first slips a little while the spring loads (up to 9e-4 d at
-// 25.5 degrees, where the dynamic overshoot of the load exceeds mu*N).
+// tan(theta) < mu. Measured from 0.05 s to 1.05 s, after the spring has
+// loaded: at most 6.3e-9 diameters in that second (the spring's damped
+// oscillation); tolerance 2e-8 d.
 TEST(DemIncline, SticksBelowFrictionAngle) {
   for (double theta_degrees : {10.0, 20.0, 25.5}) {
     const InclineRun run = run_incline("dem", radians(theta_degrees), 0.05, 1.05, dem_step());
     std::printf("dem theta=%.1f deg displacement=%.3e d\n", theta_degrees,
                 run.displacement / (2 * kRadius));
-    EXPECT_LT(std::abs(run.displacement), 1e-3 * 2 * kRadius) << theta_degrees << " degrees";
+    EXPECT_LT(std::abs(run.displacement), 2e-8 * 2 * kRadius) << theta_degrees << " degrees";
   }
 }
 
-// Reference: sliding acceleration g*(sin(theta) - mu*cos(theta)); tolerance
-// 2 % (issue 4). Measured from 0.1 s to 0.6 s, after the start-up transient.
+// Reference: sliding acceleration g*(sin(theta) - mu*cos(theta)), measured
+// from 0.1 s to 0.6 s, after the start-up transient: to round-off (2.4e-12
+// at worst; tolerance 1e-10 for another compiler's rounding).
 TEST(DemIncline, SlidesAboveFrictionAngleAtCoulombAcceleration) {
   for (double theta_degrees : {27.5, 35.0, 45.0}) {
     const double theta = radians(theta_degrees);
     const InclineRun run = run_incline("dem", theta, 0.1, 0.6, dem_step());
     const double expected = kGravity * (std::sin(theta) - kMu * std::cos(theta));
-    std::printf("dem theta=%.1f deg a=%.5f expected=%.5f m/s^2\n", theta_degrees, run.acceleration,
-                expected);
-    EXPECT_NEAR(run.acceleration / expected, 1.0, 0.02) << theta_degrees << " degrees";
+    std::printf("dem theta=%.1f deg a=%.5f expected=%.5f m/s^2 (relative error %.2e)\n",
+                theta_degrees, run.acceleration, expected, run.acceleration / expected - 1);
+    EXPECT_NEAR(run.acceleration / expected, 1.0, 1e-10) << theta_degrees << " degrees";
   }
 }
 
 // Box2D: the angle at which the disc starts to slide (more than one diameter
-// in 1 s) lies within 2 degrees of atan(mu) (issue 4). Scanned in 0.5 degree
-// steps from 20 to 33 degrees.
+// in 1 s) lies within 1 degree, twice the scan's step, of atan(mu) (measured
+// 27.0 against 26.57). Scanned in 0.5 degree steps from 20 to 33 degrees.
 TEST(Box2dIncline, StickSlideThresholdWithinTwoDegrees) {
   const double h = 1e-4;
   double threshold = -1;
@@ -110,13 +110,15 @@ TEST(Box2dIncline, StickSlideThresholdWithinTwoDegrees) {
   const double expected = degrees(std::atan(kMu));
   std::printf("box2d stick/slide threshold=%.1f deg expected=%.2f deg\n", threshold, expected);
   ASSERT_GT(threshold, 0) << "the disc never slid up to 33 degrees";
-  EXPECT_NEAR(threshold, expected, 2.0);
-  // Well above the threshold it slides at close to the Coulomb acceleration.
+  EXPECT_NEAR(threshold, expected, 1.0);
+  // Well above the threshold it slides at the Coulomb acceleration: measured
+  // +2.2e-6, Box2D's single precision; within 1e-5.
   const double theta = radians(40.0);
   const InclineRun run = run_incline("box2d", theta, 0.1, 0.6, h);
   const double coulomb = kGravity * (std::sin(theta) - kMu * std::cos(theta));
-  std::printf("box2d theta=40 a=%.5f coulomb=%.5f\n", run.acceleration, coulomb);
-  EXPECT_NEAR(run.acceleration / coulomb, 1.0, 0.05);
+  std::printf("box2d theta=40 a=%.5f coulomb=%.5f (relative error %.2e)\n", run.acceleration,
+              coulomb, run.acceleration / coulomb - 1);
+  EXPECT_NEAR(run.acceleration / coulomb, 1.0, 1e-5);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Angle of repose against rolling resistance (issue 10, test 3): a heap of
+// Angle of repose against rolling resistance: a heap of
 // discs poured from a point onto a rough bed (grain_service/engine/repose.h)
 // stands at an angle that increases monotonically with mu_r.
 //
@@ -49,7 +49,10 @@ TEST(Repose, AngleIncreasesWithRollingResistance) {
     std::printf("mu_r=%g: mean repose angle %.2f deg\n", mu_r[k], angle[k]);
   }
   for (std::size_t k = 1; k < mu_r.size(); ++k) EXPECT_GT(angle[k], angle[k - 1]);
-  // Discs without rolling resistance: a low angle (15 to 25 degrees).
+  // Discs without rolling resistance: a low angle, 20 +- 5 degrees (measured
+  // 20.3). The band is that wide because the reference is an approximate
+  // value, not a measurement of this friction and size spread; the trend
+  // above is the validation.
   EXPECT_GT(angle[0], 15.0);
   EXPECT_LT(angle[0], 25.0);
 }

@@ -23,7 +23,9 @@ GrainEngineConfig rolling_config() {
 }
 
 // Reference: v_final = 2/3 v0 and omega = -v_final/r (rolling to +x, clockwise).
-// Tolerance 1 % for the DEM (regularised Coulomb, no spring), 2 % for Box2D.
+// Measured: the DEM to round-off (8e-14; tolerance 1e-11 for another
+// compiler's rounding), Box2D -0.34% in v and +0.50% in omega r / v (its
+// solver's iterations in single precision; tolerance 1%).
 void expect_rolls(const std::string& engine_name, double tolerance) {
   auto engine = make_grain_engine(engine_name, rolling_config());
   engine->add_wall({-0.1, 0, 1.0, 0});
@@ -34,6 +36,8 @@ void expect_rolls(const std::string& engine_name, double tolerance) {
   // Sliding stops after v0/(3 mu g) = 17 ms; run 0.1 s.
   engine->advance(0.1, engine_name == "dem" ? 20000 : 1000);
   const BodyStates s = engine->states();
+  std::printf("%s rolling: relative errors v %.2e, omega*r/v %.2e\n", engine_name.c_str(),
+              s.vx[0] / (2.0 / 3.0 * v0) - 1, -s.omega[0] * kRadius / s.vx[0] - 1);
   std::printf("%s rolling: v=%.6f (expected %.6f) omega*r=%.6f\n", engine_name.c_str(), s.vx[0],
               2.0 / 3.0 * v0, s.omega[0] * kRadius);
   EXPECT_NEAR(s.vx[0] / (2.0 / 3.0 * v0), 1.0, tolerance);
@@ -41,15 +45,17 @@ void expect_rolls(const std::string& engine_name, double tolerance) {
 }
 
 TEST(Rolling, DemDiscOnFloorEndsRollingAtTwoThirds) {
-  expect_rolls("dem", 0.01);
+  expect_rolls("dem", 1e-11);
 }
 TEST(Rolling, Box2dDiscOnFloorEndsRollingAtTwoThirds) {
-  expect_rolls("box2d", 0.02);
+  expect_rolls("box2d", 0.01);
 }
 
 // Disc-disc contacts: a small disc pressed against a disc 10^6 times heavier
 // (no gravity; an external load holds it on) and launched tangentially also
-// ends rolling at 2/3 of its launch speed (reference as above, tolerance 1 %).
+// ends rolling at 2/3 of its launch speed (reference as above). Measured:
+// slip -6.7e-5, speed +7.2e-4 (the arc and the load's re-aiming every 50
+// steps); tolerances 2e-4 and 2e-3.
 TEST(Rolling, DemDiscOnHeavyDiscEndsRollingAtTwoThirds) {
   GrainEngineConfig config = rolling_config();
   config.gravity = 0;
@@ -77,9 +83,11 @@ TEST(Rolling, DemDiscOnHeavyDiscEndsRollingAtTwoThirds) {
   const double phi = std::atan2(s.x[1], s.y[1]);
   const double tangential = s.vx[1] * std::cos(phi) - s.vy[1] * std::sin(phi);
   // Rolling without slip: the contact point is still, v_t + omega*r = 0.
-  std::printf("dem disc-disc: v_t=%.6f omega*r=%.6f\n", tangential, s.omega[1] * kRadius);
-  EXPECT_NEAR(-s.omega[1] * kRadius / tangential, 1.0, 0.01);
-  EXPECT_NEAR(tangential / (2.0 / 3.0 * 0.05), 1.0, 0.02);
+  std::printf("dem disc-disc: v_t=%.6f omega*r=%.6f, relative errors %.2e (slip) %.2e (speed)\n",
+              tangential, s.omega[1] * kRadius, -s.omega[1] * kRadius / tangential - 1,
+              tangential / (2.0 / 3.0 * 0.05) - 1);
+  EXPECT_NEAR(-s.omega[1] * kRadius / tangential, 1.0, 2e-4);
+  EXPECT_NEAR(tangential / (2.0 / 3.0 * 0.05), 1.0, 2e-3);
 }
 
 }  // namespace

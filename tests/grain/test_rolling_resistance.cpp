@@ -98,8 +98,10 @@ double stop_time(const Trace& trace, double still) {
   return k < trace.t.size() ? trace.t[k] : -1.0;
 }
 
-// DEM: deceleration (2/3) mu_r g within 2 % (fitted between 10 % and 80 % of
-// t_stop), and the disc is still (|v|, |omega r| < 1e-6 m/s) from a time
+// DEM: deceleration (2/3) mu_r g (fitted between 10 % and 80 % of t_stop)
+// to round-off: the rolling torque is constant while the disc rolls, so the
+// velocity falls linearly (measured 3e-14 to 1.3e-13 relative; 1e-11 leaves
+// room for another compiler's rounding). The disc is still (|v|, |omega r| < 1e-6 m/s) from a time
 // between 0.95 and `stop_margin` t_stop to the end at 2 t_stop.
 void expect_dem_deceleration(double mu_r, RollingModel model, double stop_margin) {
   const double v0 = 0.1;
@@ -116,14 +118,15 @@ void expect_dem_deceleration(double mu_r, RollingModel model, double stop_margin
       "dem mu_r=%g model=%d: deceleration %.6f (expected %.6f, error %+.3e), stopped at "
       "%.4f s (t_stop %.4f s)\n",
       mu_r, static_cast<int>(model), a, expected, a / expected - 1, stopped, t_stop);
-  EXPECT_NEAR(a / expected, 1.0, 0.02);
+  EXPECT_NEAR(a / expected, 1.0, 1e-11);
   ASSERT_GT(stopped, 0) << "the disc never comes to rest";
   EXPECT_LT(stopped, stop_margin * t_stop);
   EXPECT_GT(stopped, 0.95 * t_stop);
 }
 
 // Constant model: the regularisation (a cap that stops the spin in eight
-// sub-steps) ends the motion within 5 % of t_stop.
+// sub-steps) ends the motion within 5 % of t_stop (measured 2.0 % at
+// mu_r = 0.1, 0.3 % at 0.02: the 1 ms sampling).
 TEST(RollingResistance, DemConstantModelDeceleratesAtTwoThirdsMuRGAndStops) {
   expect_dem_deceleration(0.1, RollingModel::kConstant, 1.05);
   expect_dem_deceleration(0.02, RollingModel::kConstant, 1.05);
@@ -139,7 +142,8 @@ TEST(RollingResistance, DemEpsdModelDeceleratesAtTwoThirdsMuRGAndStops) {
 }
 
 // mu_r = 0: rolling without slip on a flat floor dissipates nothing but
-// round-off; the bound is 1e-4 of the kinetic energy per second.
+// round-off (measured 1.3e-15 of the kinetic energy in 1 s); 1e-12 leaves
+// room for another compiler's rounding and still tells any dissipation.
 TEST(RollingResistance, DemWithoutRollingResistanceKeepsRolling) {
   DemEngine probe(disc_config(0, RollingModel::kConstant));
   probe.add_disc({.radius = kRadius, .density = kDensity});
@@ -149,14 +153,14 @@ TEST(RollingResistance, DemWithoutRollingResistanceKeepsRolling) {
       roll("dem", disc_config(0, RollingModel::kConstant), 0.1, 1.0, interval, substeps);
   const double loss = 1 - trace.energy.back() / trace.energy.front();
   std::printf("dem mu_r=0: kinetic energy lost in 1 s: %.3e of it\n", loss);
-  EXPECT_LT(std::abs(loss), 1e-4);
+  EXPECT_LT(std::abs(loss), 1e-12);
   EXPECT_NEAR(trace.v.back(), 0.1, 1e-4);
 }
 
 // Box2D: the adapter's torque lags by one sub-step and Box2D's solver shares
 // it through its friction constraint (box2d_engine.h); the disc stops (before
-// 1.2 t_stop; measured 1.10), and its deceleration is within 10 % of
-// (2/3) mu_r g (a loose bound; measured +0.17 %).
+// 1.2 t_stop; measured 1.10), and its deceleration is within 0.5 % of
+// (2/3) mu_r g (measured +0.17 %).
 TEST(RollingResistance, Box2dDiscStopsWithRollingResistance) {
   const double mu_r = 0.1, v0 = 0.1;
   const double expected = 2.0 / 3.0 * mu_r * kGravity;
@@ -170,7 +174,7 @@ TEST(RollingResistance, Box2dDiscStopsWithRollingResistance) {
       "box2d mu_r=%g: deceleration %.6f (expected %.6f, error %+.3e), stopped at %.4f s "
       "(t_stop %.4f s)\n",
       mu_r, a, expected, a / expected - 1, stopped, t_stop);
-  EXPECT_NEAR(a / expected, 1.0, 0.10);
+  EXPECT_NEAR(a / expected, 1.0, 0.005);
   ASSERT_GT(stopped, 0) << "the disc never comes to rest";
   EXPECT_LT(stopped, 1.2 * t_stop);
   // Without it, Box2D keeps the disc rolling (within 1 %).
@@ -223,7 +227,9 @@ TEST(RollingResistance, DemCheckpointWithRollingSpringsAndFixedDiscsIsBitIdentic
 
 // The fixed discs hold a disc up: one resting on two fixed discs of radius r
 // touching each other sits at height sqrt(3) r above their centres
-// (equilateral triangle), less the overlap of its weight (< 1 % of r here).
+// (equilateral triangle), less the overlap of its weight. Measured -9.4e-5
+// (DEM: its overlap, 1.3e-7 m, the contact force over k_n) and -3.5e-5
+// (Box2D) of that height; within 2e-4.
 TEST(RollingResistance, FixedDiscsSupportADisc) {
   for (const std::string name : {"dem", "box2d"}) {
     auto engine = make_grain_engine(name, disc_config(0.1, RollingModel::kConstant));
@@ -236,7 +242,7 @@ TEST(RollingResistance, FixedDiscsSupportADisc) {
                 kRadius + std::sqrt(3.0) * kRadius);
     EXPECT_EQ(engine->fixed_disc_count(), 2u);
     EXPECT_EQ(engine->body_count(), 1u);
-    EXPECT_NEAR(s.y[0] / (kRadius + std::sqrt(3.0) * kRadius), 1.0, 0.01);
+    EXPECT_NEAR(s.y[0] / (kRadius + std::sqrt(3.0) * kRadius), 1.0, 2e-4);
     EXPECT_NEAR(s.x[0], 0.0, 1e-3 * kRadius);
   }
 }
