@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -80,12 +81,11 @@ inline void write(const std::string& name, const std::string& description, const
   for (const auto& row : table.rows) write_row(row);
 }
 
-// A double as text that reads back to the same bits.
+// A double as the shortest text that reads back to the same bits.
 inline std::string exact(double value) {
-  std::ostringstream s;
-  s.precision(17);
-  s << value;
-  return s.str();
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
 }
 
 }  // namespace cosim::golden
