@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The command line that scripts/beyond_paper.py relies on (issue 8, beyond the
+# The command line that scripts/beyond_paper.py relies on (beyond the
 # paper), without running a collapse:
 # - `scripts/cosim paper --beyond --help` reaches beyond_paper.py;
 # - `--set outputs.probes[4]...` one past the end of spl09's four probes appends

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# grain_make_samples --name: the further samples of issue 8's "Beyond the paper".
+# grain_make_samples --name: the further samples of "Beyond the paper".
 # - --aspect: a 40-grain column is re-compacted until hc/W is within 0.5 % of 2,
 #   or the closest of 6 trials is kept; a 4-grain-wide column's packing fraction
 #   scatters by about 1 % from trial to trial, so the test allows 3 %;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 8's checks at reduced resolution, through `scripts/cosim paper` and so
+# The paper's checks at reduced resolution, through `scripts/cosim paper` and so
 # through the real services: collapses of spl05 and spl09 at 5 cells per
 # mean grain diameter (the coarsest the kappa floor accepts) to T = 1, in a
 # tank cut to 3.5 h0 long and 1.1 h0 high (the surface stays below 1.03 h0).
@@ -13,7 +13,7 @@
 #   - the wave amplitude, max(h/h0) - min(h/h0) over the profile, does not grow
 #     strictly with hc/h0 (0.516 < 0.914);
 #   - the abscissae of the maximum and the minimum of h coincide;
-#   - |summary.json conservation.relative_mass_drift| >= 1e-10 (issue 8).
+#   - |summary.json conservation.relative_mass_drift| >= 1e-10.
 # The full five-sample check at the scenes' resolution is `scripts/cosim paper
 # --check` (docs/paper.md lists its checks).
 set -u

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 8's checks on all five samples (label long; about 10 minutes on 2
+# The paper's checks on all five samples (label long; about 10 minutes on 2
 # cores): `scripts/cosim paper --quick --check` runs spl05 to spl09 through
 # the real services at 5 cells per mean grain diameter to T = 2, in the
 # scenes' own tank (8 h0 long), and fails unless, at every profile time from

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A scene starts only the services it needs (issue 9, "Model no more than a
+# A scene starts only the services it needs ("model no more than a
 # scene needs"): `orchestrator services SCENE`, which the launcher starts its
 # processes from, lists only `fluid` for every grain-free scene in scenes/
 # (LBM and shallow water), only `grain` for a dry one, and both for grains in

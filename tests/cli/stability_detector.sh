@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The runtime detector through the launcher (issue 9, stability test 3): an
+# The runtime detector through the launcher: an
 # unstable run exits with code 3 within 100 steps of the first cell over
 # Mach 0.5, names the step, the cell (x, y) and the quantity, and keeps what
 # it wrote: probes.csv rows (valid, every one below Mach 0.5) and a

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `scripts/cosim sweep --quick` on the standing-wave sweep (issue 9): three
+# `scripts/cosim sweep --quick` on the standing-wave sweep: three
 # resolutions (8, 16, 24 cells per depth, TRT, double) to t = 1.5 s (two
 # periods), through the real launcher and services, into a temp folder.
 # Asserts: one CSV row per grid point with the contract's columns, every row

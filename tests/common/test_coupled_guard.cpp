@@ -1,4 +1,4 @@
-// The stability guard's coupled refusal (issue 9, docs/stability.md,
+// The stability guard's coupled refusal (docs/stability.md,
 // "Coupled map"): the force held over the DEM sub-steps (coupling.force HOLD)
 // with grains lighter than 2.5 times the fluid, or than 5 times under 4.5
 // cells of hydraulic radius, where the coupled map (docs/figures/stability_coupled.csv) blows up.

@@ -1,4 +1,4 @@
-// The stability guard against the stability maps (issue 9, stability test 1):
+// The stability guard against the stability maps:
 // every configuration the committed maps (docs/figures/stability_*.csv,
 // written by scripts/stability_maps.py) show unstable is refused, and each
 // refusal names the parameter and a stable alternative ("Fix: ...").

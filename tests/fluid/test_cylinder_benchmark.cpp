@@ -1,6 +1,6 @@
-// Fixed cylinder in a channel, Schaefer & Turek 2D-1 (issue 5, validation
-// 2), at 10 cells per diameter: the fast variant of
-// test_cylinder_benchmark_long.cpp, which holds the issue's 3% at 20.
+// Fixed cylinder in a channel, Schaefer & Turek 2D-1, at 10 cells per
+// diameter: the fast variant of test_cylinder_benchmark_long.cpp, which
+// holds the drag within 3% at 20.
 #include "test_cylinder_benchmark.h"
 
 namespace cosim::fluid::cylinder_test {

@@ -1,4 +1,4 @@
-// Fixed cylinder in a channel (issue 5, validation 2): the Schaefer & Turek
+// Fixed cylinder in a channel: the Schaefer & Turek
 // (1996) 2D-1 benchmark. Channel 2.2 x 0.41 m, cylinder of diameter
 // D = 0.1 m centred at (0.2, 0.2), parabolic inflow of peak 0.3 m/s
 // (mean U = 0.2 m/s), nu = 1e-3 m^2/s: Re = U D / nu = 20, steady. Drag

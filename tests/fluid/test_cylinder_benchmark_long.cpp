@@ -1,5 +1,5 @@
-// Fixed cylinder in a channel, Schaefer & Turek 2D-1 (issue 5, validation
-// 2) at 20 cells per diameter, the issue's resolution (about 2 minutes on
+// Fixed cylinder in a channel, Schaefer & Turek 2D-1, at 20 cells per
+// diameter, the required resolution (about 2 minutes on
 // one loaded core per closure, hence the long label).
 #include "test_cylinder_benchmark.h"
 
@@ -7,7 +7,7 @@ namespace cosim::fluid::cylinder_test {
 namespace {
 
 TEST(CylinderBenchmark, InterpolatedBounceBackMeetsSchaeferTurekDrag) {
-  // Issue 5 validation 2: within 3% at 20 cells per diameter or more.
+  // Required: within 3% at 20 cells per diameter or more.
   EXPECT_NEAR(drag_coefficient(GrainBoundaryScheme::kInterpolatedBounceBack, 20) / kReferenceDrag,
               1.0, 0.03);
 }

@@ -1,8 +1,8 @@
-// Grains held fixed in a tank at rest (issue 5, validations 5 and 5b): the
+// Grains held fixed in a tank at rest: the
 // pressure field buoys the rasterised disc. The hydrostatic force on a body
 // is rho_f g times its volume (Archimedes); on the lattice the body is the
 // set of grain cells, so the force must match rho g N_cells (1%), and
-// N_cells approaches pi r^2 as the disc is resolved (GUIDE: about 1% at
+// N_cells approaches pi r^2 as the disc is resolved (about 1% at
 // r = 10 cells).
 #include <gtest/gtest.h>
 
@@ -84,7 +84,7 @@ TEST(GrainBuoyancy, ApproachesTheCircleAsResolutionGrows) {
             std::abs(coarse.force_y / coarse.circle_force - 1));
 }
 
-// Issue 5 validation 5b: with kappa = 0.7 the pressure field buoys only the
+// With kappa = 0.7 the pressure field buoys only the
 // reduced disc; the buoyancy correction adds rho_f g pi r^2 (1 - kappa^2)
 // and the submerged weight (weight minus hydrodynamic force) must then match
 // that at kappa = 1 within 1%. SI, through the fluid model: a glass disc of

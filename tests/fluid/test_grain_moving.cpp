@@ -1,4 +1,4 @@
-// Moving grains as boundaries (issue 5, validations 3 and 4).
+// Moving grains as boundaries.
 //
 // 3. Galilean invariance: a disc moving at U through still fluid and fluid
 //    moving at -U past the same disc held fixed are the same flow seen from

@@ -1,4 +1,4 @@
-// The collapse scenes' blow-up in small (issue 8: spl09 went unstable at
+// The collapse scenes' blow-up in small (spl09 went unstable at
 // T = 1.89 with Smagorinsky constant 0.1). A disc of the hydraulic radius of
 // spl09's fastest grain (2.71 cells) is towed, rolling, at that grain's speed
 // before the blow-up (0.064 cells/step, 0.008 rad/step) through water at

@@ -1,4 +1,4 @@
-// Dam break on a dry bed (issue 3, validations 3, 5 and 6): total mass is
+// Dam break on a dry bed: total mass is
 // conserved to round-off, results do not depend on the thread count, and
 // the surge front converges with resolution, below Ritter's ideal front.
 #include <gtest/gtest.h>
@@ -68,7 +68,8 @@ void expect_mass_conserved(const std::string& op) {
   std::printf("%s: mass drift %.3e after T=2, ledger peak %.3e\n", op.c_str(), run.mass_drift,
               run.ledger_peak);
   ASSERT_TRUE(run.finite);
-  // Issue 3 validation 5: at most 1e-12 relative, in double.
+  // Exact conservation: at most 1e-12 relative in double, the requirement
+  // (the drift is round-off, set by the compiler and the step count).
   EXPECT_LE(std::fabs(run.mass_drift), 1e-12);
 }
 
@@ -94,7 +95,8 @@ void expect_scene_conserves_mass(scene::CollisionOperator op) {
   std::printf("%s scenes/dam_break.pbtxt, %lld steps: mass drift %.3e\n",
               model->description().c_str(), static_cast<long long>(steps), drift);
   ASSERT_TRUE(d.finite);
-  // Issue 3 validation 5: at most 1e-12 relative, in double.
+  // Exact conservation: at most 1e-12 relative in double, the requirement
+  // (the drift is round-off, set by the compiler and the step count).
   EXPECT_LE(std::fabs(drift), 1e-12);
 }
 
@@ -141,7 +143,7 @@ void expect_front_converges(const std::string& op, const std::string& bed) {
     const double difference = std::sqrt(sum2 / static_cast<double>(kSampleT.size()));
     std::printf("%s rms |Z(%g) - Z(%g)| = %.4f\n", op.c_str(), resolutions[r], resolutions[r - 1],
                 difference);
-    // Issue 3 validation 3: the difference between successive resolutions shrinks.
+    // Convergence: the difference between successive resolutions shrinks.
     if (r >= 2) {
       EXPECT_LT(difference, previous_difference);
     }

@@ -1,4 +1,4 @@
-// Gas is never computed (issue 9, "Model no more than a scene needs"): the
+// Gas is never computed ("model no more than a scene needs"): the
 // free-surface LBM updates liquid and interface cells only, so a step costs
 // what the water holds, not what the domain holds. The engine counts the
 // cells it updates; the test holds that count to the liquid and interface

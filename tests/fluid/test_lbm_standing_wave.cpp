@@ -10,7 +10,7 @@ namespace cosim::fluid {
 namespace {
 
 void check_standing_wave(const std::string& op) {
-  // g = 6e-5: 3 g h = 0.9% density variation over the depth (GUIDE.md section 3).
+  // g = 6e-5: 3 g h = 0.9% density variation over the depth (weak compressibility).
   // tau = 0.6 (>= 0.55), 6 periods.
   const lbm_test::StandingWaveResult r = lbm_test::run_standing_wave(op, 50, 6e-5, 0.6, 6.0);
   std::printf(

@@ -1,5 +1,5 @@
-// Standing gravity wave at h = 100 cells (issue 3, validation 4, long
-// variant, ctest label "long"): first mode, k h = 1, period within 1% of
+// Standing gravity wave at h = 100 cells (the long variant, ctest label
+// "long"): first mode, k h = 1, period within 1% of
 // omega^2 = g k tanh(k h) and amplitude decay within 15% of 2 nu k^2.
 #include <gtest/gtest.h>
 

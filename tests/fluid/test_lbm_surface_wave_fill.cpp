@@ -1,4 +1,4 @@
-// fluid.surface_wave (issue 9): the initial fill follows
+// fluid.surface_wave: the initial fill follows
 // eta(x) = h + a cos(2 pi x / wavelength) column by column, and a first
 // standing mode (wavelength twice the tank) holds exactly the flat tank's
 // water, since the cosine sums to zero over the column centres.

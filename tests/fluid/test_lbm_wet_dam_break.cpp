@@ -1,5 +1,5 @@
-// 2D free-surface LBM against the 1D shallow-water model (issue 3,
-// validation 2; the paper's first validation): a long wet-bed dam break on a
+// 2D free-surface LBM against the 1D shallow-water model (the paper's
+// first validation): a long wet-bed dam break on a
 // free-slip bed, h_r/h_l = 0.5, length 48 h_l, 20 cells per h_l, dam 20 h_l
 // from the left wall. At T = 5, 10 and 15 (before any reflection) the mean
 // plateau depth between the rarefaction and the bore is within 2% of the

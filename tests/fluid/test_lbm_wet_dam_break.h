@@ -205,7 +205,7 @@ fluid {
     write_profiles(tag, T, lbm, reference,
                    "T,x_tail,x_bore,x0,x1,plateau_lbm,plateau_sw,bore_lbm,bore_sw,crossing_lbm",
                    measures);
-    // Issue 3 validation 2: plateau within 2%, bore position (distance from
+    // Plateau within 2%, bore position (distance from
     // the dam) within 3% of the 1D model, at T = 5, 10 and 15.
     // Against the 1D model (itself within 1e-6 of Stoker's plateau,
     // test_shallow_water.cpp). Measured at 20 cells per h_l: plateau -0.61%

@@ -1,5 +1,5 @@
 // Wet-bed dam break against the 1D shallow-water model at 40 cells per h_l
-// (issue 3, validation 2, long variant, ctest label "long"): same case and
+// (long variant, ctest label "long"): same case and
 // criteria as test_lbm_wet_dam_break.cpp at twice the resolution.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The runtime detector (issue 9, stability test 3), in process: a run stops
+// The runtime detector, in process: a run stops
 // within 100 steps of the first non-finite value, negative density or Mach
 // number over 0.5, with a RunFailure naming the step, the cell (x, y) and the
 // quantity. The unstable run is the dry dam break of scenes/dam_break.pbtxt
@@ -76,7 +76,7 @@ void expect_stopped_within_100_steps(const scene::Scene& scene) {
   std::printf("first unhealthy step %lld, detector stopped at %lld: %s\n",
               static_cast<long long>(first), static_cast<long long>(stopped_at), message.c_str());
   ASSERT_FALSE(message.empty()) << "the run was not stopped";
-  // Issue 9: within 100 steps of the first bad value (and not before it).
+  // Within 100 steps of the first bad value (and not before it).
   EXPECT_GE(stopped_at, first);
   EXPECT_LE(stopped_at, first + 100);
   std::smatch m;

@@ -1,4 +1,4 @@
-// The Box2D adapter: restitution mapping, scaling, save/restore (issue 4).
+// The Box2D adapter: restitution mapping, scaling, save/restore.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Rolling resistance and rough beds (issue 10, test 2): a dry column of discs
+// Rolling resistance and rough beds: a dry column of discs
 // collapses and comes fully to rest within 10 sqrt(H/g), at aspect ratios
 // a = H/L of 1 and 4, on a flat floor with mu_r > 0 and on a rough bed with
 // mu_r = 0.

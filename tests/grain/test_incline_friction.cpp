@@ -1,5 +1,5 @@
 // A disc on an incline, rotation locked: static and sliding friction for
-// both engines (issue 4, validation 2).
+// both engines.
 #include <gtest/gtest.h>
 
 #include <cmath>

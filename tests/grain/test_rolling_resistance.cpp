@@ -1,4 +1,4 @@
-// Rolling resistance (issue 10): a single disc rolling on a flat floor.
+// Rolling resistance: a single disc rolling on a flat floor.
 //
 // Reference, constant model: a disc of mass m, radius r and inertia
 // I = m r^2/2 rolls without slip on the floor (v = -omega*r) under its weight

@@ -1,4 +1,4 @@
-// The rough bed of the scene builder (grains.rough_bed, issue 10): a row of
+// The rough bed of the scene builder (grains.rough_bed): a row of
 // fixed grains side by side on the floor, diameters from the sample's
 // distribution (here a grain file's diameters), the column lifted above it.
 #include <gtest/gtest.h>

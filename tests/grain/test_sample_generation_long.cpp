@@ -1,6 +1,6 @@
 // Regenerates the paper's five samples (about a minute on one core) and
-// checks that they come to rest at one packing fraction (issue 4,
-// validation 4). Label "long": not in the default ctest run.
+// checks that they come to rest at one packing fraction. Label "long": not in the default ctest
+// run.
 #include <gtest/gtest.h>
 
 #include <algorithm>

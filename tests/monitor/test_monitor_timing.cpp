@@ -1,4 +1,4 @@
-// The requirement, timed: a subscriber that never reads does not
+// The requirement, timed: a subscriber that never reads does not
 // slow the run. Its own file so that ctest runs it alone (RUN_SERIAL, see
 // tests/CMakeLists.txt): a timing taken beside another test measures that test.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 
 using namespace cosim::monitor_test;
 
-// The requirement: a subscriber that never reads does not slow the
+// The requirement: a subscriber that never reads does not slow the
 // run. Same scene, same process, interleaved: no publisher, a publisher with
 // nobody listening, and a publisher whose only subscriber is connected over
 // tcp with tiny buffers and never reads. The publisher runs at 100 frames a

@@ -1,4 +1,4 @@
-// Two grains settling one above the other (issue 5, validation 6): the
+// Two grains settling one above the other: the
 // trailing grain falls in the leading one's wake, where the liquid already
 // moves down, so it falls faster and catches up (drafting; Fortes, Joseph &
 // Lundgren 1987). Qualitative: the gap closes, the trailing grain is the
