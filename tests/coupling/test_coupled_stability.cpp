@@ -8,10 +8,10 @@
 //   exceeds 5 times the bound sqrt(2 E_k / m) on the largest grain speed;
 // - stable: the run completes, the fluid stays below that bound, and the
 //   last-row settling velocity matches the map's reference run (50 sub-steps,
-//   the same treatment) within 10% (the map's accuracy line). That velocity
-//   is a golden value (tests/regression/golden/coupled_stability_reference.csv)
-//   which tests/regression/regenerate_golden.sh makes by running the
-//   reference.
+//   the same treatment) within 10% (the map's accuracy line), and the
+//   velocity this run wrote before. Both velocities are golden values
+//   (tests/regression/golden/coupled_stability_reference.csv);
+//   tests/regression/regenerate_golden.sh reruns the reference to make them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -119,30 +119,39 @@ TEST(CoupledStability, LightGrainsWithTheForceHeldBlowUp) {
 // treatment; docs/figures/stability_coupled.csv has 6.324e-4 m/s).
 TEST(CoupledStability, LightGrainsWithTheTwoStepMeanStayStable) {
   const std::string golden_name = "coupled_stability_reference.csv";
+  const Outcome o = run_point(1010, 10, "AVERAGE_TWO_STEPS", 0.03);
   if (!cosim::golden::regenerating_at_commit().empty()) {
     const Outcome reference = run_point(1010, 50, "AVERAGE_TWO_STEPS", 0.03);
     ASSERT_EQ(reference.exit_code, cosim::kExitDone);
     cosim::golden::Table table;
     table.columns = {"density", "substeps", "force", "end_s", "vy_end_m_per_s"};
-    table.rows.push_back(
-        {"1010", "50", "AVERAGE_TWO_STEPS", "0.03", cosim::golden::exact(reference.vy_end)});
+    for (const auto& [substeps, run] : {std::pair{50, reference}, std::pair{10, o}})
+      table.rows.push_back({"1010", std::to_string(substeps), "AVERAGE_TWO_STEPS", "0.03",
+                            cosim::golden::exact(run.vy_end)});
     cosim::golden::write(golden_name,
-                         "The coupled stability map's reference run "
-                         "(tests/coupling/test_coupled_stability.cpp, run_point): two discs\n"
-                         "settling, the force averaged over two steps, 50 DEM sub-steps; the "
-                         "last-row mean grain velocity.",
+                         "Two discs settling in the coupled stability map's set-up "
+                         "(tests/coupling/test_coupled_stability.cpp, run_point),\n"
+                         "the force averaged over two steps: the last-row mean grain velocity "
+                         "of the map's reference run (50 DEM\nsub-steps) and of the tested "
+                         "point (10).",
                          table);
   }
-  const Outcome o = run_point(1010, 10, "AVERAGE_TWO_STEPS", 0.03);
   ASSERT_EQ(o.exit_code, cosim::kExitDone);
   EXPECT_GT(o.rows, 50u);
   EXPECT_GT(o.speed_bound, 0.0);
   EXPECT_LE(o.vmax_peak, 5 * o.speed_bound);
   const cosim::golden::Table golden = cosim::golden::read(golden_name);
-  ASSERT_EQ(golden.rows.size(), 1u);
-  const double vy_reference =
-      std::stod(golden.rows[0][static_cast<size_t>(golden.column("vy_end_m_per_s"))]);
+  ASSERT_EQ(golden.rows.size(), 2u);
+  const auto vy = static_cast<size_t>(golden.column("vy_end_m_per_s"));
+  const double vy_reference = std::stod(golden.rows[0][vy]);
+  const double vy_golden = std::stod(golden.rows[1][vy]);
+  // The map's criterion: within its 10% accuracy line of the reference run
+  // (measured +0.20%).
   EXPECT_NEAR(o.vy_end, vy_reference, 0.10 * std::abs(vy_reference));
+  // The same run as when the golden values were written: 1e-9 relative
+  // allows a compiler's rounding of a library call, not a change of the
+  // coupling.
+  EXPECT_NEAR(o.vy_end, vy_golden, 1e-9 * std::abs(vy_golden));
   std::printf("average_1010: exit=%d rows=%zu vmax_peak=%.4g speed_bound=%.4g vy_end=%.5g\n",
               o.exit_code, o.rows, o.vmax_peak, o.speed_bound, o.vy_end);
 }
