@@ -4,6 +4,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -28,7 +29,10 @@ inline SettlingRun run_settling(double end, double interval, const std::string& 
   const auto loaded = load_scene(
       scene, {"fluid.resolution.cells_per_reference=10", "run.end.seconds=" + std::to_string(end),
               "outputs.probe_interval.seconds=" + std::to_string(interval)});
-  const fs::path folder = fs::temp_directory_path() / folder_name;
+  // The process id keeps runs of the same test from other build folders on
+  // this machine (they share the temporary folder) out of each other's way.
+  const fs::path folder =
+      fs::temp_directory_path() / (folder_name + "_" + std::to_string(::getpid()));
   fs::remove_all(folder);
   RunOptions options{folder.string(), false};
   auto participants = make_in_process_participants(loaded, options.output_folder);

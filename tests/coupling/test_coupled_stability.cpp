@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "golden_values.h"
 #include "lockstep.h"
 #include "scene_loader.h"
@@ -52,8 +54,9 @@ Outcome run_point(double density, int substeps, const std::string& force, double
        "coupling.substeps=" + std::to_string(substeps), "coupling.force=" + force},
       nullptr, cosim::GuardPolicy::kWarn);  // the guard refuses HOLD here: the map's point
   const fs::path folder =
-      fs::temp_directory_path() / ("cosim_coupled_stability_" + std::to_string(int(density)) + "_" +
-                                   std::to_string(substeps) + "_" + force);
+      fs::temp_directory_path() /
+      ("cosim_coupled_stability_" + std::to_string(int(density)) + "_" + std::to_string(substeps) +
+       "_" + force + "_" + std::to_string(::getpid()));
   fs::remove_all(folder);
   cosim::RunOptions options{folder.string(), false};
   auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
