@@ -117,7 +117,7 @@ TEST(DemBinaryCollision, ClampedRestitutionMatchesRk4Reference) {
     const double expected = clamped_restitution_rk4(alpha);
     EXPECT_NEAR(r.restitution / expected, 1.0, 4e-3) << "alpha = " << alpha;
     const double unclamped = std::exp(-std::numbers::pi * alpha / std::sqrt(1 - alpha * alpha));
-    EXPECT_GT(expected, unclamped);
+    EXPECT_GT(expected, unclamped);  // a check of the reference itself: clamping raises e
     std::printf("clamped alpha=%.2f e_measured=%.6f e_rk4=%.6f (unclamped theory %.6f)\n", alpha,
                 r.restitution, expected, unclamped);
   }
