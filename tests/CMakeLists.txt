@@ -70,6 +70,7 @@ set(TEST_KINDS
     grain/test_stability_dem_map_regression=regression
     # common
     common/test_accuracy_choice=behaviour
+    common/test_checkpoint_integrity=behaviour
     common/test_coupled_guard=behaviour
     common/test_io_atomic=behaviour
     common/test_io_json=behaviour
