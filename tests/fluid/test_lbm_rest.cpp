@@ -1,5 +1,5 @@
 // A tank at rest, initialised hydrostatically, stays at rest: after 10,000
-// steps the peak speed is at most 1e-8 sqrt(g h),
+// steps the peak speed is at most 1e-7 sqrt(g h),
 // at the lattice gravity, depth and tau of the dam-break scene. The tank is
 // scenes/tank_at_rest.pbtxt (h0 = 0.057 m at 60 cells, Mach 0.1 on
 // 2 sqrt(g h0), water: the lattice of scenes/dam_break.pbtxt), run with each
@@ -31,8 +31,10 @@ void expect_tank_stays_at_rest(scene::CollisionOperator op) {
   ASSERT_TRUE(d.finite);
   // Reference: hydrostatic equilibrium, u = 0. The requirement is 1e-3
   // sqrt(g h) after 10,000 steps; the initialisation leaves far less
-  // (measured 2.9e-9 with BGK, 3.5e-9 with TRT), so the bound is 1e-8.
-  EXPECT_LE(d.peak_velocity, 1e-8 * sqrt_gh);
+  // (measured 2.9e-9 with BGK, 3.5e-9 with TRT). That residue is round-off,
+  // which the kernel's host-specific vectorisation (-march=native) moves from
+  // one CPU to another, so the bound is 1e-7 rather than three times it.
+  EXPECT_LE(d.peak_velocity, 1e-7 * sqrt_gh);
 }
 
 TEST(LbmRest, BgkTankStaysAtRest) {
