@@ -9,13 +9,13 @@ cosim_library(cosim_orchestrator SOURCES ${ORCHESTRATOR_SOURCES}
 add_executable(orchestrator main.cpp)
 target_link_libraries(orchestrator PRIVATE cosim_orchestrator)
 
-# The remote half (ZeroMQ): RemoteParticipant, the services' serve loop and
-# their common main. The coupling library reaches services through it.
-file(GLOB TRANSPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/transport/*.cpp)
-cosim_library(cosim_transport SOURCES ${TRANSPORT_SOURCES}
-              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/transport ${CMAKE_CURRENT_SOURCE_DIR}/coupling
-              LINK cosim_common cosim_proto cppzmq Threads::Threads)
-target_link_libraries(cosim_orchestrator PUBLIC cosim_transport)
+# The orchestrator's side of the wire: RemoteParticipant, a service in
+# another process reached through cosim_transport.
+file(GLOB REMOTE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/remote/*.cpp)
+cosim_library(cosim_remote SOURCES ${REMOTE_SOURCES}
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/remote ${CMAKE_CURRENT_SOURCE_DIR}/coupling
+              LINK cosim_transport cosim_common)
+target_link_libraries(cosim_orchestrator PUBLIC cosim_remote)
 
 # Live monitoring: the frame publisher, a RunObserver on a ZeroMQ PUB socket.
 file(GLOB MONITOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/monitor/*.cpp)
