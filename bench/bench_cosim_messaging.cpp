@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <string>
 
+#include "in_process_participant.h"
 #include "participant.h"
 #include "remote_participant.h"
 #include "serve.h"

@@ -16,6 +16,7 @@
 
 #include "accuracy_choice.h"
 #include "bad_input.h"
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
 #include "remote_participant.h"

@@ -10,15 +10,13 @@
 
 #include "bad_input.h"
 #include "checkpoint.h"
-#include "fluid_service_core.h"
-#include "grain_service_core.h"
 #include "io/atomic_file.h"
 #include "io/json.h"
 #include "io/number_format.h"
 #include "output_schedule.h"
 #include "progress.h"
 #include "run_folder.h"
-#include "stability_guard.h"
+#include "service_core.h"
 #include "units.h"
 
 namespace cosim {
@@ -316,9 +314,8 @@ void LockstepRun::write_summary(const std::string& status, const std::string& re
   summary.set_strings("overrides", loaded_.overrides);
   summary.set("status", status);
   if (!reason.empty()) summary.set("failure", reason);
-  const DerivedParameters derived = derive_parameters(loaded_);
-  if (derived.lattice) {
-    const auto& u = *derived.lattice;
+  if (scene_.has_fluid() && scene_.fluid().model() != scene::SHALLOW_WATER) {
+    const LatticeUnits u = derive_lattice_units(scene_);
     auto& lattice = summary.object("lattice");
     lattice.set("nx", u.nx).set("ny", u.ny).set("dx_m", u.dx).set("dt_s", u.dt);
     lattice.set("tau", u.tau).set("nu_lattice", u.nu_lattice).set("g_lattice", u.g_lattice);
@@ -498,20 +495,6 @@ int LockstepRun::run() {
 }
 
 }  // namespace
-
-Participants make_in_process_participants(const LoadedScene& loaded,
-                                          const std::string& output_folder) {
-  Participants participants;
-  if (loaded.scene.has_fluid()) {
-    participants.fluid = std::make_unique<coupling::InProcessParticipant>(
-        "fluid", std::make_unique<FluidServiceCore>(loaded, output_folder));
-  }
-  if (loaded.scene.has_grains()) {
-    participants.grain = std::make_unique<coupling::InProcessParticipant>(
-        "grain", std::make_unique<GrainServiceCore>(loaded, output_folder));
-  }
-  return participants;
-}
 
 int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options) {
   LockstepRun run(loaded, participants, options);

@@ -64,10 +64,6 @@ inline constexpr int kExitDone = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitRunFailure = 3;
 
-// The services' cores in this process (tests, --in-process).
-Participants make_in_process_participants(const LoadedScene& loaded,
-                                          const std::string& output_folder);
-
 // Returns kExitDone or kExitRunFailure (the reason on stderr and in
 // summary.json). Throws BadInput for problems found before anything is
 // written, including a refused handshake.

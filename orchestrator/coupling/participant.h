@@ -3,16 +3,16 @@
 // scheme have both services compute at once; the serial scheme sends and
 // receives in turn.
 //
-// Two implementations: InProcessParticipant (a ServiceCore called directly)
-// and the remote one (the same ServiceCore in another process, behind
-// ZeroMQ). Same messages, same code: bit-identical results.
+// The coupling library knows only this interface. The programs that compose
+// a run supply the implementations: InProcessParticipant (a ServiceCore
+// called directly, orchestrator/in_process/) and RemoteParticipant (the same
+// ServiceCore in another process, behind ZeroMQ, orchestrator/remote/). Same
+// messages, same code: bit-identical results.
 #pragma once
 
-#include <memory>
 #include <string>
 
 #include "cosim.pb.h"
-#include "service_core.h"
 
 namespace cosim::coupling {
 
@@ -28,21 +28,6 @@ class Participant {
     send(request);
     receive(reply);
   }
-};
-
-class InProcessParticipant : public Participant {
- public:
-  InProcessParticipant(std::string name, std::unique_ptr<ServiceCore> core)
-      : name_(std::move(name)), core_(std::move(core)) {}
-  const std::string& name() const override { return name_; }
-  // The work happens at send(), so that receive() order cannot change results.
-  void send(const wire::Request& request) override { core_->handle(request, pending_); }
-  void receive(wire::Reply& reply) override { reply.Swap(&pending_); }
-
- private:
-  std::string name_;
-  std::unique_ptr<ServiceCore> core_;
-  wire::Reply pending_;
 };
 
 }  // namespace cosim::coupling

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "bad_input.h"
-#include "stability_guard.h"
+#include "units.h"
 
 namespace cosim::monitor {
 
@@ -67,8 +67,8 @@ MonitorPublisher::MonitorPublisher(const LoadedScene& loaded, PublisherOptions o
   if (scene.has_fluid()) {
     if (scene.fluid().model() == scene::SHALLOW_WATER) {
       columns = scene.fluid().shallow_water_cells();
-    } else if (const auto derived = derive_parameters(loaded); derived.lattice) {
-      columns = derived.lattice->nx;
+    } else {
+      columns = derive_lattice_units(scene).nx;
     }
   }
   const int across = std::max(1, options_.field_samples_across);

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "scene_loader.h"
 

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "scene_loader.h"
 

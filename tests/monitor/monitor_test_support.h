@@ -12,6 +12,7 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
 #include "scene_loader.h"

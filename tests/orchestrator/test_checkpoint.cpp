@@ -15,6 +15,7 @@
 #include "failing_service_core.h"
 #include "fluid_service_core.h"
 #include "grain_service_core.h"
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "output_schedule.h"
 #include "scene_loader.h"

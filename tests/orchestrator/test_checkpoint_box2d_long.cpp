@@ -19,6 +19,7 @@
 #include "checkpoint.h"
 #include "failing_service_core.h"
 #include "grain_service_core.h"
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "scene_loader.h"
 

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <vector>
 
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "scene_loader.h"
 

@@ -11,6 +11,7 @@
 #include "bad_input.h"
 #include "failing_service_core.h"
 #include "fluid_service_core.h"
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "scene_loader.h"
 
