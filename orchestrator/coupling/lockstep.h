@@ -1,10 +1,10 @@
 // The lockstep orchestrator: drives the participants a scene needs (fluid,
 // grain, or both) on one integer step counter, asks each for the outputs due
-// at that step, writes probes.csv and summary.json, and shows progress.
-//
-// Coupled step k, serial (Gauss-Seidel): the grains advance under the forces
-// of step k-1 and return their states; the fluid maps them and returns new
-// forces. Parallel (Jacobi): both advance at once from step k-1's data.
+// at that step, writes probes.csv (runner/probe_file.h) and summary.json
+// (runner/run_summary.h), saves checkpoints and shows progress. A coupled
+// step follows the scene's scheme (coupling_scheme.h): serial (Gauss-Seidel)
+// or parallel (Jacobi). The participants come from the program that runs the
+// scene: this library knows only their interface (participant.h).
 #pragma once
 
 #include <memory>

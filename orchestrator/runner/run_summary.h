@@ -1,0 +1,41 @@
+// summary.json: what ran (scene, digest, overrides, lattice), how it ended,
+// the schedule, the time split per participant, mass conservation and each
+// participant's closing facts.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cosim.pb.h"
+#include "scene_loader.h"
+
+namespace cosim {
+
+struct ParticipantRecord {
+  double compute_seconds = 0;  // as the participant reports
+  double total_seconds = 0;    // computing + messaging + waiting
+  wire::Diagnostics diagnostics;
+  std::vector<std::pair<std::string, std::string>> facts;  // from its Finish reply
+};
+
+struct RunRecord {
+  std::string status;         // "completed" or "failed"
+  std::string failure;        // the reason, when failed
+  double reference_time = 1;  // s
+  double dt = 0;              // s, the coupling step
+  int64_t steps_planned = 0;
+  int64_t steps = 0;  // done
+  double wall_seconds = 0;
+  std::optional<ParticipantRecord> fluid;  // absent in dry scenes
+  std::optional<ParticipantRecord> grain;  // absent in grain-free scenes
+};
+
+// Writes <output_folder>/summary.json; a write error goes to stderr (the run's
+// outcome does not change).
+void write_run_summary(const std::string& output_folder, const LoadedScene& loaded,
+                       const RunRecord& record);
+
+}  // namespace cosim
