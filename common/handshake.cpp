@@ -1,4 +1,4 @@
-#include "service_core.h"
+#include "handshake.h"
 
 #include <cstdio>
 

@@ -8,6 +8,7 @@
 #include "bad_input.h"
 #include "checkpoint.h"
 #include "coupling_scheme.h"
+#include "handshake.h"
 #include "io/atomic_file.h"
 #include "output_schedule.h"
 #include "participant_channel.h"
@@ -15,7 +16,6 @@
 #include "progress.h"
 #include "run_folder.h"
 #include "run_summary.h"
-#include "service_core.h"
 #include "units.h"
 
 namespace cosim {

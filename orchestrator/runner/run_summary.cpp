@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "handshake.h"
 #include "io/json.h"
-#include "service_core.h"
 #include "units.h"
 
 namespace cosim {
