@@ -4,4 +4,6 @@ file(GLOB COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(cosim_common STATIC ${COMMON_SOURCES})
 target_include_directories(cosim_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim_common PUBLIC cosim_proto PNG::PNG)
+# The wire is a library of its own (cosim_transport): the services and the
+# orchestrator link it, cosim_common stays free of ZeroMQ.
 add_subdirectory(transport)
