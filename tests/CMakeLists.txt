@@ -87,6 +87,7 @@ set(TEST_KINDS
     orchestrator/test_checkpoint=behaviour
     orchestrator/test_checkpoint_box2d_long=behaviour
     orchestrator/test_coupled_drafting=validation
+    orchestrator/test_dependency_direction=behaviour
     orchestrator/test_lockstep=behaviour
     cosim/test_service_process=behaviour
     monitor/test_monitor_field=behaviour
@@ -158,7 +159,7 @@ foreach(source ${TEST_SOURCES})
   elseif(area STREQUAL "common")
     set(area_library cosim_common)
   elseif(area STREQUAL "monitor")
-    set(area_library cosim_monitor)
+    set(area_library cosim_monitor cosim_in_process)
   else()
     set(area_library cosim_orchestrator)
   endif()

@@ -25,6 +25,7 @@
 #include <unistd.h>
 
 #include "golden_values.h"
+#include "in_process_participant.h"
 #include "lockstep.h"
 #include "scene_loader.h"
 

@@ -50,8 +50,9 @@ TEST(StabilityDemMapRegression, PointsMatchTheGoldenVerdicts) {
     EXPECT_EQ(g[verdict], c[verdict]) << where;
     // 1e-9 relative: a compiler's rounding of a library call, not a change of the law.
     const double expected = std::stod(g[restitution]), measured = std::stod(c[restitution]);
-    if (std::isfinite(expected) || std::isfinite(measured))
+    if (std::isfinite(expected) || std::isfinite(measured)) {
       EXPECT_NEAR(measured, expected, 1e-9 * std::fabs(expected)) << where;
+    }
   }
 }
 
