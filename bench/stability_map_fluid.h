@@ -10,7 +10,7 @@
 //   its amplitude (u . grad u = 0). The error is that of the measured decay
 //   rate, |nu_measured / nu - 1|. The engine has no per-cell initialiser, so
 //   this driver streams on a periodic lattice itself and collides with the
-//   engine's own operator (lbm_collision.h: collide<Op, Smagorinsky>, the
+//   engine's own operator (lattice/collision.h: collide<Op, Smagorinsky>, the
 //   function the engine's kernel calls).
 // - The dry dam break of scenes/dam_break.pbtxt through overrides
 //   (fluid.resolution.*, fluid.collision.*) and the engine itself
@@ -29,8 +29,8 @@
 #include <vector>
 
 #include "free_surface_lbm.h"
-#include "lbm_collision.h"
-#include "lbm_d2q9.h"
+#include "lattice/collision.h"
+#include "lattice/d2q9.h"
 #include "lbm_model.h"
 #include "scene_loader.h"
 #include "units.h"

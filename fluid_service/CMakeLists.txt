@@ -1,6 +1,7 @@
 # Fluid engine library: free-surface D2Q9 LBM and the 1D shallow-water model.
 # No ZeroMQ here; the service executable (later) is a thin adapter over it.
-file(GLOB FLUID_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+# Rooms live in engine/ subfolders (lattice/, free_surface/, particle_coupling/).
+file(GLOB_RECURSE FLUID_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
 cosim_library(cosim_fluid SOURCES ${FLUID_ENGINE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine
               LINK cosim_common OpenMP::OpenMP_CXX)

@@ -25,8 +25,8 @@
 #include <utility>
 
 #include "io/state_bytes.h"
-#include "lbm_collision.h"
-#include "lbm_d2q9.h"
+#include "lattice/collision.h"
+#include "lattice/d2q9.h"
 
 namespace cosim::fluid {
 namespace {

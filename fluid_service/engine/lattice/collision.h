@@ -16,7 +16,7 @@
 #include <cmath>
 
 #include "free_surface_lbm.h"
-#include "lbm_d2q9.h"
+#include "lattice/d2q9.h"
 
 namespace cosim::fluid {
 
