@@ -172,9 +172,10 @@ class LbmEngine {
   // cell if gas is next to it); with none, gas. The mass of covered cells
   // goes to the ledger and refilled cells take theirs from it: the
   // wall-velocity term of the moving bounce-back is what pushes the
-  // displaced water aside and raises the free surface (see the .cpp). With
-  // initial_placement covered liquid is simply removed (the scene's water
-  // is given with the grains already in it).
+  // displaced water aside and raises the free surface
+  // (particle_coupling/grain_mapping.h). With initial_placement covered
+  // liquid is simply removed (the scene's water is given with the grains
+  // already in it).
   // The number and order of grains must stay the same between calls.
   virtual void set_grains(const std::vector<GrainDisc>& grains, bool initial_placement) = 0;
   // Per grain, from the last step (momentum exchange with Wen et al.'s 2014
@@ -187,8 +188,8 @@ class LbmEngine {
   // ledger takes it back, so total_mass() is unaffected.
   virtual double grain_wall_mass() const = 0;
 
-  // The runtime detector (issue 9): the first unhealthy liquid or interface
-  // cell, scanning rows from the bed up and x fastest. Unhealthy: a
+  // The runtime detector (health_scan.h): the first unhealthy liquid or
+  // interface cell, scanning rows from the bed up and x fastest. Unhealthy: a
   // non-finite density, velocity or interface mass, a density <= 0, or a
   // speed above max_mach * c_s (c_s = 1/sqrt(3)). A full scan of the lattice;
   // call it when peak_speed() trips, and every few tens of steps.

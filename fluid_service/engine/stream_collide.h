@@ -1,0 +1,293 @@
+// The fused pull-stream-collide sweep of one step, over the tiles holding
+// liquid. Bulk fluid goes through the branch-free kernel
+// (lattice/bulk_kernel.h); every other liquid cell through update_cell,
+// which closes each incoming link by the kind of the node it comes from
+// (liquid, gas: atmospheric reconstruction, grain: moving bounce-back and
+// momentum exchange, inlet, outlet, walls), exchanges the mass of interface
+// cells and lists the cells to convert.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "free_surface/atmosphere.h"
+#include "free_surface/cell_conversion.h"
+#include "free_surface/mass_exchange.h"
+#include "free_surface/surface_normal.h"
+#include "free_surface_lbm.h"
+#include "lattice/bulk_kernel.h"
+#include "lattice/collision.h"
+#include "lattice/d2q9.h"
+#include "lattice/edges.h"
+#include "lattice/lattice.h"
+#include "lattice/node_flags.h"
+#include "particle_coupling/grain_coupling.h"
+#include "particle_coupling/link_closure.h"
+#include "particle_coupling/momentum_exchange.h"
+
+namespace cosim::fluid {
+
+// What the cells of one tile produced in a sweep.
+struct TileOutput {
+  double peak_speed2 = 0;
+  double inflow = 0;
+  double grain_wall_mass = 0;  // mass the grains' wall-velocity terms put in
+  int64_t updates = 0;
+  std::vector<GrainLinkLoad> grain_links;
+  std::vector<int64_t> to_fluid;
+  std::vector<int64_t> to_gas;
+};
+
+// Per-step scratch of the sweep: the tiles holding liquid (in index order),
+// every tile's output, and the runs [first, last) of active tiles that share
+// a tile row.
+struct ActiveTiles {
+  std::vector<size_t> tiles;
+  std::vector<TileOutput> out;
+  std::vector<std::pair<size_t, size_t>> bands;
+};
+
+// What the sweep needs besides the lattice, fixed by the config.
+struct SweepParameters {
+  RelaxationParameters relaxation;
+  AtmosphereParameters atmosphere;
+  double outlet_density = 1.0;
+  double conversion_hysteresis = 1e-3;
+  GrainBoundaryScheme grain_boundary = GrainBoundaryScheme::kSimpleBounceBack;
+  int threads = 1;
+  int64_t parallel_min_cells = 0;
+};
+
+template <typename Real>
+class StreamCollideSweep {
+ public:
+  StreamCollideSweep(Lattice<Real>& lattice, const LatticeEdges& edges,
+                     const GrainCoupling& coupling, const SweepParameters& parameters,
+                     ActiveTiles& active)
+      : lattice_(lattice),
+        edges_(edges),
+        coupling_(coupling),
+        parameters_(parameters),
+        active_(active) {}
+
+  // Streams and collides buffer cur into the other one over the active tiles.
+  template <CollisionKind Op, bool Smag>
+  void run();
+
+ private:
+  template <CollisionKind Op, bool Smag>
+  void update_cell(size_t c, TileOutput& out);
+
+  Lattice<Real>& lattice_;
+  const LatticeEdges& edges_;
+  const GrainCoupling& coupling_;
+  const SweepParameters& parameters_;
+  ActiveTiles& active_;
+};
+
+// The general kernel: every link is resolved by the kind of the node it
+// comes from. Interface cells also exchange mass (mass_exchange.h).
+template <typename Real>
+template <CollisionKind Op, bool Smag>
+void StreamCollideSweep<Real>::update_cell(size_t c, TileOutput& out) {
+  using namespace d2q9;
+  Lattice<Real>& lat = lattice_;
+  const int b = lat.cur;
+  const int nb = 1 - lat.cur;
+  const bool interface = lat.kind(c) == kNodeInterface;
+  const double eps_self = interface ? lat.fill[b][c] : 1.0;
+  const int class_self = interface ? interface_class(lat.node[c]) : 0;
+
+  double f[kQ];  // shifted: f_i - w_i
+  f[0] = lat.load_shifted(b, 0, c);
+  double exchanged = 0;
+  double inflow = 0;
+  bool have_velocity = false;
+  double cell_ux = 0, cell_uy = 0;
+  // Only the vertical normal component is needed (surface pressure), once.
+  bool have_normal = false;
+  double normal_y = 0;
+  auto cell_velocity = [&]() {
+    if (!have_velocity) {
+      const CellMoments m = lat.moments(b, c);
+      cell_ux = m.ux;
+      cell_uy = m.uy;
+      have_velocity = true;
+    }
+  };
+
+  for (int i = 1; i < kQ; ++i) {
+    const int o = kOpposite[i];
+    const double f_out = lat.load_shifted(b, o, c);  // what this cell sends back along the link
+    size_t source = c - lat.offset[i];
+    int direction = i;
+    uint8_t source_kind = lat.kind(source);
+    if (source_kind == kNodeWallFreeSlipY || source_kind == kNodeWallFreeSlipX) {
+      // Specular reflection: the particle left the neighbour beside the wall.
+      if (source_kind == kNodeWallFreeSlipY) {
+        source = c - kCx[i];
+        direction = kMirrorY[i];
+      } else {
+        source = c - kCy[i] * static_cast<int64_t>(lat.width);
+        direction = kMirrorX[i];
+      }
+      source_kind = lat.kind(source);
+      // Beside an open boundary the mirrored particle comes from it.
+      if (!(source_kind == kNodeFluid || source_kind == kNodeInterface || source_kind == kNodeGas ||
+            source_kind == kNodeInlet || source_kind == kNodeOutlet))
+        source_kind = kNodeWallNoSlip;
+    }
+    switch (source_kind) {
+      case kNodeFluid:
+      case kNodeInterface: {
+        const double f_in = lat.load_shifted(b, direction, source);
+        f[i] = f_in;
+        if (interface)
+          exchange_with_liquid(exchanged, source_kind == kNodeFluid, eps_self, lat.fill[b][source],
+                               class_self, lat.node[source], f_in, f_out);
+        break;
+      }
+      case kNodeGas: {
+        cell_velocity();
+        if (!have_normal) {
+          normal_y = interface_normal(lat, c).second;
+          have_normal = true;
+        }
+        f[i] = atmospheric(parameters_.atmosphere, i, cell_ux, cell_uy, eps_self, normal_y, f_out);
+        break;
+      }
+      case kNodeGrain: {
+        f[i] = grain_link(lat, coupling_.grains, parameters_.grain_boundary, c, i, source, f_out,
+                          out.grain_wall_mass, out.grain_links);
+        if (interface) exchanged += f[i] - f_out;
+        break;
+      }
+      case kNodeInlet: {
+        f[i] = inlet_link(i, f_out, edges_.inlet_velocity[lat.cell_y(c)]);
+        if (interface) exchanged += f[i] - f_out;
+        inflow += f[i] - f_out;
+        break;
+      }
+      case kNodeOutlet: {
+        cell_velocity();
+        f[i] = outlet_link(i, f_out, cell_ux, cell_uy, parameters_.outlet_density);
+        if (interface) exchanged += f[i] - f_out;
+        inflow += f[i] - f_out;
+        break;
+      }
+      default:
+        f[i] = f_out;  // bounce-back
+        break;
+    }
+  }
+
+  const CellMoments m = collide<Op, Smag>(f, parameters_.relaxation);
+  for (int q = 0; q < kQ; ++q) lat.store_shifted(nb, q, c, f[q]);
+  out.inflow += inflow;
+  ++out.updates;
+  const double speed2 = m.ux * m.ux + m.uy * m.uy;
+  if (!(speed2 <= out.peak_speed2)) out.peak_speed2 = speed2;  // also catches NaN
+
+  if (interface) {
+    const double mass = lat.mass[c] + exchanged;
+    lat.mass[c] = mass;
+    lat.fill[nb][c] = mass / m.rho;
+    switch (interface_conversion(lat.node[c], mass, m.rho, parameters_.conversion_hysteresis)) {
+      case Conversion::kToFluid:
+        out.to_fluid.push_back(static_cast<int64_t>(c));
+        break;
+      case Conversion::kToGas:
+        out.to_gas.push_back(static_cast<int64_t>(c));
+        break;
+      case Conversion::kNone:
+        break;
+    }
+  }
+}
+
+template <typename Real>
+template <CollisionKind Op, bool Smag>
+void StreamCollideSweep<Real>::run() {
+  // One task per band: the active tiles of one tile row, swept a lattice row
+  // at a time from the first active tile to the last. A run of bulk cells
+  // then goes on across tile edges in one call, and the nine pull streams
+  // run the length of the row, as the hardware prefetchers like (one call
+  // per 128-cell tile segment is markedly slower;
+  // docs/fluid-kernel-speed.md). Cells between active tiles are gas and are
+  // skipped. Every cell still reports to its own tile, in the same order as
+  // before, so the sums do not depend on threads.
+  Lattice<Real>& lat = lattice_;
+  const std::vector<size_t>& tiles = active_.tiles;
+  std::vector<TileOutput>& tile_out = active_.out;
+  std::vector<std::pair<size_t, size_t>>& bands = active_.bands;
+  const int tiles_x = lat.tiles_x;
+  const int nx = lat.nx, ny = lat.ny;
+  bands.clear();
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    if (i == 0 || tiles[i] / tiles_x != tiles[i - 1] / tiles_x)
+      bands.push_back({i, i + 1});
+    else
+      bands.back().second = i + 1;
+  }
+  for (const size_t tile : tiles) {
+    TileOutput& out = tile_out[tile];
+    out.peak_speed2 = 0;
+    out.inflow = 0;
+    out.grain_wall_mass = 0;
+    out.grain_links.clear();
+    out.updates = 0;
+    out.to_fluid.clear();
+    out.to_gas.clear();
+  }
+  const int64_t band_count = static_cast<int64_t>(bands.size());
+  const bool parallel =
+      static_cast<int64_t>(tiles.size()) * kTileX * kTileY >= parameters_.parallel_min_cells;
+#pragma omp parallel num_threads(parameters_.threads) if (parallel)
+  {
+    // The bands pull from the ghosts: the loop's closing barrier comes first.
+    sync_periodic_ghosts(lat, edges_, lat.cur);
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t b = 0; b < band_count; ++b) {
+      const auto [first, last] = bands[static_cast<size_t>(b)];
+      const size_t row_tile = tiles[first] / tiles_x * tiles_x;
+      const int ty = static_cast<int>(tiles[first] / tiles_x);
+      const int x_begin = static_cast<int>(tiles[first] % tiles_x) * kTileX;
+      const int x_end = std::min(nx, (static_cast<int>(tiles[last - 1] % tiles_x) + 1) * kTileX);
+      const int y0 = ty * kTileY, y1 = std::min(ny, y0 + kTileY);
+      for (int y = y0; y < y1; ++y) {
+        const size_t row_begin = lat.index(0, y);
+        const size_t row_end = lat.index(x_end - 1, y) + 1;
+        size_t c = lat.index(x_begin, y);
+        while (c < row_end) {
+          const uint8_t node = lat.node[c];
+          if (node == kBulkFluid) {
+            const size_t run_begin = c;
+            c = end_of_bulk(lat, c, row_end);
+            const double speed2 = bulk_run<Op, Smag>(lat, parameters_.relaxation, run_begin, c);
+            // The run's updates go to each tile it crosses; its peak to the
+            // first (only the maximum over all tiles is used).
+            const size_t x0 = run_begin - row_begin, x1 = c - row_begin;
+            TileOutput& head = tile_out[row_tile + x0 / kTileX];
+            if (!(speed2 <= head.peak_speed2)) head.peak_speed2 = speed2;
+            for (size_t x = x0; x < x1;) {
+              const size_t tile_end = std::min(x1, (x / kTileX + 1) * kTileX);
+              tile_out[row_tile + x / kTileX].updates += static_cast<int64_t>(tile_end - x);
+              x = tile_end;
+            }
+            continue;
+          }
+          if (is_liquid(node)) {
+            const size_t x = c - row_begin;
+            update_cell<Op, Smag>(c, tile_out[row_tile + x / kTileX]);
+          }
+          ++c;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace cosim::fluid
