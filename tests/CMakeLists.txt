@@ -23,6 +23,8 @@ include(GoogleTest)
 set(TEST_KINDS
     # fluid
     fluid/test_cylinder_benchmark=validation
+    fluid/test_excess_mass=validation
+    fluid/test_grain_link_closure=validation
     fluid/test_cylinder_benchmark_long=validation
     fluid/test_grain_buoyancy=validation
     fluid/test_grain_moving=validation
