@@ -14,7 +14,7 @@ foreach(source ${TEST_SOURCES})
   # Each area links only its own library, so one area's build break does not
   # stop another's tests.
   if(area STREQUAL "fluid")
-    set(area_library cosim_fluid)
+    set(area_library cosim_fluid_model)
   elseif(area STREQUAL "grain")
     set(area_library cosim_grain)
   elseif(area STREQUAL "common")
