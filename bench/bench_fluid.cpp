@@ -25,8 +25,8 @@
 
 #include "fluid_model.h"
 #include "free_surface_lbm.h"
-#include "lbm_model.h"
 #include "scene.pb.h"
+#include "scene_setup.h"
 #include "units.h"
 
 namespace {

@@ -31,8 +31,8 @@
 #include "free_surface_lbm.h"
 #include "lbm_collision.h"
 #include "lbm_d2q9.h"
-#include "lbm_model.h"
 #include "scene_loader.h"
+#include "scene_setup.h"
 #include "units.h"
 
 namespace cosim::stability_map {

@@ -4,3 +4,6 @@ file(GLOB COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(cosim_common STATIC ${COMMON_SOURCES})
 target_include_directories(cosim_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim_common PUBLIC cosim_proto PNG::PNG)
+# The hydraulic-radius rule the guard shares with the fluid service (a
+# header-only target of fluid_service/).
+target_link_libraries(cosim_common PUBLIC cosim_hydraulic_radius)

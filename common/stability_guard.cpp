@@ -74,14 +74,11 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
                            : std::max(1, static_cast<int>(std::ceil(fluid_dt / dem_dt_limit)));
       d.dem_dt = fluid_dt / d.dem_substeps;
       const double dx = d.lattice->dx;
-      const double kappa_for_gap =
-          1.0 - kGuardThresholds.min_fluid_gap_cells * dx / (2.0 * d.smallest_radius);
-      if (scene.coupling().has_hydraulic_radius_factor()) {
-        d.hydraulic_radius_factor = scene.coupling().hydraulic_radius_factor();
-      } else {
-        d.hydraulic_radius_factor = has_several_grains(loaded) ? std::min(1.0, kappa_for_gap) : 1.0;
-      }
-      d.fluid_gap_cells = 2.0 * d.smallest_radius * (1.0 - d.hydraulic_radius_factor) / dx;
+      d.hydraulic_radius_factor = scene.coupling().has_hydraulic_radius_factor()
+                                      ? scene.coupling().hydraulic_radius_factor()
+                                      : fluid::default_hydraulic_radius_factor(
+                                            d.smallest_radius, dx, has_several_grains(loaded));
+      d.fluid_gap_cells = fluid::fluid_gap_cells(d.smallest_radius, d.hydraulic_radius_factor, dx);
     } else {
       d.dem_substeps = 1;
       d.dem_dt = dem_dt_limit;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hydraulic_radius.h"
 #include "scene_loader.h"
 #include "units.h"
 
@@ -70,8 +71,9 @@ struct GuardThresholds {
   double hold_small_disc_density_ratio_error = 5.0;
   double hold_hydraulic_radius_cells_error = 4.5;
   // Fluid nodes (cell widths) between two touching grains after the
-  // hydraulic-radius reduction; 2D pores do not percolate below this.
-  double min_fluid_gap_cells = 2.0;
+  // hydraulic-radius reduction; 2D pores do not percolate below this. The
+  // default kappa keeps this gap (hydraulic_radius.h).
+  double min_fluid_gap_cells = fluid::kMinFluidGapCells;
   // Smallest lattice that still resolves anything, cells per side.
   int min_cells_per_side = 4;
   // Memory above which a scene is refused (bytes), to fail before allocating.
@@ -101,7 +103,7 @@ struct DerivedParameters {
   double dem_dt = 0;                   // s, chosen DEM step
   int dem_substeps = 0;                // per fluid step (1 for dry scenes)
   int64_t dem_steps = 0;               // for dry scenes
-  double hydraulic_radius_factor = 1;  // kappa, chosen or given
+  double hydraulic_radius_factor = 1;  // kappa, given or hydraulic_radius.h's default
   double fluid_gap_cells = 0;          // between the two smallest touching grains
 };
 

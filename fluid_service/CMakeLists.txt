@@ -5,12 +5,20 @@ cosim_library(cosim_fluid SOURCES ${FLUID_ENGINE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine
               LINK cosim_common OpenMP::OpenMP_CXX)
 
-# The fluid models: the engines built from a scene, in SI units, with their
-# probes, outputs, checkpoints and the grain-fluid coupling.
-file(GLOB FLUID_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp)
+# The hydraulic-radius rule alone, header-only: the stability guard in
+# cosim_common links it, so that the guard, `cosim check` and the fluid
+# service derive kappa one way.
+add_library(cosim_hydraulic_radius INTERFACE)
+target_include_directories(cosim_hydraulic_radius INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/coupling)
+
+# The fluid models: the engines built from a scene (model/), in SI units, with
+# their probes, outputs, checkpoints, and the grain-fluid coupling on the
+# fluid side (coupling/).
+file(GLOB FLUID_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/coupling/*.cpp)
 cosim_library(cosim_fluid_model SOURCES ${FLUID_MODEL_SOURCES}
-              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/model
-              LINK cosim_fluid cosim_common)
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/model ${CMAKE_CURRENT_SOURCE_DIR}/coupling
+              LINK cosim_fluid cosim_common cosim_hydraulic_radius)
 
 # The fluid service's logic (no transport): one request in, one reply out.
 file(GLOB FLUID_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*.cpp)

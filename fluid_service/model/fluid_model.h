@@ -2,7 +2,8 @@
 //
 // Both fluid models (the free-surface LBM and the 1D shallow-water reference)
 // implement this, so the runner and, later, the fluid service drive them the
-// same way. Construction comes from a validated scene and its lattice units.
+// same way. Construction comes from a validated scene and its lattice units
+// (scene_setup.h).
 #pragma once
 
 #include <cstdint>
@@ -10,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "grain_coupling.h"
+#include "monitor_sample.h"
 #include "scene.pb.h"
 #include "units.h"
 
@@ -27,45 +30,6 @@ struct FluidDiagnostics {
   double peak_mach = 0;      // lattice peak speed over c_s
   int64_t active_cells = 0;  // liquid + interface cells updated last step
   bool finite = true;        // false once any NaN/Inf appears
-};
-
-// A down-sampled view of the fluid for live monitoring: blocks of stride x
-// stride cells, row 0 at the bed, x fastest. Type codes are CellType's
-// (gas 0, interface 1, fluid 2, obstacle 3, grain 4).
-struct MonitorSample {
-  int nx = 0, ny = 0;
-  double dx = 0;              // m between samples
-  std::vector<uint8_t> fill;  // mean fill fraction of the block * 255
-  std::vector<uint8_t> type;
-};
-
-// Block averages of a full field (x fastest, nx*ny cells of size dx metres).
-// A block is grain, else obstacle, if any of its cells is; fluid only if all
-// its cells are; gas only if all are; interface otherwise, so that the free
-// surface stays visible however coarse the stride.
-void downsample_cells(const std::vector<double>& fill, const std::vector<uint8_t>& type_codes,
-                      int nx, int ny, double dx, int stride, MonitorSample& out);
-
-// A grain as the fluid sees it, SI: centre, velocity, angular velocity
-// (counter-clockwise) and its true radius (the model applies kappa).
-struct SolidBody {
-  double x = 0, y = 0, vx = 0, vy = 0, omega = 0, radius = 0;
-};
-
-// What the fluid does to a grain: force, N/m, and torque, N (N m per m).
-struct BodyLoad {
-  double fx = 0, fy = 0, torque = 0;
-};
-
-// How the fluid couples to grains (scene `coupling`, resolved by the caller).
-struct GrainCoupling {
-  // kappa: the fluid sees discs of radius kappa*r.
-  double hydraulic_radius_factor = 1;
-  // Adds rho_f g pi r^2 (1 - kappa^2) upwards, times the submerged fraction
-  // of the disc, so that a grain's submerged weight is right with kappa < 1.
-  bool buoyancy_correction = true;
-  // Loads averaged over this step and the previous one instead of this step's.
-  bool average_two_steps = false;
 };
 
 class FluidModel {
@@ -114,7 +78,8 @@ class FluidModel {
   virtual void restore_state(const std::string& bytes) = 0;
 };
 
-// Builds the fluid model a validated scene asks for (LBM or shallow water).
+// Builds the fluid model a validated scene asks for (LBM or shallow water),
+// on the units of fluid_units_from_scene (scene_setup.h).
 std::unique_ptr<FluidModel> make_fluid_model(const scene::Scene& scene, const LatticeUnits& units);
 
 }  // namespace cosim::fluid

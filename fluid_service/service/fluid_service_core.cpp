@@ -6,40 +6,20 @@
 #include "bad_input.h"
 #include "checkpoint_file.h"
 #include "io/csv.h"
-#include "stability_guard.h"
-#include "units.h"
+#include "scene_setup.h"
 
 namespace cosim {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-LatticeUnits units_for(const scene::Scene& scene) {
-  LatticeUnits units;
-  if (scene.fluid().model() != scene::SHALLOW_WATER) units = derive_lattice_units(scene);
-  units.gravity = scene_gravity(scene);
-  units.h0 = scene.fluid().h0();
-  units.rho_reference = scene.fluid().density();
-  return units;
-}
-
-}  // namespace
 
 FluidServiceCore::FluidServiceCore(const LoadedScene& loaded, std::string run_folder)
     : scene_(loaded.scene),
       digest_(scene_digest(loaded.scene)),
       engine_(loaded.scene.fluid().model() == scene::SHALLOW_WATER ? "shallow_water" : "lbm"),
       folder_(std::move(run_folder)),
-      model_(fluid::make_fluid_model(loaded.scene, units_for(loaded.scene))) {
-  if (loaded.scene.has_grains()) {
-    fluid::GrainCoupling coupling;
-    coupling.hydraulic_radius_factor = derive_parameters(loaded).hydraulic_radius_factor;
-    const auto& c = loaded.scene.coupling();
-    coupling.buoyancy_correction = !c.has_buoyancy_correction() || c.buoyancy_correction();
-    coupling.average_two_steps = c.force() != scene::HOLD;
-    model_->set_grain_coupling(coupling);
-  }
+      model_(fluid::make_fluid_model(loaded.scene, fluid::fluid_units_from_scene(loaded.scene))) {
+  if (loaded.scene.has_grains())
+    model_->set_grain_coupling(fluid::grain_coupling_from_scene(loaded));
 }
 
 void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) {

@@ -8,8 +8,8 @@
 
 #include "fluid_model.h"
 #include "free_surface_lbm.h"
-#include "lbm_model.h"
 #include "scene_loader.h"
+#include "scene_setup.h"
 #include "test_lbm_support.h"
 
 namespace cosim::fluid {

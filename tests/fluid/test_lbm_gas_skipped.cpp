@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "free_surface_lbm.h"
-#include "lbm_model.h"
+#include "scene_setup.h"
 #include "test_lbm_support.h"
 
 namespace cosim::fluid {

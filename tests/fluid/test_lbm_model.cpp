@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "fluid_model.h"
-#include "lbm_model.h"
+#include "scene_setup.h"
 #include "test_lbm_support.h"
 
 namespace cosim::fluid {

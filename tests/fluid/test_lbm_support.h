@@ -75,7 +75,8 @@ inline std::unique_ptr<LbmEngine> still_tank(int nx, int ny, int depth, double t
 #include <vector>
 
 #include "free_surface_lbm.h"
-#include "lbm_model.h"
+#include "lbm_probes.h"
+#include "scene_setup.h"
 
 namespace cosim::fluid::lbm_test {
 

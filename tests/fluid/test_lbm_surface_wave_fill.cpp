@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "lbm_model.h"
+#include "scene_setup.h"
 #include "test_lbm_support.h"
 
 namespace cosim::fluid {

@@ -10,7 +10,8 @@
 #include <utility>
 
 #include "free_surface_lbm.h"
-#include "lbm_model.h"
+#include "lbm_probes.h"
+#include "scene_setup.h"
 #include "shallow_water.h"
 #include "shallow_water_exact.h"
 #include "test_lbm_support.h"

@@ -14,8 +14,8 @@
 #include "bad_input.h"
 #include "fluid_model.h"
 #include "free_surface_lbm.h"
-#include "lbm_model.h"
 #include "scene_loader.h"
+#include "scene_setup.h"
 #include "stability_guard.h"
 #include "units.h"
 
