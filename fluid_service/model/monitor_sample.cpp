@@ -52,4 +52,31 @@ void sample_lbm_fields(const LbmEngine& engine, const LatticeUnits& units, int s
   downsample_cells(engine.fill_field(), codes, units.nx, units.ny, units.dx, stride, out);
 }
 
+void sample_shallow_water_fields(const ShallowWater1D& solver, double domain_height, int stride,
+                                 MonitorSample& out) {
+  stride = std::max(stride, 1);
+  const int n = solver.cells();
+  const auto& h = solver.depth();
+  out.nx = (n + stride - 1) / stride;
+  out.dx = solver.dx() * stride;
+  const double max_depth = *std::max_element(h.begin(), h.end());
+  out.ny = std::max(1, static_cast<int>(std::ceil(std::max(domain_height, max_depth) / out.dx)));
+  const size_t samples = static_cast<size_t>(out.nx) * static_cast<size_t>(out.ny);
+  out.fill.assign(samples, 0);
+  out.type.assign(samples, 0);
+  for (int i = 0; i < out.nx; ++i) {
+    double depth = 0;
+    int cells = 0;
+    for (int c = i * stride; c < std::min(n, (i + 1) * stride); ++c, ++cells) depth += h[c];
+    depth /= std::max(cells, 1);
+    for (int j = 0; j < out.ny; ++j) {
+      const double fill = std::clamp(depth / out.dx - j, 0.0, 1.0);
+      const size_t s =
+          static_cast<size_t>(j) * static_cast<size_t>(out.nx) + static_cast<size_t>(i);
+      out.fill[s] = static_cast<uint8_t>(std::lround(255.0 * fill));
+      out.type[s] = fill >= 1.0 ? 2 : fill > 0.0 ? 1 : 0;  // fluid, interface, gas
+    }
+  }
+}
+
 }  // namespace cosim::fluid

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "free_surface_lbm.h"
+#include "shallow_water.h"
 #include "units.h"
 
 namespace cosim::fluid {
@@ -29,5 +30,11 @@ void downsample_cells(const std::vector<double>& fill, const std::vector<uint8_t
 // The LBM's fill fraction and cell types, down-sampled by stride (>= 1).
 void sample_lbm_fields(const LbmEngine& engine, const LatticeUnits& units, int stride,
                        MonitorSample& out);
+
+// The 1D depth as a side view: each sample column holds the mean depth of
+// its stride cells, filling the samples below the surface, over the domain
+// height (or the water, if deeper).
+void sample_shallow_water_fields(const ShallowWater1D& solver, double domain_height, int stride,
+                                 MonitorSample& out);
 
 }  // namespace cosim::fluid

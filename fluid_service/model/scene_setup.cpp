@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "stability_guard.h"
 
@@ -21,6 +23,23 @@ BoundaryKind boundary_of(const scene::Wall& wall) {
       return BoundaryKind::kPressureOutlet;
     default:
       return BoundaryKind::kNoSlip;
+  }
+}
+
+ShallowWater1D::Boundary shallow_water_boundary_of(const scene::Wall& wall, const char* side) {
+  switch (wall.kind()) {
+    case scene::WALL_UNSPECIFIED:
+    case scene::NO_SLIP:
+    case scene::FREE_SLIP:
+      return ShallowWater1D::Boundary::kWall;
+    case scene::PERIODIC:
+      return ShallowWater1D::Boundary::kPeriodic;
+    case scene::PRESSURE_OUTLET:
+      return ShallowWater1D::Boundary::kTransmissive;
+    default:
+      throw std::invalid_argument(std::string("domain.") + side +
+                                  ": the shallow-water model supports walls, periodic and "
+                                  "pressure-outlet (transmissive) ends only");
   }
 }
 
@@ -119,6 +138,36 @@ std::vector<double> initial_fill_from_scene(const scene::Scene& scene, const Lat
     }
   }
   return fill;
+}
+
+ShallowWater1D shallow_water_from_scene(const scene::Scene& scene) {
+  ShallowWater1D solver(scene.fluid().shallow_water_cells(), scene.domain().length(),
+                        scene_gravity(scene));
+  solver.set_boundaries(shallow_water_boundary_of(scene.domain().left(), "left"),
+                        shallow_water_boundary_of(scene.domain().right(), "right"));
+  const int n = solver.cells();
+  std::vector<double> depth(static_cast<size_t>(n), 0.0), velocity(depth.size(), 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double x = solver.cell_centre(i);
+    for (const auto& box : scene.fluid().water())
+      if (x >= box.x0() && x < box.x1()) depth[i] = std::max(depth[i], box.y1());
+  }
+  solver.set_state(depth, velocity);
+  return solver;
+}
+
+double shallow_water_h0(const scene::Scene& scene, const ShallowWater1D& solver) {
+  const double max_depth = *std::max_element(solver.depth().begin(), solver.depth().end());
+  const double h0 = scene.fluid().h0() > 0 ? scene.fluid().h0() : max_depth;
+  if (!(h0 > 0)) throw std::invalid_argument("fluid: the shallow-water scene holds no water");
+  return h0;
+}
+
+double shallow_water_peak_speed(const scene::Scene& scene, double gravity, double h0) {
+  const auto& resolution = scene.fluid().resolution();
+  return resolution.has_peak_velocity() && resolution.peak_velocity() > 0
+             ? resolution.peak_velocity()
+             : 2 * std::sqrt(gravity * h0);
 }
 
 }  // namespace cosim::fluid

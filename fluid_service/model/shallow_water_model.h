@@ -30,12 +30,10 @@
 #include <memory>
 
 #include "fluid_model.h"
-#include "shallow_water.h"
+#include "shallow_water_probes.h"
 
 namespace cosim::fluid {
 
-// Relative depth (of h0) at which FRONT_POSITION places the wet/dry front.
-inline constexpr double kShallowWaterFrontThreshold = 1e-3;
 // dt * peak_speed / dx of the fixed step.
 inline constexpr double kShallowWaterNominalCfl = 0.4;
 
