@@ -676,7 +676,7 @@ def write_report(a, path, dam, runs, later, extremes, checks, total_wall, h0, se
       "not the wall: the tank is 2636.8 cells long at 8 cells per diameter, the lattice rounds it to 2637, and "
       "the water box, which ends at the domain's edge, filled only 0.8 of the last column. That sliver of air "
       "collapsed. A box edge on a domain edge now goes to the lattice's edge "
-      "(fluid_service/engine/lbm_model.cpp, tests/fluid/test_lbm_model.cpp).\n")
+      "(fluid_service/model/scene_setup.cpp, tests/fluid/test_lbm_model.cpp).\n")
 
     w("## Resolution\n")
     w(f"This report was made at {a.resolution:g} cells per mean diameter. The hydraulic-radius factor kappa and the "
