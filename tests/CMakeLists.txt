@@ -27,6 +27,7 @@ set(TEST_KINDS
     fluid/test_grain_link_closure=validation
     fluid/test_cylinder_benchmark_long=validation
     fluid/test_grain_buoyancy=validation
+    fluid/test_grain_coupling=validation
     fluid/test_grain_moving=validation
     fluid/test_grain_wake_noise=validation
     fluid/test_lbm_channel=validation
@@ -155,7 +156,7 @@ foreach(source ${TEST_SOURCES})
   # Each area links only its own library, so one area's build break does not
   # stop another's tests.
   if(area STREQUAL "fluid")
-    set(area_library cosim_fluid)
+    set(area_library cosim_fluid_model)
   elseif(area STREQUAL "grain")
     set(area_library cosim_grain)
   elseif(area STREQUAL "common")
