@@ -1,8 +1,11 @@
 # Grain engine library: the custom DEM and the Box2D adapter behind GrainEngine,
 # plus sample generation. No ZeroMQ here.
-file(GLOB GRAIN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+file(GLOB_RECURSE GRAIN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/experiments/*.cpp)
 cosim_library(cosim_grain SOURCES ${GRAIN_ENGINE_SOURCES}
-              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine ${CMAKE_CURRENT_SOURCE_DIR}/engine/dem
+                      ${CMAKE_CURRENT_SOURCE_DIR}/engine/box2d ${CMAKE_CURRENT_SOURCE_DIR}/scene
+                      ${CMAKE_CURRENT_SOURCE_DIR}/experiments
               LINK cosim_common box2d::box2d Eigen3::Eigen)
 
 # Command-line tools: grain_service/tools/<name>.cpp becomes grain_<name>.
