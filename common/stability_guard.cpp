@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem_time_step.h"
 #include "grain_file.h"
 #include "scene_validation.h"
 
@@ -34,8 +35,7 @@ bool has_several_grains(const LoadedScene& loaded) {
 }  // namespace
 
 double dem_critical_time_step(double k_n, double reduced_mass, double alpha) {
-  const double omega = std::sqrt(k_n / reduced_mass);
-  return 2.0 / omega * (std::sqrt(1.0 + alpha * alpha) - alpha);
+  return grain::dem::spring_dashpot_critical_step(k_n, reduced_mass, alpha);
 }
 
 DerivedParameters derive_parameters(const LoadedScene& loaded) {

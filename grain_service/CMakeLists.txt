@@ -1,12 +1,25 @@
-# Grain engine library: the custom DEM and the Box2D adapter behind GrainEngine,
-# plus sample generation. No ZeroMQ here.
+# The grain engines' step rules (critical step, sub-step count), header-only
+# and free of any dependency, so that the stability guard in cosim_common
+# judges a scene by the same rule the engines run with.
+cosim_library(cosim_grain_time_step INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine/dem
+              ${CMAKE_CURRENT_SOURCE_DIR}/engine/box2d)
+
+# Grain engine library: the custom DEM (engine/dem) and the Box2D adapter
+# (engine/box2d) behind GrainEngine, sample generation, and the heap pour
+# (experiments/). No scene schema and no ZeroMQ here.
 file(GLOB_RECURSE GRAIN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/experiments/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/experiments/*.cpp)
 cosim_library(cosim_grain SOURCES ${GRAIN_ENGINE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine ${CMAKE_CURRENT_SOURCE_DIR}/engine/dem
-                      ${CMAKE_CURRENT_SOURCE_DIR}/engine/box2d ${CMAKE_CURRENT_SOURCE_DIR}/scene
-                      ${CMAKE_CURRENT_SOURCE_DIR}/experiments
-              LINK cosim_common box2d::box2d Eigen3::Eigen)
+                      ${CMAKE_CURRENT_SOURCE_DIR}/engine/box2d ${CMAKE_CURRENT_SOURCE_DIR}/experiments
+              LINK cosim_grain_time_step cosim_common box2d::box2d Eigen3::Eigen)
+
+# From a scene to a ready engine (walls, grains, gate, sub-steps), the deposit
+# analysis and the grain output writers.
+file(GLOB GRAIN_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scene/*.cpp)
+cosim_library(cosim_grain_scene SOURCES ${GRAIN_SCENE_SOURCES}
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/scene
+              LINK cosim_grain cosim_common)
 
 # Command-line tools: grain_service/tools/<name>.cpp becomes grain_<name>.
 file(GLOB GRAIN_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
@@ -20,7 +33,7 @@ endforeach()
 file(GLOB GRAIN_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*.cpp)
 cosim_library(cosim_grain_service SOURCES ${GRAIN_SERVICE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/service
-              LINK cosim_grain cosim_common)
+              LINK cosim_grain_scene cosim_common)
 
 # The grain service process: GrainServiceCore served over ZeroMQ.
 add_executable(grain_service main.cpp)

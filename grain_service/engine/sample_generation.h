@@ -109,4 +109,9 @@ void save_sample_csv(const std::string& path, const GrainSample& sample,
 // BadInput naming the file and line of a malformed row.
 std::vector<SampleGrain> load_sample_csv(const std::string& path);
 
+// The rough bed's grains: side by side from x0 (touching), centres at y = r,
+// as many as fit before x1, diameters from `diameters` in order (cycled).
+std::vector<SampleGrain> rough_bed_grains(const std::vector<double>& diameters, double x0,
+                                          double x1);
+
 }  // namespace cosim::grain

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "grain_scene.h"
+#include "sample_generation.h"
 
 namespace cosim::grain {
 

@@ -72,20 +72,6 @@ class DisjointSets {
 
 }  // namespace
 
-std::vector<SampleGrain> rough_bed_grains(const std::vector<double>& diameters, double x0,
-                                          double x1) {
-  std::vector<SampleGrain> bed;
-  if (diameters.empty()) return bed;
-  double x = x0;
-  for (std::size_t k = 0;; ++k) {
-    const double d = diameters[k % diameters.size()];
-    if (x + d > x1) break;
-    bed.push_back({static_cast<int>(bed.size()), x + 0.5 * d, 0.5 * d, 0.5 * d});
-    x += d;
-  }
-  return bed;
-}
-
 int GrainSetup::substeps_for(double coupling_dt) const {
   if (fixed_substeps > 0) return fixed_substeps;
   if (!(step > 0)) return 1;

@@ -58,11 +58,6 @@ struct GrainSetup {
   double bed_height = 0;  // m
 };
 
-// The rough bed's grains: side by side from x0 (touching), centres at y = r,
-// as many as fit before x1, diameters from `diameters` in order (cycled).
-std::vector<SampleGrain> rough_bed_grains(const std::vector<double>& diameters, double x0,
-                                          double x1);
-
 // Throws BadInput (common/bad_input.h) for a grain file that cannot be read,
 // std::invalid_argument for a scene without grains.
 GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene_dir);

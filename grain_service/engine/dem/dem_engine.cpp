@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "stability_guard.h"
+#include "dem_time_step.h"
 
 namespace cosim::grain {
 
@@ -205,7 +205,7 @@ double DemEngine::critical_time_step() const {
     const double mu_r = config_.contact.mu_r;
     stiffness = std::max(stiffness, 4.5 * mu_r * mu_r * config_.contact.k_n);
   }
-  return cosim::dem_critical_time_step(stiffness, reduced, config_.contact.alpha);
+  return dem::spring_dashpot_critical_step(stiffness, reduced, config_.contact.alpha);
 }
 
 void DemEngine::check_step(double h) const {
