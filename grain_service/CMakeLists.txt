@@ -11,6 +11,7 @@ file(GLOB_RECURSE GRAIN_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
      ${CMAKE_CURRENT_SOURCE_DIR}/experiments/*.cpp)
 cosim_library(cosim_grain SOURCES ${GRAIN_ENGINE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine ${CMAKE_CURRENT_SOURCE_DIR}/engine/dem
+                      ${CMAKE_CURRENT_SOURCE_DIR}/engine/dem/contact_law
                       ${CMAKE_CURRENT_SOURCE_DIR}/engine/box2d ${CMAKE_CURRENT_SOURCE_DIR}/experiments
               LINK cosim_grain_time_step cosim_common box2d::box2d Eigen3::Eigen)
 

@@ -14,10 +14,6 @@ namespace cosim::grain {
 
 namespace {
 
-constexpr uint64_t pair_key(int32_t a, int32_t b) {
-  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-}
-
 // Raw little-endian byte stream for checkpoints: doubles are copied bit for
 // bit, which is what makes the restore bit-identical.
 class ByteWriter {
@@ -73,9 +69,208 @@ class ByteReader {
 
 constexpr uint32_t kCheckpointMagic = 0x324d4544;  // "DEM2"
 
-// Constant rolling model: the torque is capped at what stops the pair's
-// relative rotation in this many sub-steps (dem_engine.h).
-constexpr double kRollingStopSteps = 8.0;
+// A candidate contact's geometry: the unit normal (pointing to the body that
+// takes +force), the gap (negative in contact) and the reach (the sum of the
+// radii, or the disc's radius against a wall).
+struct ContactGeometry {
+  double nx, ny, gap, reach;
+};
+
+// The body arrays the force loop reads and adds to; velocities are the
+// predicted end-of-step ones.
+struct BodyArrays {
+  const double* __restrict x;
+  const double* __restrict y;
+  const double* __restrict vx;
+  const double* __restrict vy;
+  const double* __restrict omega;
+  const double* __restrict radius;
+  const double* __restrict inverse_inertia;
+  double* __restrict fx;
+  double* __restrict fy;
+  double* __restrict torque;
+};
+
+// Disc-disc contacts: first i < second j, the normal from i to j; j takes
+// +force, i the opposite.
+struct DiscDiscContacts {
+  const BodyArrays& b;
+
+  bool geometry(std::size_t i, std::size_t j, ContactGeometry& g) const {
+    const double dx = b.x[j] - b.x[i];
+    const double dy = b.y[j] - b.y[i];
+    g.reach = b.radius[i] + b.radius[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= g.reach * g.reach) return false;
+    const double d = std::sqrt(d2);
+    g.nx = dx / d;
+    g.ny = dy / d;
+    g.gap = d - g.reach;
+    return true;
+  }
+  // Contact-point velocity of j relative to i; tangent t = (-ny, nx).
+  void relative_velocity(std::size_t i, std::size_t j, const ContactGeometry& g, double& rvx,
+                         double& rvy) const {
+    const double spin = b.omega[j] * b.radius[j] + b.omega[i] * b.radius[i];
+    rvx = b.vx[j] - b.vx[i] + g.ny * spin;
+    rvy = b.vy[j] - b.vy[i] - g.nx * spin;
+  }
+  void apply(std::size_t i, std::size_t j, const ContactGeometry& g, double normal,
+             double tangential) const {
+    const double fx = normal * g.nx - tangential * g.ny;
+    const double fy = normal * g.ny + tangential * g.nx;
+    b.fx[j] += fx;
+    b.fy[j] += fy;
+    b.fx[i] -= fx;
+    b.fy[i] -= fy;
+    b.torque[i] -= b.radius[i] * tangential;
+    b.torque[j] -= b.radius[j] * tangential;
+  }
+  void roll(std::size_t i, std::size_t j, const ContactGeometry& g, const dem::ContactLaw& law,
+            double normal, double h, double& spring_torque) const {
+    const double m =
+        law.rolling_torque(normal, b.radius[i] * b.radius[j] / g.reach, b.omega[i] - b.omega[j],
+                           b.inverse_inertia[i] + b.inverse_inertia[j], h, spring_torque);
+    b.torque[i] += m;
+    b.torque[j] -= m;
+  }
+};
+
+// A wall segment as an obstacle: the normal from its closest point to the
+// disc; the wall takes the opposite of the disc's force.
+struct WallShape {
+  dem::Wall* walls;
+
+  bool geometry(const BodyArrays& b, std::size_t i, std::size_t k, ContactGeometry& g) const {
+    const WallSegment& s = walls[k].segment;
+    const double ex = s.bx - s.ax, ey = s.by - s.ay;
+    double t = ((b.x[i] - s.ax) * ex + (b.y[i] - s.ay) * ey) / (ex * ex + ey * ey);
+    t = std::clamp(t, 0.0, 1.0);
+    const double dx = b.x[i] - (s.ax + t * ex);
+    const double dy = b.y[i] - (s.ay + t * ey);
+    g.reach = b.radius[i];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= g.reach * g.reach || d2 == 0.0) return false;
+    const double d = std::sqrt(d2);
+    g.nx = dx / d;
+    g.ny = dy / d;
+    g.gap = d - g.reach;
+    return true;
+  }
+  double vx(std::size_t k) const { return walls[k].vx; }
+  double vy(std::size_t k) const { return walls[k].vy; }
+  double rolling_radius(const BodyArrays& b, std::size_t i, std::size_t,
+                        const ContactGeometry&) const {
+    return b.radius[i];
+  }
+  void take_force(std::size_t k, double fx, double fy) const {
+    walls[k].force_x -= fx;
+    walls[k].force_y -= fy;
+  }
+};
+
+// A fixed disc as an obstacle: at rest, the normal from its centre to the disc.
+struct FixedDiscShape {
+  const double* x;
+  const double* y;
+  const double* r;
+
+  bool geometry(const BodyArrays& b, std::size_t i, std::size_t k, ContactGeometry& g) const {
+    const double dx = b.x[i] - x[k];
+    const double dy = b.y[i] - y[k];
+    g.reach = b.radius[i] + r[k];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= g.reach * g.reach || d2 == 0.0) return false;
+    const double d = std::sqrt(d2);
+    g.nx = dx / d;
+    g.ny = dy / d;
+    g.gap = d - g.reach;
+    return true;
+  }
+  double vx(std::size_t) const { return 0.0; }
+  double vy(std::size_t) const { return 0.0; }
+  double rolling_radius(const BodyArrays& b, std::size_t i, std::size_t k,
+                        const ContactGeometry& g) const {
+    return b.radius[i] * r[k] / g.reach;
+  }
+  void take_force(std::size_t, double, double) const {}
+};
+
+// Disc-obstacle contacts: first a disc, second a wall or a fixed disc (a
+// partner of infinite mass and prescribed velocity); the disc takes +force.
+template <class Shape>
+struct DiscObstacleContacts {
+  const BodyArrays& b;
+  Shape shape;
+
+  bool geometry(std::size_t i, std::size_t k, ContactGeometry& g) const {
+    return shape.geometry(b, i, k, g);
+  }
+  // Velocity of the disc's contact point (at -r*n) relative to the obstacle.
+  void relative_velocity(std::size_t i, std::size_t k, const ContactGeometry& g, double& rvx,
+                         double& rvy) const {
+    rvx = b.vx[i] - shape.vx(k) + g.ny * b.omega[i] * b.radius[i];
+    rvy = b.vy[i] - shape.vy(k) - g.nx * b.omega[i] * b.radius[i];
+  }
+  void apply(std::size_t i, std::size_t k, const ContactGeometry& g, double normal,
+             double tangential) const {
+    const double fx = normal * g.nx - tangential * g.ny;
+    const double fy = normal * g.ny + tangential * g.nx;
+    b.fx[i] += fx;
+    b.fy[i] += fy;
+    b.torque[i] -= b.radius[i] * tangential;
+    shape.take_force(k, fx, fy);
+  }
+  void roll(std::size_t i, std::size_t k, const ContactGeometry& g, const dem::ContactLaw& law,
+            double normal, double h, double& spring_torque) const {
+    b.torque[i] += law.rolling_torque(normal, shape.rolling_radius(b, i, k, g), b.omega[i],
+                                      b.inverse_inertia[i], h, spring_torque);
+  }
+};
+
+// One force loop for every contact kind: the geometry, the relative velocity,
+// the contact law, then the forces added to the bodies in list order. Returns
+// the number of touching contacts.
+template <class Contacts>
+std::size_t add_contact_forces(const Contacts& contacts, dem::ContactList& list,
+                               const dem::ContactLaw& law, double mu, double h,
+                               double& max_overlap) {
+  const std::size_t count = list.size();
+  const int32_t* first = list.first.data();
+  const int32_t* second = list.second.data();
+  double* __restrict xi = list.xi.data();
+  double* __restrict roll = list.roll.data();
+  const double* __restrict dashpot = list.dashpot.data();
+  double* __restrict normal_out = list.normal.data();
+  double* __restrict tangential_out = list.tangential.data();
+  const bool rolling = law.has_rolling_resistance();
+  std::size_t touching = 0;
+  for (std::size_t p = 0; p < count; ++p) {
+    const auto i = static_cast<std::size_t>(first[p]);
+    const auto k = static_cast<std::size_t>(second[p]);
+    ContactGeometry g;
+    if (!contacts.geometry(i, k, g)) {
+      xi[p] = 0.0;
+      roll[p] = 0.0;
+      normal_out[p] = 0.0;
+      tangential_out[p] = 0.0;
+      continue;
+    }
+    double rvx, rvy;
+    contacts.relative_velocity(i, k, g, rvx, rvy);
+    const double gap_rate = rvx * g.nx + rvy * g.ny;
+    const double v_t = -rvx * g.ny + rvy * g.nx;
+    double normal, tangential;
+    law.forces(g.gap, gap_rate, v_t, dashpot[p], mu, h, xi[p], normal, tangential);
+    normal_out[p] = normal;
+    tangential_out[p] = tangential;
+    contacts.apply(i, k, g, normal, tangential);
+    if (rolling) contacts.roll(i, k, g, law, normal, h, roll[p]);
+    max_overlap = std::max(max_overlap, -g.gap);
+    ++touching;
+  }
+  return touching;
+}
 
 }  // namespace
 
@@ -91,6 +286,7 @@ DemEngine::DemEngine(const GrainEngineConfig& config) : config_(config) {
     throw std::invalid_argument("DEM: max_dt_fraction must be positive");
   }
   mu_wall_ = c.wall_friction();
+  law_ = dem::ContactLaw(c, config_.lock_rotation);
 }
 
 int DemEngine::add_disc(const Disc& disc) {
@@ -123,7 +319,7 @@ int DemEngine::add_disc(const Disc& disc) {
 int DemEngine::add_wall(const WallSegment& wall) {
   const double length = std::hypot(wall.bx - wall.ax, wall.by - wall.ay);
   if (!(length > 0)) throw std::invalid_argument("DEM add_wall: segment has zero length");
-  walls_.push_back(Wall{wall});
+  walls_.push_back(dem::Wall{wall});
   neighbours_valid_ = false;
   forces_valid_ = false;
   return static_cast<int>(walls_.size() - 1);
@@ -158,7 +354,7 @@ void DemEngine::move_wall(int wall_id, const WallSegment& wall, double vx, doubl
   if (wall_id < 0 || wall_id >= static_cast<int>(walls_.size()) || !walls_[wall_id].active) {
     throw std::invalid_argument("DEM move_wall: no such wall " + std::to_string(wall_id));
   }
-  Wall& w = walls_[wall_id];
+  dem::Wall& w = walls_[wall_id];
   const double moved = std::max(std::hypot(wall.ax - w.segment.ax, wall.ay - w.segment.ay),
                                 std::hypot(wall.bx - w.segment.bx, wall.by - w.segment.by));
   w.moved_since_build += moved;
@@ -168,7 +364,7 @@ void DemEngine::move_wall(int wall_id, const WallSegment& wall, double vx, doubl
 }
 
 std::array<double, 2> DemEngine::wall_force(int wall_id) const {
-  const Wall& w = walls_.at(static_cast<std::size_t>(wall_id));
+  const dem::Wall& w = walls_.at(static_cast<std::size_t>(wall_id));
   return {w.force_x, w.force_y};
 }
 
@@ -231,189 +427,37 @@ bool DemEngine::needs_rebuild() const {
   if (!neighbours_valid_) return true;
   // max_displacement2_ is tracked by the drift in step().
   if (max_displacement2_ > 0.25 * skin_ * skin_) return true;
-  for (const Wall& w : walls_) {
+  for (const dem::Wall& w : walls_) {
     if (w.active && w.moved_since_build > 0.5 * skin_) return true;
   }
   return false;
 }
 
 void DemEngine::rebuild_neighbours() {
-  const std::size_t n = x_.size();
   skin_ = 0.3 * max_radius_;
-  // Keep the old lists to carry the tangential history over.
-  std::vector<uint64_t> old_key;
-  std::vector<double> old_xi, old_roll;
-  old_key.swap(pair_key_);
-  old_xi.swap(pair_xi_);
-  old_roll.swap(pair_roll_);
-
-  pair_i_.clear();
-  pair_j_.clear();
-  if (n >= 2) {
-    double xmin = x_[0], xmax = x_[0], ymin = y_[0], ymax = y_[0];
-    for (std::size_t i = 1; i < n; ++i) {
-      xmin = std::min(xmin, x_[i]);
-      xmax = std::max(xmax, x_[i]);
-      ymin = std::min(ymin, y_[i]);
-      ymax = std::max(ymax, y_[i]);
-    }
-    double cell = 2.0 * max_radius_ + skin_;
-    // A few far-flung discs must not blow the grid up: cap the cell count.
-    const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
-    while (((xmax - xmin) / cell + 1.0) * ((ymax - ymin) / cell + 1.0) > max_cells) cell *= 1.5;
-    const int nx = static_cast<int>((xmax - xmin) / cell) + 1;
-    const int ny = static_cast<int>((ymax - ymin) / cell) + 1;
-    const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-    cell_start_.assign(cells + 1, 0);
-    cell_of_.resize(n);
-    cell_order_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const int cx = std::min(nx - 1, static_cast<int>((x_[i] - xmin) / cell));
-      const int cy = std::min(ny - 1, static_cast<int>((y_[i] - ymin) / cell));
-      cell_of_[i] = cy * nx + cx;
-      ++cell_start_[static_cast<std::size_t>(cell_of_[i]) + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-    {
-      std::vector<int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-      for (std::size_t i = 0; i < n; ++i) {
-        cell_order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_[i])]++)] =
-            static_cast<int32_t>(i);
-      }
-    }
-    pair_key_.reserve(old_key.size() + n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const int cx = cell_of_[i] % nx;
-      const int cy = cell_of_[i] / nx;
-      for (int oy = std::max(0, cy - 1); oy <= std::min(ny - 1, cy + 1); ++oy) {
-        for (int ox = std::max(0, cx - 1); ox <= std::min(nx - 1, cx + 1); ++ox) {
-          const std::size_t c = static_cast<std::size_t>(oy * nx + ox);
-          for (int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-            const auto j = static_cast<std::size_t>(cell_order_[static_cast<std::size_t>(k)]);
-            if (j <= i) continue;
-            const double dx = x_[j] - x_[i];
-            const double dy = y_[j] - y_[i];
-            const double reach = radius_[i] + radius_[j] + skin_;
-            if (dx * dx + dy * dy < reach * reach) {
-              pair_key_.push_back(pair_key(static_cast<int32_t>(i), static_cast<int32_t>(j)));
-            }
-          }
-        }
-      }
-    }
-    std::sort(pair_key_.begin(), pair_key_.end());
-  }
-  pair_xi_.assign(pair_key_.size(), 0.0);
-  pair_roll_.assign(pair_key_.size(), 0.0);
-  pair_i_.resize(pair_key_.size());
-  pair_j_.resize(pair_key_.size());
-  pair_dashpot_.resize(pair_key_.size());
-  pair_normal_.assign(pair_key_.size(), 0.0);
-  pair_tangential_.assign(pair_key_.size(), 0.0);
-  const double damping = 2.0 * config_.contact.alpha * std::sqrt(config_.contact.k_n);
-  for (std::size_t p = 0, q = 0; p < pair_key_.size(); ++p) {
-    pair_i_[p] = static_cast<int32_t>(pair_key_[p] >> 32);
-    pair_j_[p] = static_cast<int32_t>(pair_key_[p] & 0xffffffffu);
-    const double mi = mass_[static_cast<std::size_t>(pair_i_[p])];
-    const double mj = mass_[static_cast<std::size_t>(pair_j_[p])];
-    pair_dashpot_[p] = damping * std::sqrt(mi * mj / (mi + mj));
-    while (q < old_key.size() && old_key[q] < pair_key_[p]) ++q;
-    if (q < old_key.size() && old_key[q] == pair_key_[p]) {
-      pair_xi_[p] = old_xi[q];
-      pair_roll_[p] = old_roll[q];
-    }
-  }
-
-  // Disc-wall candidates.
-  std::vector<uint64_t> old_wall_key;
-  std::vector<double> old_wall_xi, old_wall_roll;
-  old_wall_key.swap(wall_key_);
-  old_wall_xi.swap(wall_xi_);
-  old_wall_roll.swap(wall_roll_);
-  wall_disc_.clear();
-  wall_index_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const Wall& wall = walls_[w];
-      if (!wall.active) continue;
-      const WallSegment& s = wall.segment;
-      const double ex = s.bx - s.ax, ey = s.by - s.ay;
-      double t = ((x_[i] - s.ax) * ex + (y_[i] - s.ay) * ey) / (ex * ex + ey * ey);
-      t = std::clamp(t, 0.0, 1.0);
-      const double dx = x_[i] - (s.ax + t * ex);
-      const double dy = y_[i] - (s.ay + t * ey);
-      const double reach = radius_[i] + skin_;
-      if (dx * dx + dy * dy < reach * reach) {
-        wall_key_.push_back(pair_key(static_cast<int32_t>(i), static_cast<int32_t>(w)));
-      }
-    }
-  }
-  wall_xi_.assign(wall_key_.size(), 0.0);
-  wall_roll_.assign(wall_key_.size(), 0.0);
-  wall_disc_.resize(wall_key_.size());
-  wall_index_.resize(wall_key_.size());
-  wall_dashpot_.resize(wall_key_.size());
-  wall_normal_.assign(wall_key_.size(), 0.0);
-  wall_tangential_.assign(wall_key_.size(), 0.0);
-  for (std::size_t p = 0, q = 0; p < wall_key_.size(); ++p) {
-    wall_disc_[p] = static_cast<int32_t>(wall_key_[p] >> 32);
-    wall_index_[p] = static_cast<int32_t>(wall_key_[p] & 0xffffffffu);
-    wall_dashpot_[p] = damping * std::sqrt(mass_[static_cast<std::size_t>(wall_disc_[p])]);
-    while (q < old_wall_key.size() && old_wall_key[q] < wall_key_[p]) ++q;
-    if (q < old_wall_key.size() && old_wall_key[q] == wall_key_[p]) {
-      wall_xi_[p] = old_wall_xi[q];
-      wall_roll_[p] = old_wall_roll[q];
-    }
-  }
-
-  // Disc-fixed-disc candidates: the fixed discs sorted by x, a window in x
-  // per disc, then the distance.
-  std::vector<uint64_t> old_fixed_key;
-  std::vector<double> old_fixed_xi, old_fixed_roll;
-  old_fixed_key.swap(fixed_key_);
-  old_fixed_xi.swap(fixed_xi_);
-  old_fixed_roll.swap(fixed_roll_);
-  if (!fixed_x_.empty()) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double reach_x = radius_[i] + fixed_max_radius_ + skin_;
-      auto first = std::lower_bound(
-          fixed_order_.begin(), fixed_order_.end(), x_[i] - reach_x,
-          [&](int32_t k, double value) { return fixed_x_[static_cast<std::size_t>(k)] < value; });
-      for (auto it = first; it != fixed_order_.end(); ++it) {
-        const auto k = static_cast<std::size_t>(*it);
-        if (fixed_x_[k] > x_[i] + reach_x) break;
-        const double dx = x_[i] - fixed_x_[k];
-        const double dy = y_[i] - fixed_y_[k];
-        const double reach = radius_[i] + fixed_r_[k] + skin_;
-        if (dx * dx + dy * dy < reach * reach) {
-          fixed_key_.push_back(pair_key(static_cast<int32_t>(i), static_cast<int32_t>(k)));
-        }
-      }
-    }
-    std::sort(fixed_key_.begin(), fixed_key_.end());
-  }
-  fixed_xi_.assign(fixed_key_.size(), 0.0);
-  fixed_roll_.assign(fixed_key_.size(), 0.0);
-  fixed_disc_.resize(fixed_key_.size());
-  fixed_index_.resize(fixed_key_.size());
-  fixed_dashpot_.resize(fixed_key_.size());
-  fixed_normal_.assign(fixed_key_.size(), 0.0);
-  fixed_tangential_.assign(fixed_key_.size(), 0.0);
-  for (std::size_t p = 0, q = 0; p < fixed_key_.size(); ++p) {
-    fixed_disc_[p] = static_cast<int32_t>(fixed_key_[p] >> 32);
-    fixed_index_[p] = static_cast<int32_t>(fixed_key_[p] & 0xffffffffu);
-    fixed_dashpot_[p] = damping * std::sqrt(mass_[static_cast<std::size_t>(fixed_disc_[p])]);
-    while (q < old_fixed_key.size() && old_fixed_key[q] < fixed_key_[p]) ++q;
-    if (q < old_fixed_key.size() && old_fixed_key[q] == fixed_key_[p]) {
-      fixed_xi_[p] = old_fixed_xi[q];
-      fixed_roll_[p] = old_fixed_roll[q];
-    }
-  }
+  const dem::ViscousNormalDamping& damping = law_.damping();
+  std::vector<uint64_t> keys;
+  keys.reserve(pairs_.size() + x_.size());
+  dem::find_disc_pairs(x_, y_, radius_, max_radius_, skin_, cells_, keys);
+  pairs_.adopt(std::move(keys), [&](std::size_t i, std::size_t j) {
+    const double mi = mass_[i];
+    const double mj = mass_[j];
+    return damping.coefficient(mi * mj / (mi + mj));
+  });
+  keys = {};
+  dem::find_wall_candidates(x_, y_, radius_, walls_, skin_, keys);
+  wall_contacts_.adopt(std::move(keys),
+                       [&](std::size_t i, std::size_t) { return damping.coefficient(mass_[i]); });
+  keys = {};
+  dem::find_fixed_disc_candidates(x_, y_, radius_, fixed_x_, fixed_y_, fixed_r_, fixed_order_,
+                                  fixed_max_radius_, skin_, keys);
+  fixed_contacts_.adopt(std::move(keys),
+                        [&](std::size_t i, std::size_t) { return damping.coefficient(mass_[i]); });
 
   x_at_build_ = x_;
   y_at_build_ = y_;
   max_displacement2_ = 0;
-  for (Wall& w : walls_) w.moved_since_build = 0;
+  for (dem::Wall& w : walls_) w.moved_since_build = 0;
   neighbours_valid_ = true;
 }
 
@@ -429,211 +473,31 @@ void DemEngine::reset_forces() {
 
 void DemEngine::compute_forces(double h) {
   if (needs_rebuild()) rebuild_neighbours();
-  const ContactParameters& c = config_.contact;
-  const double k_n = c.k_n;
-  const double k_t = c.k_t;
-  const double beta = c.beta;
-  const bool clamp = c.clamp_normal;
-  const bool spring = k_t > 0;
-  double max_overlap = 0;
-  std::size_t contacts = 0;
-
-  const double* __restrict px = x_.data();
-  const double* __restrict py = y_.data();
   // Damping and friction see the velocities predicted at the end of the step
   // (v(n+1/2) + h/2*a(n)): the half-step velocities alone lag by h/2 and bias
   // the restitution by a few per cent at 100 steps per contact.
   const bool predicted = h > 0;
-  const double* __restrict pvx = predicted ? vx_pred_.data() : vx_.data();
-  const double* __restrict pvy = predicted ? vy_pred_.data() : vy_.data();
-  const double* __restrict pw = predicted ? omega_pred_.data() : omega_.data();
-  const double* __restrict pr = radius_.data();
-  double* __restrict pfx = fx_.data();
-  double* __restrict pfy = fy_.data();
-  double* __restrict ptq = torque_.data();
-  const double* __restrict pdash = pair_dashpot_.data();
-  double* __restrict pnormal = pair_normal_.data();
-  double* __restrict ptangential = pair_tangential_.data();
-
-  // Shared by disc-disc and disc-wall contacts: normal and tangential force
-  // from the gap, its rate, the tangential velocity and the spring history.
-  // The dashpot constant is 2*alpha*sqrt(m*k_n), precomputed per pair.
-  auto contact_forces = [&](double gap, double gap_rate, double v_t, double dashpot, double mu,
-                            double& xi, double& normal, double& tangential) {
-    normal = -k_n * gap - dashpot * gap_rate;
-    if (clamp && normal < 0) normal = 0;
-    const double cap = mu * std::max(normal, 0.0);
-    if (spring) {
-      xi += v_t * h;
-      tangential = -k_t * xi - beta * v_t;
-      if (std::abs(tangential) > cap) {
-        tangential = std::copysign(cap, tangential);
-        // Slip: the spring keeps only what the Coulomb cap allows.
-        xi = -tangential / k_t;
-      }
-    } else {
-      tangential = -std::copysign(std::min(beta * std::abs(v_t), cap), v_t);
-    }
-  };
-
-  // Rolling-resistance torque on the first body of a contact (the second, if
-  // any, gets the opposite), from the normal force, the rolling radius, the
-  // relative rolling velocity, 1/I_r and the EPSD spring (dem_engine.h).
-  const double mu_r = c.mu_r;
-  const bool rolling = mu_r > 0 && !config_.lock_rotation;
-  const bool epsd = c.rolling_model == RollingModel::kEpsd;
-  const double rolling_spring = 2.25 * k_n * mu_r * mu_r;  // k_r / R^2
-  auto rolling_torque = [&](double normal, double radius, double omega_rel, double inverse_inertia,
-                            double& roll_spring) {
-    const double limit = mu_r * radius * std::max(normal, 0.0);
-    if (epsd) {
-      const double k_r = rolling_spring * radius * radius;
-      roll_spring -= k_r * omega_rel * h;
-      if (std::abs(roll_spring) >= limit) {
-        roll_spring = std::copysign(limit, roll_spring);
-        return roll_spring;
-      }
-      const double damping =
-          inverse_inertia > 0 ? 2.0 * c.rolling_damping * std::sqrt(k_r / inverse_inertia) : 0.0;
-      return roll_spring - damping * omega_rel;
-    }
-    if (omega_rel == 0.0) return 0.0;
-    double magnitude = limit;
-    if (h > 0 && inverse_inertia > 0) {
-      magnitude = std::min(limit, std::abs(omega_rel) / (kRollingStopSteps * h * inverse_inertia));
-    }
-    return -std::copysign(magnitude, omega_rel);
-  };
-  const double* __restrict pinv_inertia = inv_inertia_.data();
-
-  const std::size_t pairs = pair_i_.size();
-  for (std::size_t p = 0; p < pairs; ++p) {
-    const auto i = static_cast<std::size_t>(pair_i_[p]);
-    const auto j = static_cast<std::size_t>(pair_j_[p]);
-    const double dx = px[j] - px[i];
-    const double dy = py[j] - py[i];
-    const double reach = pr[i] + pr[j];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= reach * reach) {
-      pair_xi_[p] = 0.0;
-      pair_roll_[p] = 0.0;
-      pnormal[p] = 0.0;
-      ptangential[p] = 0.0;
-      continue;
-    }
-    const double d = std::sqrt(d2);
-    const double nx = dx / d, ny = dy / d;  // from i to j
-    const double gap = d - reach;
-    // Contact-point velocity of j relative to i; tangent t = (-ny, nx).
-    const double rvx = pvx[j] - pvx[i] + ny * (pw[j] * pr[j] + pw[i] * pr[i]);
-    const double rvy = pvy[j] - pvy[i] - nx * (pw[j] * pr[j] + pw[i] * pr[i]);
-    const double gap_rate = rvx * nx + rvy * ny;
-    const double v_t = -rvx * ny + rvy * nx;
-    double normal, tangential;
-    contact_forces(gap, gap_rate, v_t, pdash[p], c.mu, pair_xi_[p], normal, tangential);
-    pnormal[p] = normal;
-    ptangential[p] = tangential;
-    // Force on j: normal*n + tangential*t; i gets the opposite.
-    const double fx = normal * nx - tangential * ny;
-    const double fy = normal * ny + tangential * nx;
-    pfx[j] += fx;
-    pfy[j] += fy;
-    pfx[i] -= fx;
-    pfy[i] -= fy;
-    ptq[i] -= pr[i] * tangential;
-    ptq[j] -= pr[j] * tangential;
-    if (rolling) {
-      const double m = rolling_torque(normal, pr[i] * pr[j] / reach, pw[i] - pw[j],
-                                      pinv_inertia[i] + pinv_inertia[j], pair_roll_[p]);
-      ptq[i] += m;
-      ptq[j] -= m;
-    }
-    max_overlap = std::max(max_overlap, -gap);
-    ++contacts;
-  }
-
-  for (Wall& w : walls_) w.force_x = w.force_y = 0;
-  const std::size_t wall_pairs = wall_disc_.size();
-  for (std::size_t p = 0; p < wall_pairs; ++p) {
-    const auto i = static_cast<std::size_t>(wall_disc_[p]);
-    Wall& wall = walls_[static_cast<std::size_t>(wall_index_[p])];
-    const WallSegment& s = wall.segment;
-    const double ex = s.bx - s.ax, ey = s.by - s.ay;
-    double t = ((px[i] - s.ax) * ex + (py[i] - s.ay) * ey) / (ex * ex + ey * ey);
-    t = std::clamp(t, 0.0, 1.0);
-    const double dx = px[i] - (s.ax + t * ex);
-    const double dy = py[i] - (s.ay + t * ey);
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= pr[i] * pr[i] || d2 == 0.0) {
-      wall_xi_[p] = 0.0;
-      wall_roll_[p] = 0.0;
-      wall_normal_[p] = 0.0;
-      wall_tangential_[p] = 0.0;
-      continue;
-    }
-    const double d = std::sqrt(d2);
-    const double nx = dx / d, ny = dy / d;  // from the wall to the disc
-    const double gap = d - pr[i];
-    // Velocity of the disc's contact point (at -r*n) relative to the wall.
-    const double rvx = pvx[i] - wall.vx + ny * pw[i] * pr[i];
-    const double rvy = pvy[i] - wall.vy - nx * pw[i] * pr[i];
-    const double gap_rate = rvx * nx + rvy * ny;
-    const double v_t = -rvx * ny + rvy * nx;
-    double normal, tangential;
-    contact_forces(gap, gap_rate, v_t, wall_dashpot_[p], mu_wall_, wall_xi_[p], normal, tangential);
-    wall_normal_[p] = normal;
-    wall_tangential_[p] = tangential;
-    const double fx = normal * nx - tangential * ny;
-    const double fy = normal * ny + tangential * nx;
-    pfx[i] += fx;
-    pfy[i] += fy;
-    ptq[i] -= pr[i] * tangential;
-    if (rolling) {
-      ptq[i] += rolling_torque(normal, pr[i], pw[i], pinv_inertia[i], wall_roll_[p]);
-    }
-    wall.force_x -= fx;
-    wall.force_y -= fy;
-    max_overlap = std::max(max_overlap, -gap);
-  }
-
-  const std::size_t fixed_pairs = fixed_disc_.size();
-  for (std::size_t p = 0; p < fixed_pairs; ++p) {
-    const auto i = static_cast<std::size_t>(fixed_disc_[p]);
-    const auto k = static_cast<std::size_t>(fixed_index_[p]);
-    const double dx = px[i] - fixed_x_[k];
-    const double dy = py[i] - fixed_y_[k];
-    const double reach = pr[i] + fixed_r_[k];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= reach * reach || d2 == 0.0) {
-      fixed_xi_[p] = 0.0;
-      fixed_roll_[p] = 0.0;
-      fixed_normal_[p] = 0.0;
-      fixed_tangential_[p] = 0.0;
-      continue;
-    }
-    const double d = std::sqrt(d2);
-    const double nx = dx / d, ny = dy / d;  // from the fixed disc to the disc
-    const double gap = d - reach;
-    // Velocity of the disc's contact point (at -r*n); the fixed disc is still.
-    const double rvx = pvx[i] + ny * pw[i] * pr[i];
-    const double rvy = pvy[i] - nx * pw[i] * pr[i];
-    const double gap_rate = rvx * nx + rvy * ny;
-    const double v_t = -rvx * ny + rvy * nx;
-    double normal, tangential;
-    contact_forces(gap, gap_rate, v_t, fixed_dashpot_[p], c.mu, fixed_xi_[p], normal, tangential);
-    fixed_normal_[p] = normal;
-    fixed_tangential_[p] = tangential;
-    pfx[i] += normal * nx - tangential * ny;
-    pfy[i] += normal * ny + tangential * nx;
-    ptq[i] -= pr[i] * tangential;
-    if (rolling) {
-      ptq[i] += rolling_torque(normal, pr[i] * fixed_r_[k] / reach, pw[i], pinv_inertia[i],
-                               fixed_roll_[p]);
-    }
-    max_overlap = std::max(max_overlap, -gap);
-  }
+  const BodyArrays bodies{x_.data(),
+                          y_.data(),
+                          predicted ? vx_pred_.data() : vx_.data(),
+                          predicted ? vy_pred_.data() : vy_.data(),
+                          predicted ? omega_pred_.data() : omega_.data(),
+                          radius_.data(),
+                          inv_inertia_.data(),
+                          fx_.data(),
+                          fy_.data(),
+                          torque_.data()};
+  const double mu = config_.contact.mu;
+  double max_overlap = 0;
+  active_contacts_ = add_contact_forces(DiscDiscContacts{bodies}, pairs_, law_, mu, h, max_overlap);
+  for (dem::Wall& w : walls_) w.force_x = w.force_y = 0;
+  add_contact_forces(DiscObstacleContacts<WallShape>{bodies, {walls_.data()}}, wall_contacts_, law_,
+                     mu_wall_, h, max_overlap);
+  add_contact_forces(
+      DiscObstacleContacts<FixedDiscShape>{bodies,
+                                           {fixed_x_.data(), fixed_y_.data(), fixed_r_.data()}},
+      fixed_contacts_, law_, mu, h, max_overlap);
   max_overlap_ = max_overlap;
-  active_contacts_ = contacts;
   forces_valid_ = true;
 }
 
@@ -700,18 +564,16 @@ void DemEngine::read_states(BodyStates& states) const {
 
 std::vector<double> DemEngine::contact_force_magnitudes() const {
   std::vector<double> magnitude(x_.size(), 0.0);
-  for (std::size_t p = 0; p < pair_i_.size(); ++p) {
-    const double f = std::hypot(pair_normal_[p], pair_tangential_[p]);
-    magnitude[static_cast<std::size_t>(pair_i_[p])] += f;
-    magnitude[static_cast<std::size_t>(pair_j_[p])] += f;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const double f = std::hypot(pairs_.normal[p], pairs_.tangential[p]);
+    magnitude[static_cast<std::size_t>(pairs_.first[p])] += f;
+    magnitude[static_cast<std::size_t>(pairs_.second[p])] += f;
   }
-  for (std::size_t p = 0; p < wall_disc_.size(); ++p) {
-    magnitude[static_cast<std::size_t>(wall_disc_[p])] +=
-        std::hypot(wall_normal_[p], wall_tangential_[p]);
-  }
-  for (std::size_t p = 0; p < fixed_disc_.size(); ++p) {
-    magnitude[static_cast<std::size_t>(fixed_disc_[p])] +=
-        std::hypot(fixed_normal_[p], fixed_tangential_[p]);
+  for (const dem::ContactList* obstacles : {&wall_contacts_, &fixed_contacts_}) {
+    for (std::size_t p = 0; p < obstacles->size(); ++p) {
+      magnitude[static_cast<std::size_t>(obstacles->first[p])] +=
+          std::hypot(obstacles->normal[p], obstacles->tangential[p]);
+    }
   }
   return magnitude;
 }
@@ -736,25 +598,25 @@ std::string DemEngine::save_state() const {
   out.put<uint64_t>(walls_.size());
   // Field by field: the struct's padding bytes would make equal states
   // serialise differently.
-  for (const Wall& w : walls_) {
+  for (const dem::Wall& w : walls_) {
     for (double value : {w.segment.ax, w.segment.ay, w.segment.bx, w.segment.by, w.vx, w.vy,
                          w.force_x, w.force_y, w.moved_since_build}) {
       out.put(value);
     }
     out.put(static_cast<uint8_t>(w.active));
   }
-  out.put_vector(pair_key_);
-  out.put_vector(pair_i_);
-  out.put_vector(pair_j_);
-  out.put_vector(pair_xi_);
-  out.put_vector(wall_key_);
-  out.put_vector(wall_disc_);
-  out.put_vector(wall_index_);
-  out.put_vector(wall_xi_);
+  out.put_vector(pairs_.key);
+  out.put_vector(pairs_.first);
+  out.put_vector(pairs_.second);
+  out.put_vector(pairs_.xi);
+  out.put_vector(wall_contacts_.key);
+  out.put_vector(wall_contacts_.first);
+  out.put_vector(wall_contacts_.second);
+  out.put_vector(wall_contacts_.xi);
   out.put_vector(fixed_order_);
-  out.put_vector(fixed_key_);
-  out.put_vector(fixed_disc_);
-  out.put_vector(fixed_index_);
+  out.put_vector(fixed_contacts_.key);
+  out.put_vector(fixed_contacts_.first);
+  out.put_vector(fixed_contacts_.second);
   out.put(fixed_max_radius_);
   out.put(skin_);
   out.put(max_radius_);
@@ -777,25 +639,25 @@ void DemEngine::restore_state(const std::string& bytes) {
     in.get_vector(*v);
   }
   walls_.resize(in.get<uint64_t>());
-  for (Wall& w : walls_) {
+  for (dem::Wall& w : walls_) {
     for (double* value : {&w.segment.ax, &w.segment.ay, &w.segment.bx, &w.segment.by, &w.vx, &w.vy,
                           &w.force_x, &w.force_y, &w.moved_since_build}) {
       *value = in.get<double>();
     }
     w.active = in.get<uint8_t>() != 0;
   }
-  in.get_vector(pair_key_);
-  in.get_vector(pair_i_);
-  in.get_vector(pair_j_);
-  in.get_vector(pair_xi_);
-  in.get_vector(wall_key_);
-  in.get_vector(wall_disc_);
-  in.get_vector(wall_index_);
-  in.get_vector(wall_xi_);
+  in.get_vector(pairs_.key);
+  in.get_vector(pairs_.first);
+  in.get_vector(pairs_.second);
+  in.get_vector(pairs_.xi);
+  in.get_vector(wall_contacts_.key);
+  in.get_vector(wall_contacts_.first);
+  in.get_vector(wall_contacts_.second);
+  in.get_vector(wall_contacts_.xi);
   in.get_vector(fixed_order_);
-  in.get_vector(fixed_key_);
-  in.get_vector(fixed_disc_);
-  in.get_vector(fixed_index_);
+  in.get_vector(fixed_contacts_.key);
+  in.get_vector(fixed_contacts_.first);
+  in.get_vector(fixed_contacts_.second);
   fixed_max_radius_ = in.get<double>();
   skin_ = in.get<double>();
   max_radius_ = in.get<double>();

@@ -1,43 +1,24 @@
-// The custom discrete-element engine (paper section 2.2, with the GUIDE's
-// errata on eq. 10).
+// The custom discrete-element engine (paper section 2.2): discs in 2D,
+// walls (segments with a prescribed velocity) and fixed discs (a rough bed).
 //
-// Contact law, for a gap delta (negative in contact) and reduced mass m:
-//   N = -k_n*delta - 2*alpha*sqrt(m*k_n)*d(delta)/dt    (optionally N >= 0)
-//   T = -min(beta*|v_t|, mu*N) along v_t                 (k_t = 0)
-//   T = Coulomb-capped -k_t*xi - beta*v_t                 (k_t > 0; xi is the
-//       tangential displacement accumulated while in contact, Cundall-Strack)
-// Walls are segments with the same law (reduced mass = the disc's mass,
-// mu_wall for friction). Integration is velocity Verlet (kick-drift-kick);
-// velocity-dependent forces use the end-of-step velocity predicted from the
-// half-step velocity and the last acceleration.
+// Every contact kind calls one contact law (contact_law/contact_law.h: normal
+// spring and damping, tangential Coulomb with or without a spring, rolling
+// resistance); a wall or a fixed disc is a partner of infinite mass, with
+// mu_wall against walls and mu against fixed discs. The rolling radius is
+// R = r_i*r_j/(r_i + r_j) between two discs (r_i*r_k/(r_i + r_k) against a
+// fixed disc, r against a wall).
 //
-// Rolling resistance (mu_r > 0), per contact with rolling radius
-// R = r_i*r_j/(r_i + r_j) (R = r against walls and fixed discs), normal force
-// N and relative rolling velocity omega_rel = omega_i - omega_j (omega_i
-// against walls and fixed discs); the torque M acts on i and -M on j:
-//   constant model: M = -mu_r*R*N*sign(omega_rel), regularised: |M| is capped
-//     at I_r*|omega_rel|/(8h), the torque that would stop the pair's relative
-//     rotation in eight sub-steps (1/I_r = 1/I_i + 1/I_j), so that M goes to
-//     zero linearly below omega_c = 8*h*mu_r*R*N/I_r instead of flipping sign
-//     every step. h -> 0 recovers the sign function.
-//   EPSD model: a rolling spring M_k -= k_r*omega_rel*h, k_r =
-//     2.25*k_n*mu_r^2*R^2, capped at mu_r*R*N, plus a dashpot
-//     -2*eta_r*sqrt(I_r*k_r)*omega_rel while the spring is below the cap
-//     (Ai, Chen, Rotter & Ooi 2011, model C). M_k is per-contact state.
+// Integration is velocity Verlet (kick-drift-kick); velocity-dependent forces
+// use the end-of-step velocity predicted from the half-step velocity and the
+// last acceleration. advance() refuses a sub-step above max_dt_fraction of
+// the critical step (dem_time_step.h).
 //
-// Fixed discs (a rough bed) are obstacles with the grain-grain law, listed
-// apart from the bodies and kept sorted by x for the neighbour search.
-//
-// Critical step: 2/omega*(sqrt(1 + alpha^2) - alpha), omega = sqrt(k/m) with m
-// half the lightest disc's mass and k = k_n, or 3*k_t if that is stiffer (a
-// tangential spring on rolling discs); advance() refuses a sub-step above
-// max_dt_fraction of it.
-//
-// Contact detection is a Verlet neighbour list with a skin, built from a cell
-// list (counting sort by cell) whenever some disc has moved more than half the
-// skin. Candidate pairs are kept sorted by (i, j), which makes the force loop
-// deterministic and lets the tangential history carry over a rebuild by a
-// linear merge. No virtual call per contact; everything is plain arrays.
+// Contact detection (contact_detection.h) is a Verlet neighbour list with a
+// skin, rebuilt whenever a disc or a wall has moved more than half the skin;
+// the candidates of each kind sit in a
+// ContactList sorted by key, which makes the force loop deterministic and
+// carries the per-contact history over a rebuild. No virtual call per
+// contact: the force loop is one template over the contact kinds.
 #pragma once
 
 #include <array>
@@ -45,7 +26,11 @@
 #include <string>
 #include <vector>
 
+#include "contact_detection.h"
+#include "contact_law.h"
+#include "contact_list.h"
 #include "grain_engine.h"
+#include "wall.h"
 
 namespace cosim::grain {
 
@@ -107,22 +92,22 @@ class DemEngine final : public GrainEngine {
                       &self.ext_torque_,
                       &self.x_at_build_,
                       &self.y_at_build_,
-                      &self.pair_dashpot_,
-                      &self.pair_normal_,
-                      &self.pair_tangential_,
-                      &self.wall_dashpot_,
-                      &self.wall_normal_,
-                      &self.wall_tangential_,
-                      &self.pair_roll_,
-                      &self.wall_roll_,
+                      &self.pairs_.dashpot,
+                      &self.pairs_.normal,
+                      &self.pairs_.tangential,
+                      &self.wall_contacts_.dashpot,
+                      &self.wall_contacts_.normal,
+                      &self.wall_contacts_.tangential,
+                      &self.pairs_.roll,
+                      &self.wall_contacts_.roll,
                       &self.fixed_x_,
                       &self.fixed_y_,
                       &self.fixed_r_,
-                      &self.fixed_xi_,
-                      &self.fixed_roll_,
-                      &self.fixed_dashpot_,
-                      &self.fixed_normal_,
-                      &self.fixed_tangential_};
+                      &self.fixed_contacts_.xi,
+                      &self.fixed_contacts_.roll,
+                      &self.fixed_contacts_.dashpot,
+                      &self.fixed_contacts_.normal,
+                      &self.fixed_contacts_.tangential};
   }
   void step(double h);
   void reset_forces();            // external load and weight only
@@ -132,7 +117,7 @@ class DemEngine final : public GrainEngine {
   void check_step(double h) const;
 
   GrainEngineConfig config_;
-  // Contact constants, precomputed.
+  dem::ContactLaw law_;
   double mu_wall_ = 0;
 
   // Bodies (structure of arrays; index = id).
@@ -143,44 +128,17 @@ class DemEngine final : public GrainEngine {
   std::vector<double> x_at_build_, y_at_build_;         // positions at the last rebuild
   std::vector<double> vx_pred_, vy_pred_, omega_pred_;  // end-of-step estimates
 
-  // Walls.
-  struct Wall {
-    WallSegment segment;
-    double vx = 0, vy = 0;
-    double force_x = 0, force_y = 0;
-    bool active = true;
-    double moved_since_build = 0;  // m
-  };
-  std::vector<Wall> walls_;
-
-  // Candidate disc-disc pairs (i < j), sorted by key (i << 32 | j).
-  std::vector<uint64_t> pair_key_;
-  std::vector<int32_t> pair_i_, pair_j_;
-  std::vector<double> pair_xi_;                        // tangential spring elongation, m
-  std::vector<double> pair_dashpot_;                   // 2*alpha*sqrt(m_reduced*k_n)
-  std::vector<double> pair_normal_, pair_tangential_;  // last forces, N/m
-  // Candidate disc-wall pairs, sorted by key (disc << 32 | wall).
-  std::vector<uint64_t> wall_key_;
-  std::vector<int32_t> wall_disc_, wall_index_;
-  std::vector<double> wall_xi_;
-  std::vector<double> wall_dashpot_;
-  std::vector<double> wall_normal_, wall_tangential_;
-  // Rolling-spring torque of each candidate pair (EPSD), N; carried over a
-  // rebuild like the tangential elongation.
-  std::vector<double> pair_roll_, wall_roll_;
+  std::vector<dem::Wall> walls_;
 
   // Fixed discs (obstacles), in the order added; fixed_order_ sorts them by x.
   std::vector<double> fixed_x_, fixed_y_, fixed_r_;
   std::vector<int32_t> fixed_order_;
   double fixed_max_radius_ = 0;
-  // Candidate disc-fixed-disc pairs, sorted by key (disc << 32 | fixed disc).
-  std::vector<uint64_t> fixed_key_;
-  std::vector<int32_t> fixed_disc_, fixed_index_;
-  std::vector<double> fixed_xi_, fixed_roll_, fixed_dashpot_;
-  std::vector<double> fixed_normal_, fixed_tangential_;
 
-  // Cell list scratch (rebuilt with the neighbour list).
-  std::vector<int32_t> cell_start_, cell_order_, cell_of_;
+  // Candidate contacts: disc-disc (first < second), disc-wall and disc-fixed
+  // disc (second: the wall's or the fixed disc's index).
+  dem::ContactList pairs_, wall_contacts_, fixed_contacts_;
+  dem::CellListScratch cells_;  // rebuilt with the neighbour list
 
   double skin_ = 0;
   double max_radius_ = 0, min_mass_ = 0;
