@@ -3,16 +3,19 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <stdexcept>
+
+#include "io/state_bytes.h"
 
 namespace cosim::grain {
 
 namespace {
 // Fixture user data: walls are marked so that their contacts get mu_wall.
 constexpr uintptr_t kWallTag = 1;
+constexpr std::array<char, 4> kCheckpointMagic{'B', '2', 'D', '1'};
 }  // namespace
 
 // Sets friction and restitution when a contact begins; Box2D keeps them for
@@ -248,42 +251,29 @@ std::vector<double> Box2dEngine::contact_force_magnitudes() const {
 }
 
 std::string Box2dEngine::save_state() const {
-  std::string bytes = "B2D1";
-  auto put = [&bytes](double value) {
-    bytes.append(reinterpret_cast<const char*>(&value), sizeof value);
-  };
-  put(static_cast<double>(bodies_.size()));
-  put(static_cast<double>(walls_.size()));
+  io::StateWriter out;
+  out.put(kCheckpointMagic);
+  out.put(static_cast<double>(bodies_.size()));
+  out.put(static_cast<double>(walls_.size()));
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     const b2Body* body = bodies_[i];
-    put(body->GetPosition().x);
-    put(body->GetPosition().y);
-    put(body->GetAngle());
-    put(body->GetLinearVelocity().x);
-    put(body->GetLinearVelocity().y);
-    put(body->GetAngularVelocity());
-    put(ext_fx_[i]);
-    put(ext_fy_[i]);
-    put(ext_torque_[i]);
+    for (const float value :
+         {body->GetPosition().x, body->GetPosition().y, body->GetAngle(),
+          body->GetLinearVelocity().x, body->GetLinearVelocity().y, body->GetAngularVelocity()}) {
+      out.put(static_cast<double>(value));
+    }
+    out.put(ext_fx_[i]);
+    out.put(ext_fy_[i]);
+    out.put(ext_torque_[i]);
   }
-  for (const b2Body* wall : walls_) put(wall != nullptr ? 1.0 : 0.0);
-  return bytes;
+  for (const b2Body* wall : walls_) out.put(wall != nullptr ? 1.0 : 0.0);
+  return out.take();
 }
 
 void Box2dEngine::restore_state(const std::string& bytes) {
-  std::size_t offset = 4;
-  auto get = [&]() {
-    double value;
-    if (offset + sizeof value > bytes.size()) {
-      throw std::invalid_argument("box2d restore_state: truncated checkpoint");
-    }
-    std::memcpy(&value, bytes.data() + offset, sizeof value);
-    offset += sizeof value;
-    return value;
-  };
-  if (bytes.compare(0, 4, "B2D1") != 0) {
-    throw std::invalid_argument("box2d restore_state: not a Box2D checkpoint");
-  }
+  io::StateReader in(bytes, "box2d restore_state");
+  if (in.get<std::array<char, 4>>() != kCheckpointMagic) in.fail("not a Box2D");
+  auto get = [&in] { return in.get<double>(); };
   if (static_cast<std::size_t>(get()) != bodies_.size() ||
       static_cast<std::size_t>(get()) != walls_.size()) {
     throw std::invalid_argument(

@@ -3,69 +3,16 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 #include "dem_time_step.h"
+#include "io/state_bytes.h"
 
 namespace cosim::grain {
 
 namespace {
-
-// Raw little-endian byte stream for checkpoints: doubles are copied bit for
-// bit, which is what makes the restore bit-identical.
-class ByteWriter {
- public:
-  template <typename T>
-  void put(const T& value) {
-    const auto* p = reinterpret_cast<const char*>(&value);
-    bytes_.append(p, sizeof(T));
-  }
-  template <typename T>
-  void put_vector(const std::vector<T>& values) {
-    put<uint64_t>(values.size());
-    if (!values.empty()) {
-      bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-    }
-  }
-  std::string take() { return std::move(bytes_); }
-
- private:
-  std::string bytes_;
-};
-
-class ByteReader {
- public:
-  explicit ByteReader(const std::string& bytes) : bytes_(bytes) {}
-  template <typename T>
-  T get() {
-    T value;
-    require(sizeof(T));
-    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
-    offset_ += sizeof(T);
-    return value;
-  }
-  template <typename T>
-  void get_vector(std::vector<T>& values) {
-    const auto n = get<uint64_t>();
-    require(n * sizeof(T));
-    values.resize(n);
-    if (n > 0) std::memcpy(values.data(), bytes_.data() + offset_, n * sizeof(T));
-    offset_ += n * sizeof(T);
-  }
-  bool done() const { return offset_ == bytes_.size(); }
-
- private:
-  void require(std::size_t n) const {
-    if (offset_ + n > bytes_.size()) {
-      throw std::invalid_argument("DEM restore_state: truncated checkpoint");
-    }
-  }
-  const std::string& bytes_;
-  std::size_t offset_ = 0;
-};
 
 constexpr uint32_t kCheckpointMagic = 0x324d4544;  // "DEM2"
 
@@ -589,11 +536,11 @@ double DemEngine::kinetic_energy() const {
 }
 
 std::string DemEngine::save_state() const {
-  ByteWriter out;
+  io::StateWriter out;
   out.put(kCheckpointMagic);
   out.put(step_count_);
   for (const auto* v : checkpointed_vectors(*this)) {
-    out.put_vector(*v);
+    out.put(*v);
   }
   out.put<uint64_t>(walls_.size());
   // Field by field: the struct's padding bytes would make equal states
@@ -605,18 +552,18 @@ std::string DemEngine::save_state() const {
     }
     out.put(static_cast<uint8_t>(w.active));
   }
-  out.put_vector(pairs_.key);
-  out.put_vector(pairs_.first);
-  out.put_vector(pairs_.second);
-  out.put_vector(pairs_.xi);
-  out.put_vector(wall_contacts_.key);
-  out.put_vector(wall_contacts_.first);
-  out.put_vector(wall_contacts_.second);
-  out.put_vector(wall_contacts_.xi);
-  out.put_vector(fixed_order_);
-  out.put_vector(fixed_contacts_.key);
-  out.put_vector(fixed_contacts_.first);
-  out.put_vector(fixed_contacts_.second);
+  out.put(pairs_.key);
+  out.put(pairs_.first);
+  out.put(pairs_.second);
+  out.put(pairs_.xi);
+  out.put(wall_contacts_.key);
+  out.put(wall_contacts_.first);
+  out.put(wall_contacts_.second);
+  out.put(wall_contacts_.xi);
+  out.put(fixed_order_);
+  out.put(fixed_contacts_.key);
+  out.put(fixed_contacts_.first);
+  out.put(fixed_contacts_.second);
   out.put(fixed_max_radius_);
   out.put(skin_);
   out.put(max_radius_);
@@ -630,13 +577,11 @@ std::string DemEngine::save_state() const {
 }
 
 void DemEngine::restore_state(const std::string& bytes) {
-  ByteReader in(bytes);
-  if (in.get<uint32_t>() != kCheckpointMagic) {
-    throw std::invalid_argument("DEM restore_state: not a DEM checkpoint");
-  }
+  io::StateReader in(bytes, "DEM restore_state");
+  if (in.get<uint32_t>() != kCheckpointMagic) in.fail("not a DEM");
   step_count_ = in.get<int64_t>();
   for (auto* v : checkpointed_vectors(*this)) {
-    in.get_vector(*v);
+    in.get(*v);
   }
   walls_.resize(in.get<uint64_t>());
   for (dem::Wall& w : walls_) {
@@ -646,18 +591,18 @@ void DemEngine::restore_state(const std::string& bytes) {
     }
     w.active = in.get<uint8_t>() != 0;
   }
-  in.get_vector(pairs_.key);
-  in.get_vector(pairs_.first);
-  in.get_vector(pairs_.second);
-  in.get_vector(pairs_.xi);
-  in.get_vector(wall_contacts_.key);
-  in.get_vector(wall_contacts_.first);
-  in.get_vector(wall_contacts_.second);
-  in.get_vector(wall_contacts_.xi);
-  in.get_vector(fixed_order_);
-  in.get_vector(fixed_contacts_.key);
-  in.get_vector(fixed_contacts_.first);
-  in.get_vector(fixed_contacts_.second);
+  in.get(pairs_.key);
+  in.get(pairs_.first);
+  in.get(pairs_.second);
+  in.get(pairs_.xi);
+  in.get(wall_contacts_.key);
+  in.get(wall_contacts_.first);
+  in.get(wall_contacts_.second);
+  in.get(wall_contacts_.xi);
+  in.get(fixed_order_);
+  in.get(fixed_contacts_.key);
+  in.get(fixed_contacts_.first);
+  in.get(fixed_contacts_.second);
   fixed_max_radius_ = in.get<double>();
   skin_ = in.get<double>();
   max_radius_ = in.get<double>();
@@ -667,7 +612,7 @@ void DemEngine::restore_state(const std::string& bytes) {
   max_overlap_ = in.get<double>();
   max_displacement2_ = in.get<double>();
   active_contacts_ = static_cast<std::size_t>(in.get<uint64_t>());
-  if (!in.done()) throw std::invalid_argument("DEM restore_state: trailing bytes in checkpoint");
+  if (!in.done()) in.fail("trailing bytes in");
 }
 
 }  // namespace cosim::grain
