@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "box2d_time_step.h"
 #include "dem_time_step.h"
 #include "grain_file.h"
 #include "scene_validation.h"
+#include "sub_step_count.h"
 
 namespace cosim {
 
@@ -17,13 +19,42 @@ std::string fmt(const char* format, double value) {
   return buffer;
 }
 
-double smallest_grain_radius(const LoadedScene& loaded) {
+// What the grain step rules need about the grains as the scene adapter
+// places them. A grain file gives them exactly (the same sums in the same
+// order); a generated sample exists only once the grain service has made and
+// compacted it, so it is judged by its specification: the smallest diameter
+// the distribution allows (a step no longer than the run's), the mid
+// diameter and the given column height.
+struct GrainFacts {
+  double smallest_radius = 0;  // m
+  double mean_radius = 0;      // m
+  double column_height = 0;    // m, top of the highest grain
+  std::size_t count = 0;       // a sample of derived count: 2, "several"
+};
+
+GrainFacts grain_facts(const LoadedScene& loaded) {
   const auto& grains = loaded.scene.grains();
-  if (grains.has_sample()) return 0.5 * grains.sample().d_min();
+  GrainFacts f;
+  if (grains.has_sample()) {
+    const auto& s = grains.sample();
+    f.smallest_radius = 0.5 * s.d_min();
+    f.mean_radius = 0.25 * (s.d_min() + s.d_max());
+    f.column_height = s.column_height();
+    f.count = s.count() > 0 ? static_cast<std::size_t>(s.count()) : 2;
+    return f;
+  }
   const auto records = read_grain_file(resolve_scene_path(loaded, grains.grain_file()));
   double r = records.front().r;
-  for (const auto& g : records) r = std::min(r, g.r);
-  return r;
+  double radius_sum = 0;
+  for (const auto& g : records) {
+    r = std::min(r, g.r);
+    radius_sum += g.r;
+    f.column_height = std::max(f.column_height, g.y + g.r);
+  }
+  f.smallest_radius = r;
+  f.mean_radius = radius_sum / static_cast<double>(records.size());
+  f.count = records.size();
+  return f;
 }
 
 bool has_several_grains(const LoadedScene& loaded) {
@@ -55,23 +86,36 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
   if (scene.has_grains()) {
     d.has_grains = true;
     const auto& grains = scene.grains();
-    d.smallest_radius = smallest_grain_radius(loaded);
-    const double grain_mass =
-        grains.material().density() * M_PI * d.smallest_radius * d.smallest_radius;
-    // The same stiffness rule as the DEM engine: a tangential spring acts on
-    // a rolling disc as if 3*k_t stiff (1/m_t = 1/m + r^2/I = 3/m).
-    const double stiffness = std::max(grains.contact().k_n(), 3.0 * grains.contact().k_t());
-    d.dem_critical_dt =
-        dem_critical_time_step(stiffness, 0.5 * grain_mass, grains.contact().alpha());
-    d.dem_dt_fraction = grains.dem().has_max_dt_fraction()
-                            ? grains.dem().max_dt_fraction()
-                            : kGuardThresholds.dem_dt_fraction_default;
-    const double dem_dt_limit = d.dem_dt_fraction * d.dem_critical_dt;
+    const GrainFacts facts = grain_facts(loaded);
+    d.smallest_radius = facts.smallest_radius;
+    d.grain_sizes_exact = !grains.has_sample();
+    // The engines' own rules (grain_service/engine/*_time_step.h), on the
+    // same inputs as the run.
+    d.box2d = grains.engine() == "box2d";
+    if (d.box2d) {
+      d.grain_rule_step =
+          grain::box2d::run_step(facts.mean_radius, scene_gravity(scene), facts.column_height);
+    } else {
+      const auto& c = grains.contact();
+      const double grain_mass =
+          grains.material().density() * M_PI * d.smallest_radius * d.smallest_radius;
+      d.dem_critical_dt =
+          grain::dem::critical_time_step({.k_n = c.k_n(),
+                                          .k_t = c.k_t(),
+                                          .alpha = c.alpha(),
+                                          .mu_r = c.mu_r(),
+                                          .epsd_rolling = c.rolling_model() == scene::Contact::EPSD,
+                                          .lightest_mass = grain_mass,
+                                          .discs = facts.count});
+      d.dem_dt_fraction = grains.dem().has_max_dt_fraction()
+                              ? grains.dem().max_dt_fraction()
+                              : kGuardThresholds.dem_dt_fraction_default;
+      d.grain_rule_step = grain::dem::run_step(d.dem_critical_dt, d.dem_dt_fraction);
+    }
+    const int fixed_substeps = scene.has_coupling() ? scene.coupling().substeps() : 0;
     if (lbm) {
       const double fluid_dt = d.lattice->dt;
-      d.dem_substeps = scene.coupling().substeps() > 0
-                           ? scene.coupling().substeps()
-                           : std::max(1, static_cast<int>(std::ceil(fluid_dt / dem_dt_limit)));
+      d.dem_substeps = grain::substep_count(fluid_dt, d.grain_rule_step, fixed_substeps);
       d.dem_dt = fluid_dt / d.dem_substeps;
       const double dx = d.lattice->dx;
       const double kappa_for_gap =
@@ -83,9 +127,11 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
       }
       d.fluid_gap_cells = 2.0 * d.smallest_radius * (1.0 - d.hydraulic_radius_factor) / dx;
     } else {
-      d.dem_substeps = 1;
-      d.dem_dt = dem_dt_limit;
-      d.dem_steps = static_cast<int64_t>(std::ceil(d.end_seconds / d.dem_dt));
+      // The grain service's frames: dem_substeps sub-steps each.
+      d.dem_substeps = fixed_substeps > 0 ? fixed_substeps : grain::kDryFrameSubsteps;
+      const double frame = d.grain_rule_step * d.dem_substeps;
+      d.dem_dt = frame / d.dem_substeps;
+      d.dem_steps = std::max<int64_t>(1, to_steps(d.end_seconds, frame)) * d.dem_substeps;
     }
   }
   return d;
@@ -225,7 +271,17 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
     }
   }
   if (d.has_grains) {
-    if (d.dem_dt_fraction > t.dem_dt_fraction_error) {
+    if (d.box2d) {
+      // Box2D has no critical step; a step above its own rule (too few fixed
+      // sub-steps) lets grains move further per sub-step than the adapter plans.
+      if (d.dem_dt > d.grain_rule_step * (1 + 1e-12)) {
+        warn("coupling.substeps",
+             fmt("the Box2D step %.3g s", d.dem_dt) +
+                 fmt(" is above the adapter's %.3g s", d.grain_rule_step) +
+                 " (a tenth of the mean radius at the column's free-fall speed). Fix: raise "
+                 "coupling.substeps or set it to 0 (automatic).");
+      }
+    } else if (d.dem_dt_fraction > t.dem_dt_fraction_error) {
       refuse("grains.dem.max_dt_fraction",
              fmt("a DEM step of %.3g of the critical step", d.dem_dt_fraction) +
                  fmt(" is allowed, above %.2g", t.dem_dt_fraction_error) +
@@ -239,7 +295,7 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
                fmt("; above %.2g the restitution error of the map exceeds 10%%",
                    t.dem_dt_fraction_warning));
     }
-    if (d.dem_dt > d.dem_dt_fraction * d.dem_critical_dt * (1 + 1e-12)) {
+    if (!d.box2d && !grain::dem::step_allowed(d.dem_dt, d.dem_critical_dt, d.dem_dt_fraction)) {
       refuse("coupling.substeps", fmt("the DEM step %.3g s", d.dem_dt) +
                                       fmt(" is %.3g", d.dem_dt / d.dem_critical_dt) +
                                       " of the critical step " + fmt("%.3g s", d.dem_critical_dt) +

@@ -95,11 +95,14 @@ struct DerivedParameters {
 
   // Grains.
   bool has_grains = false;
+  bool box2d = false;                  // grains.engine "box2d": judged by Box2D's own rule
   double smallest_radius = 0;          // m
-  double dem_critical_dt = 0;          // s, stiffest (smallest) grain-grain contact
-  double dem_dt_fraction = 0;          // allowed fraction of the critical step
-  double dem_dt = 0;                   // s, chosen DEM step
-  int dem_substeps = 0;                // per fluid step (1 for dry scenes)
+  bool grain_sizes_exact = false;      // from a grain file; a sample: from its distribution
+  double dem_critical_dt = 0;          // s, stiffest contact (DEM; 0 for Box2D)
+  double dem_dt_fraction = 0;          // allowed fraction of the critical step (DEM)
+  double grain_rule_step = 0;          // s, the engine's own sub-step rule
+  double dem_dt = 0;                   // s, the engine sub-step the run takes
+  int dem_substeps = 0;                // per fluid step, or per frame in dry scenes
   int64_t dem_steps = 0;               // for dry scenes
   double hydraulic_radius_factor = 1;  // kappa, chosen or given
   double fluid_gap_cells = 0;          // between the two smallest touching grains

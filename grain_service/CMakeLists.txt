@@ -1,8 +1,8 @@
 # The grain engines' step rules (critical step, sub-step count), header-only
 # and free of any dependency, so that the stability guard in cosim_common
 # judges a scene by the same rule the engines run with.
-cosim_library(cosim_grain_time_step INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine/dem
-              ${CMAKE_CURRENT_SOURCE_DIR}/engine/box2d)
+cosim_library(cosim_grain_time_step INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine
+              ${CMAKE_CURRENT_SOURCE_DIR}/engine/dem ${CMAKE_CURRENT_SOURCE_DIR}/engine/box2d)
 
 # Grain engine library: the custom DEM (engine/dem) and the Box2D adapter
 # (engine/box2d) behind GrainEngine, sample generation, and the heap pour

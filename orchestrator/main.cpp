@@ -202,18 +202,30 @@ void print_check(const cosim::LoadedScene& loaded) {
   if (d.has_grains) {
     std::printf("grains: engine %s, smallest radius %.4g m\n", scene.grains().engine().c_str(),
                 d.smallest_radius);
-    std::printf(
-        "DEM: critical step %.4g s, step %.4g s (%.3g of critical, allowed %.3g), "
-        "%d sub-steps per fluid step\n",
-        d.dem_critical_dt, d.dem_dt, d.dem_dt / d.dem_critical_dt, d.dem_dt_fraction,
-        d.dem_substeps);
+    if (!d.grain_sizes_exact) {
+      std::printf(
+          "grains: a generated sample, judged by its distribution (d_min, mid diameter, "
+          "column height); the run's exact steps are in its summary.json\n");
+    }
+    const char* per = d.lattice ? "fluid step" : "frame";
+    if (d.box2d) {
+      std::printf("Box2D: step %.4g s (its rule: %.4g s), %d sub-steps per %s\n", d.dem_dt,
+                  d.grain_rule_step, d.dem_substeps, per);
+    } else {
+      std::printf(
+          "DEM: critical step %.4g s, step %.4g s (%.3g of critical, allowed %.3g), "
+          "%d sub-steps per %s\n",
+          d.dem_critical_dt, d.dem_dt, d.dem_dt / d.dem_critical_dt, d.dem_dt_fraction,
+          d.dem_substeps, per);
+    }
     if (d.lattice) {
       std::printf(
           "hydraulic radius factor kappa = %.4g (%.3g fluid cells between the smallest "
           "touching grains)\n",
           d.hydraulic_radius_factor, d.fluid_gap_cells);
     } else {
-      std::printf("DEM steps: %lld\n", static_cast<long long>(d.dem_steps));
+      std::printf("%s steps: %lld\n", d.box2d ? "Box2D" : "DEM",
+                  static_cast<long long>(d.dem_steps));
     }
   }
 }

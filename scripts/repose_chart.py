@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Angle of repose of a poured heap of discs against rolling resistance mu_r.
 
-Runs build/grain_service/grain_repose_sweep (grain_service/engine/repose.h:
+Runs build/grain_service/grain_repose_sweep (grain_service/experiments/repose.h:
 a heap poured from a point onto a rough bed, its flanks fitted by straight
 lines) for the custom DEM with the EPSD and the constant rolling models and
 for Box2D (its constant-torque adapter), writes docs/figures/repose_angle.csv

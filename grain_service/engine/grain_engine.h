@@ -14,9 +14,9 @@
 
 namespace cosim::grain {
 
-// Rolling resistance models (issue 10), as in the scene's Contact.RollingModel.
+// Rolling resistance models, as in the scene's Contact.RollingModel.
 //   kConstant: torque -mu_r*R*N*sign(omega_rel) (Ai et al. 2011, model A),
-//              regularised near omega_rel = 0 (see dem_engine.h).
+//              regularised near omega_rel = 0 (dem/contact_law/rolling_constant.h).
 //   kEpsd:     elastic-plastic spring-dashpot (Ai et al. 2011, model C): a
 //              rolling spring k_r = 2.25*k_n*mu_r^2*R^2 capped at mu_r*R*N,
 //              with a dashpot of damping ratio eta_r while below the cap. DEM

@@ -1,4 +1,4 @@
-// Angle of repose of a heap poured from a point (issue 10, test 3).
+// Angle of repose of a heap poured from a point.
 //
 // Discs with diameters from a Voivret beta distribution are poured one at a
 // time from a source a few mean diameters above the heap's top at x = 0 (with

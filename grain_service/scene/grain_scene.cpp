@@ -8,9 +8,12 @@
 #include <stdexcept>
 
 #include "bad_input.h"
+#include "box2d_time_step.h"
+#include "dem_time_step.h"
 #include "grain_file.h"
 #include "io/csv.h"
 #include "io/vtk.h"
+#include "sub_step_count.h"
 #include "units.h"
 
 namespace cosim::grain {
@@ -73,9 +76,7 @@ class DisjointSets {
 }  // namespace
 
 int GrainSetup::substeps_for(double coupling_dt) const {
-  if (fixed_substeps > 0) return fixed_substeps;
-  if (!(step > 0)) return 1;
-  return std::max(1, static_cast<int>(std::ceil(coupling_dt / step * (1.0 - 1e-12))));
+  return substep_count(coupling_dt, step, fixed_substeps);
 }
 
 int derived_grain_count(const BetaDiameterDistribution& distribution, double width, double height) {
@@ -182,13 +183,10 @@ GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene
   }
 
   setup.critical_time_step = engine.critical_time_step();
-  if (setup.critical_time_step > 0) {
-    // Just under the limit, so that dt/substeps rounding never crosses it.
-    setup.step = (1 - 1e-9) * setup.config.max_dt_fraction * setup.critical_time_step;
+  if (setup.engine_name == "box2d") {
+    setup.step = box2d::run_step(setup.mean_radius, setup.config.gravity, setup.column_height);
   } else {
-    const double fall_speed =
-        std::sqrt(2 * setup.config.gravity * std::max(setup.column_height, setup.mean_radius));
-    setup.step = 0.1 * setup.mean_radius / fall_speed;
+    setup.step = dem::run_step(setup.critical_time_step, setup.config.max_dt_fraction);
   }
   setup.fixed_substeps = scene.has_coupling() ? scene.coupling().substeps() : 0;
   return setup;

@@ -36,9 +36,9 @@ struct GrainSetup {
   double gate_x = 0;             // m
   double gate_release_time = 0;  // s (grains.gate_release_T * reference time)
 
-  // The engine sub-step, s. DEM: max_dt_fraction * critical step (the largest
-  // step the engine accepts). Box2D: a tenth of the mean radius at the
-  // free-fall speed of the column, sqrt(2 g H).
+  // The engine sub-step, s: dem::run_step (just under max_dt_fraction of the
+  // critical step) or box2d::run_step (a tenth of the mean radius at the
+  // free-fall speed of the column, sqrt(2 g H)).
   double step = 0;
   double critical_time_step = 0;  // s (DEM; 0 for Box2D)
   // coupling.substeps if set (> 0), else enough sub-steps of at most `step`.

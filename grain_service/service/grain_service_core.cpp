@@ -8,6 +8,7 @@
 #include "bad_input.h"
 #include "checkpoint_file.h"
 #include "io/png_image.h"
+#include "sub_step_count.h"
 #include "units.h"
 
 namespace cosim {
@@ -45,7 +46,7 @@ GrainServiceCore::GrainServiceCore(const LoadedScene& loaded, std::string run_fo
     dt_ = derive_lattice_units(scene_).dt;
     substeps_ = setup_.substeps_for(dt_);
   } else {
-    substeps_ = setup_.fixed_substeps > 0 ? setup_.fixed_substeps : kDryFrameSteps;
+    substeps_ = setup_.fixed_substeps > 0 ? setup_.fixed_substeps : grain::kDryFrameSubsteps;
     dt_ = setup_.step * substeps_;
   }
   has_gate_ = setup_.gate_wall >= 0;

@@ -21,11 +21,9 @@ class GrainServiceCore : public ServiceCore {
   void handle(const wire::Request& request, wire::Reply& reply) override;
 
   // The coupling step: the fluid's in wet scenes; in dry scenes a frame of
-  // DEM steps (coupling.substeps, default kDryFrameSteps).
+  // engine sub-steps (coupling.substeps, default grain::kDryFrameSubsteps).
   double dt() const { return dt_; }
   int substeps() const { return substeps_; }
-
-  static constexpr int kDryFrameSteps = 100;
 
  private:
   void step(const wire::StepRequest& request, wire::StepReply& reply);

@@ -1,5 +1,5 @@
 // grain_repose_sweep: angle of repose of a heap poured from a point against
-// the rolling-resistance coefficient mu_r (issue 10, test 3), for the chart
+// the rolling-resistance coefficient mu_r, for the chart
 // in docs/figures/ (scripts/repose_chart.py).
 //
 // usage: grain_repose_sweep [--engine dem|box2d] [--grains N] [--model constant|epsd]
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
           "usage: grain_repose_sweep [--engine dem|box2d] [--grains N] [--model constant|epsd]\n"
           "                          [--seeds K] [--mu-r a,b,c,...]\n"
           "Pours a heap from a point onto a rough bed for each mu_r and prints its repose\n"
-          "angle as CSV (grain_service/engine/repose.h).\n");
+          "angle as CSV (grain_service/experiments/repose.h).\n");
       return 0;
     } else if (arg == "--engine") {
       settings.engine = value();

@@ -119,7 +119,8 @@ TEST(StabilityGuardMaps, RefusesEveryUnstableDemPoint) {
         parse_scene(std::string(COSIM_SOURCE_DIR) + "/scenes/dry_collapse.pbtxt",
                     {"grains.dem.max_dt_fraction=" + r.at("dt_fraction")});
     const DerivedParameters d = derive_parameters(loaded);
-    EXPECT_NEAR(d.dem_dt / d.dem_critical_dt, std::stod(r.at("dt_fraction")), 1e-9);
+    // The run's step sits a relative 1e-9 under the limit (dem::run_step).
+    EXPECT_NEAR(d.dem_dt / d.dem_critical_dt / std::stod(r.at("dt_fraction")), 1.0, 2e-9);
     const GuardReport report = run_stability_guard(loaded);
     if (r.at("verdict") == "unstable") {
       ++unstable;

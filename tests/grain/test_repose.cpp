@@ -1,5 +1,5 @@
 // Angle of repose against rolling resistance (issue 10, test 3): a heap of
-// discs poured from a point onto a rough bed (grain_service/engine/repose.h)
+// discs poured from a point onto a rough bed (grain_service/experiments/repose.h)
 // stands at an angle that increases monotonically with mu_r.
 //
 // Reference: the trend, not a value. 2D disc heaps without rolling

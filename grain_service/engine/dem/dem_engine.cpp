@@ -333,27 +333,20 @@ void DemEngine::set_external_loads(const std::vector<double>& fx, const std::vec
 }
 
 double DemEngine::critical_time_step() const {
-  if (x_.empty()) return 0.0;
-  // The lightest pair of discs has the smallest reduced mass (m_min/2); a lone
-  // disc against a wall has m_min.
-  const double reduced = x_.size() >= 2 ? 0.5 * min_mass_ : min_mass_;
-  // A tangential spring acts on a smaller effective mass when the discs can
-  // roll (1/m_t = 1/m + r^2/I = 3/m for a disc), so it is as stiff as 3*k_t.
-  const double tangential = config_.contact.k_t * (config_.lock_rotation ? 1.0 : 3.0);
-  double stiffness = std::max(config_.contact.k_n, tangential);
-  // EPSD rolling spring: k_r/I_r <= 4.5*mu_r^2*k_n*(1/m_i + 1/m_j) <= 9*mu_r^2*k_n/m_min
-  // (R <= min(r_i, r_j), I = m r^2/2), which is a stiffness 4.5*mu_r^2*k_n on
-  // the reduced mass m_min/2 used here.
-  if (config_.contact.rolling_model == RollingModel::kEpsd && !config_.lock_rotation) {
-    const double mu_r = config_.contact.mu_r;
-    stiffness = std::max(stiffness, 4.5 * mu_r * mu_r * config_.contact.k_n);
-  }
-  return dem::spring_dashpot_critical_step(stiffness, reduced, config_.contact.alpha);
+  const ContactParameters& c = config_.contact;
+  return dem::critical_time_step({.k_n = c.k_n,
+                                  .k_t = c.k_t,
+                                  .alpha = c.alpha,
+                                  .mu_r = c.mu_r,
+                                  .epsd_rolling = c.rolling_model == RollingModel::kEpsd,
+                                  .lock_rotation = config_.lock_rotation,
+                                  .lightest_mass = min_mass_,
+                                  .discs = x_.size()});
 }
 
 void DemEngine::check_step(double h) const {
   const double critical = critical_time_step();
-  if (critical > 0 && h > config_.max_dt_fraction * critical) {
+  if (!dem::step_allowed(h, critical, config_.max_dt_fraction)) {
     std::ostringstream message;
     message << "DEM time step " << h << " s is above max_dt_fraction = " << config_.max_dt_fraction
             << " of the critical step " << critical << " s (it is " << h / critical
