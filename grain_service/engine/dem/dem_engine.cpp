@@ -528,83 +528,83 @@ double DemEngine::kinetic_energy() const {
   return energy;
 }
 
+// Every field a checkpoint holds after the magic number, in file order: one
+// walk for save and restore, so that they cannot drift apart.
+template <class Self, class Archive>
+void DemEngine::checkpoint_fields(Self& self, Archive& archive) {
+  archive.value(self.step_count_);
+  for (auto* v : checkpointed_vectors(self)) archive.value(*v);
+  std::size_t wall_count = self.walls_.size();
+  archive.count(wall_count);
+  if constexpr (Archive::kRestoring) self.walls_.resize(wall_count);
+  // Field by field: the struct's padding bytes would make equal states
+  // serialise differently.
+  for (auto& w : self.walls_) {
+    for (auto* value : {&w.segment.ax, &w.segment.ay, &w.segment.bx, &w.segment.by, &w.vx, &w.vy,
+                        &w.force_x, &w.force_y, &w.moved_since_build}) {
+      archive.value(*value);
+    }
+    archive.flag(w.active);
+  }
+  for (auto* list : {&self.pairs_, &self.wall_contacts_}) {
+    archive.value(list->key);
+    archive.value(list->first);
+    archive.value(list->second);
+    archive.value(list->xi);
+  }
+  archive.value(self.fixed_order_);
+  archive.value(self.fixed_contacts_.key);
+  archive.value(self.fixed_contacts_.first);
+  archive.value(self.fixed_contacts_.second);
+  for (auto* value : {&self.fixed_max_radius_, &self.skin_, &self.max_radius_, &self.min_mass_}) {
+    archive.value(*value);
+  }
+  archive.flag(self.neighbours_valid_);
+  archive.flag(self.forces_valid_);
+  archive.value(self.max_overlap_);
+  archive.value(self.max_displacement2_);
+  archive.count(self.active_contacts_);
+}
+
+namespace {
+
+struct CheckpointSaver {
+  static constexpr bool kRestoring = false;
+  io::StateWriter& out;
+  template <class T>
+  void value(const T& v) {
+    out.put(v);
+  }
+  void flag(bool b) { out.put(static_cast<uint8_t>(b)); }
+  void count(std::size_t n) { out.put<uint64_t>(n); }
+};
+
+struct CheckpointLoader {
+  static constexpr bool kRestoring = true;
+  io::StateReader& in;
+  template <class T>
+  void value(T& v) {
+    in.get(v);
+  }
+  void flag(bool& b) { b = in.get<uint8_t>() != 0; }
+  void count(std::size_t& n) { n = static_cast<std::size_t>(in.get<uint64_t>()); }
+};
+
+}  // namespace
+
 std::string DemEngine::save_state() const {
   io::StateWriter out;
   out.put(kCheckpointMagic);
-  out.put(step_count_);
-  for (const auto* v : checkpointed_vectors(*this)) {
-    out.put(*v);
-  }
-  out.put<uint64_t>(walls_.size());
-  // Field by field: the struct's padding bytes would make equal states
-  // serialise differently.
-  for (const dem::Wall& w : walls_) {
-    for (double value : {w.segment.ax, w.segment.ay, w.segment.bx, w.segment.by, w.vx, w.vy,
-                         w.force_x, w.force_y, w.moved_since_build}) {
-      out.put(value);
-    }
-    out.put(static_cast<uint8_t>(w.active));
-  }
-  out.put(pairs_.key);
-  out.put(pairs_.first);
-  out.put(pairs_.second);
-  out.put(pairs_.xi);
-  out.put(wall_contacts_.key);
-  out.put(wall_contacts_.first);
-  out.put(wall_contacts_.second);
-  out.put(wall_contacts_.xi);
-  out.put(fixed_order_);
-  out.put(fixed_contacts_.key);
-  out.put(fixed_contacts_.first);
-  out.put(fixed_contacts_.second);
-  out.put(fixed_max_radius_);
-  out.put(skin_);
-  out.put(max_radius_);
-  out.put(min_mass_);
-  out.put(static_cast<uint8_t>(neighbours_valid_));
-  out.put(static_cast<uint8_t>(forces_valid_));
-  out.put(max_overlap_);
-  out.put(max_displacement2_);
-  out.put<uint64_t>(active_contacts_);
+  CheckpointSaver saver{out};
+  checkpoint_fields(*this, saver);
   return out.take();
 }
 
 void DemEngine::restore_state(const std::string& bytes) {
   io::StateReader in(bytes, "DEM restore_state");
   if (in.get<uint32_t>() != kCheckpointMagic) in.fail("not a DEM");
-  step_count_ = in.get<int64_t>();
-  for (auto* v : checkpointed_vectors(*this)) {
-    in.get(*v);
-  }
-  walls_.resize(in.get<uint64_t>());
-  for (dem::Wall& w : walls_) {
-    for (double* value : {&w.segment.ax, &w.segment.ay, &w.segment.bx, &w.segment.by, &w.vx, &w.vy,
-                          &w.force_x, &w.force_y, &w.moved_since_build}) {
-      *value = in.get<double>();
-    }
-    w.active = in.get<uint8_t>() != 0;
-  }
-  in.get(pairs_.key);
-  in.get(pairs_.first);
-  in.get(pairs_.second);
-  in.get(pairs_.xi);
-  in.get(wall_contacts_.key);
-  in.get(wall_contacts_.first);
-  in.get(wall_contacts_.second);
-  in.get(wall_contacts_.xi);
-  in.get(fixed_order_);
-  in.get(fixed_contacts_.key);
-  in.get(fixed_contacts_.first);
-  in.get(fixed_contacts_.second);
-  fixed_max_radius_ = in.get<double>();
-  skin_ = in.get<double>();
-  max_radius_ = in.get<double>();
-  min_mass_ = in.get<double>();
-  neighbours_valid_ = in.get<uint8_t>() != 0;
-  forces_valid_ = in.get<uint8_t>() != 0;
-  max_overlap_ = in.get<double>();
-  max_displacement2_ = in.get<double>();
-  active_contacts_ = static_cast<std::size_t>(in.get<uint64_t>());
+  CheckpointLoader loader{in};
+  checkpoint_fields(*this, loader);
   if (!in.done()) in.fail("trailing bytes in");
 }
 

@@ -109,6 +109,8 @@ class DemEngine final : public GrainEngine {
                       &self.fixed_contacts_.normal,
                       &self.fixed_contacts_.tangential};
   }
+  template <class Self, class Archive>
+  static void checkpoint_fields(Self& self, Archive& archive);
   void step(double h);
   void reset_forces();            // external load and weight only
   void compute_forces(double h);  // adds the contact forces
