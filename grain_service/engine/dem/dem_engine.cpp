@@ -83,6 +83,19 @@ struct DiscDiscContacts {
   }
 };
 
+// The geometry of a disc whose centre lies at (dx, dy) from an obstacle's
+// nearest point; a centre on that point has no normal, hence no contact.
+inline bool obstacle_geometry(double dx, double dy, double reach, ContactGeometry& g) {
+  g.reach = reach;
+  const double d2 = dx * dx + dy * dy;
+  if (d2 >= reach * reach || d2 == 0.0) return false;
+  const double d = std::sqrt(d2);
+  g.nx = dx / d;
+  g.ny = dy / d;
+  g.gap = d - reach;
+  return true;
+}
+
 // A wall segment as an obstacle: the normal from its closest point to the
 // disc; the wall takes the opposite of the disc's force.
 struct WallShape {
@@ -95,14 +108,7 @@ struct WallShape {
     t = std::clamp(t, 0.0, 1.0);
     const double dx = b.x[i] - (s.ax + t * ex);
     const double dy = b.y[i] - (s.ay + t * ey);
-    g.reach = b.radius[i];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= g.reach * g.reach || d2 == 0.0) return false;
-    const double d = std::sqrt(d2);
-    g.nx = dx / d;
-    g.ny = dy / d;
-    g.gap = d - g.reach;
-    return true;
+    return obstacle_geometry(dx, dy, b.radius[i], g);
   }
   double vx(std::size_t k) const { return walls[k].vx; }
   double vy(std::size_t k) const { return walls[k].vy; }
@@ -125,14 +131,7 @@ struct FixedDiscShape {
   bool geometry(const BodyArrays& b, std::size_t i, std::size_t k, ContactGeometry& g) const {
     const double dx = b.x[i] - x[k];
     const double dy = b.y[i] - y[k];
-    g.reach = b.radius[i] + r[k];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= g.reach * g.reach || d2 == 0.0) return false;
-    const double d = std::sqrt(d2);
-    g.nx = dx / d;
-    g.ny = dy / d;
-    g.gap = d - g.reach;
-    return true;
+    return obstacle_geometry(dx, dy, b.radius[i] + r[k], g);
   }
   double vx(std::size_t) const { return 0.0; }
   double vy(std::size_t) const { return 0.0; }
