@@ -4,9 +4,10 @@ file(GLOB COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(cosim_common STATIC ${COMMON_SOURCES})
 target_include_directories(cosim_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim_common PUBLIC cosim_proto PNG::PNG ZLIB::ZLIB)
-# The hydraulic-radius rule the guard shares with the fluid service (a
-# header-only target of fluid_service/).
-target_link_libraries(cosim_common PUBLIC cosim_hydraulic_radius)
+# The step rules of the grain engines (grain_service/engine: DEM and Box2D)
+# and the hydraulic-radius rule of the fluid service (fluid_service/coupling),
+# header-only: the guard judges a scene by the same rules the run uses.
+target_link_libraries(cosim_common PUBLIC cosim_grain_time_step cosim_hydraulic_radius)
 # The wire is a library of its own (cosim_transport): the services and the
 # orchestrator link it, cosim_common stays free of ZeroMQ.
 add_subdirectory(transport)
