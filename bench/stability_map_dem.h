@@ -1,9 +1,9 @@
-// Stability map of the custom DEM over (dt / critical dt, restitution) (issue 9).
+// Stability map of the custom DEM over (dt / critical dt, restitution).
 //
 // Two cases per point, both with make_grain_engine("dem"), the linear
 // spring-dashpot without clamping (N may pull while the overlap closes), so
 // that the continuous-time restitution is exactly
-// e = exp(-pi alpha / sqrt(1 - alpha^2)) (GUIDE section 3):
+// e = exp(-pi alpha / sqrt(1 - alpha^2)) (the contact law without clamping):
 //
 // - a head-on binary collision of two equal discs, no gravity, no friction:
 //   the measured restitution -v_rel,after / v_rel,before against that e;

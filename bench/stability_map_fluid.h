@@ -1,4 +1,4 @@
-// Stability maps of the fluid operators over (tau, Mach number) (issue 9).
+// Stability maps of the fluid operators over (tau, Mach number).
 //
 // Two flows, each point classified stable, inaccurate (error over 10%) or
 // unstable (blows up):
@@ -50,7 +50,7 @@ inline const char* verdict_name(Verdict v) {
   }
 }
 
-// Error above which a finite run is "inaccurate" (issue 9).
+// Error above which a finite run is "inaccurate".
 inline constexpr double kInaccurateError = 0.10;
 
 struct FluidOperator {

@@ -2,7 +2,7 @@
 // region where the methods are known to work, and says how to fix it.
 //
 // Every threshold lives in kGuardThresholds below, with the reason for it.
-// The stability maps (docs/stability.md, issue 9) chart where the methods
+// The stability maps (docs/stability.md) chart where the methods
 // really fail and set this table; docs/stability.md mirrors it.
 #pragma once
 
@@ -16,7 +16,7 @@
 
 namespace cosim {
 
-// The numbers come from the stability maps of docs/stability.md (issue 9):
+// The numbers come from the stability maps of docs/stability.md:
 // bench_fluid_stability_map (decaying shear wave; dry dam break at 32 and 64
 // cells per h0) and bench_grain_stability_map. The refusals cover every
 // point the maps show unstable, with one grid step (a factor 3 in tau - 1/2)

@@ -3,7 +3,8 @@
 // Structure-of-arrays distributions, one fused pull-stream-collide kernel,
 // mass tracking for the free surface (Koerner et al. 2005; Thuerey 2007) and
 // Guo forcing for gravity. The engine knows nothing about scenes or SI units:
-// lbm_model.h builds it from a scene and converts its outputs.
+// fluid_service/model/scene_setup.h builds it from a scene, and the models
+// there convert its outputs.
 //
 // Storage precision (float or double) is a template parameter of the
 // implementation; LbmEngine is the precision-free interface at the level of

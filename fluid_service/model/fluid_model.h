@@ -1,7 +1,7 @@
 // The fluid side of a run, at the level of "advance one step".
 //
 // Both fluid models (the free-surface LBM and the 1D shallow-water reference)
-// implement this, so the runner and, later, the fluid service drive them the
+// implement this, so the fluid service core drives them the
 // same way. Construction comes from a validated scene and its lattice units
 // (scene_setup.h).
 #pragma once

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bad_input.h"
+#include "checkpoint_file.h"
 #include "io/atomic_file.h"
 #include "run_folder.h"
 #include "units.h"
@@ -38,15 +39,19 @@ std::vector<std::pair<int64_t, fs::path>> checkpoint_folders(const std::string& 
 }
 
 // The orchestrator state of a checkpoint folder, if it is complete: the
-// state parses and every service it names left its file.
-bool read_complete(const fs::path& folder, wire::OrchestratorState& state) {
+// state is intact (its checksum matches) and every service it names left its
+// file. A state that exists but does not match its checksum sets *damaged.
+bool read_complete(const fs::path& folder, wire::OrchestratorState& state,
+                   bool* damaged = nullptr) {
   std::ifstream in(folder / kOrchestratorStateFile, std::ios::binary);
   if (!in) return false;
   std::stringstream bytes;
   bytes << in.rdbuf();
-  if (!state.ParseFromString(bytes.str()) || state.format() != wire::CHECKPOINT_FORMAT_CURRENT) {
+  if (!parse_sealed(bytes.str(), state)) {
+    if (damaged != nullptr) *damaged = true;
     return false;
   }
+  if (state.format() != wire::CHECKPOINT_FORMAT_CURRENT) return false;
   std::error_code ec;
   for (const auto& role : state.services()) {
     if (!fs::is_regular_file(service_state_path(folder.string(), role), ec)) return false;
@@ -114,8 +119,9 @@ void restore_participant_state(coupling::Participant& participant, int64_t step,
 
 void complete_checkpoint(const std::string& run_folder, const wire::OrchestratorState& state) {
   const std::string folder = checkpoint_folder(run_folder, state.step());
-  std::string bytes;
-  if (!state.SerializeToString(&bytes)) throw RunFailure(folder + ": cannot encode the checkpoint");
+  wire::OrchestratorState sealed = state;
+  const std::string bytes = sealed_bytes(sealed);
+  if (bytes.empty()) throw RunFailure(folder + ": cannot encode the checkpoint");
   std::string error;
   if (!io::write_file_atomic((fs::path(folder) / kOrchestratorStateFile).string(), bytes, &error)) {
     throw RunFailure(error);
@@ -145,7 +151,16 @@ ResumePoint find_resume_point(const std::string& run_folder, const std::string& 
   const auto folders = checkpoint_folders(run_folder);
   for (auto it = folders.rbegin(); it != folders.rend(); ++it) {
     ResumePoint point;
-    if (!read_complete(it->second, point.state) || point.state.step() != it->first) continue;
+    bool damaged = false;
+    if (!read_complete(it->second, point.state, &damaged)) {
+      if (damaged) {
+        throw BadInput((it->second / kOrchestratorStateFile).string() +
+                       ": the checkpoint is damaged (its checksum does not match its contents); "
+                       "remove its folder to resume from an earlier checkpoint");
+      }
+      continue;
+    }
+    if (point.state.step() != it->first) continue;
     if (point.state.scene_digest() != digest) {
       throw BadInput("--resume " + run_folder + ": its checkpoint (step " +
                      std::to_string(point.state.step()) +

@@ -43,13 +43,11 @@ struct CellMoments {
 //
 // Both operators work on the four pairs (i, opposite i): the even part of
 // the equilibrium and of the source needs one c.u per pair, and the odd part
-// is 3 w (rho c.u) and 3 w (c.F). Computing the nine equilibria and sources
-// direction by direction did the same arithmetic twice (bench/bench_fluid,
-// together with the padded planes: x1.2 on the periodic lattice, x1.25 on
-// the dam break). BGK is the pair form with omega- = omega+.
+// is 3 w (rho c.u) and 3 w (c.F), so the pair form does not compute the
+// shared part twice (docs/fluid-kernel-speed.md has the measurement). BGK is
+// the pair form with omega- = omega+.
 // Always inlined: called out of line, the bulk kernel's loop cannot be
-// vectorised (with the Smagorinsky model GCC judged it too large to inline,
-// and the dam break ran at half speed).
+// vectorised, and GCC judges the Smagorinsky variant too large to inline.
 template <CollisionKind Op, bool Smagorinsky>
 [[gnu::always_inline]] inline CellMoments collide(double (&f)[d2q9::kQ],
                                                   const RelaxationParameters& p) {
