@@ -1,6 +1,7 @@
 // Which room may include which, checked on the sources: the services reach
 // the orchestrator only over the wire, the transport knows neither side, and
-// the coupling library knows no engine, no service core and no ZeroMQ. The
+// the coupling library knows no engine, no service core and no ZeroMQ, and the
+// engines know no scene, guard or wire. The
 // link lines say the same (CMake); this catches an include that a transitive
 // include directory would let through.
 #include <gtest/gtest.h>
@@ -117,5 +118,15 @@ TEST(DependencyDirection, TheCouplingLibraryKnowsNoEngineServiceOrWire) {
                                              {"service_core.h"}, false)) {
     offending.push_back(line);
   }
+  EXPECT_TRUE(offending.empty()) << joined(offending);
+}
+
+TEST(DependencyDirection, EnginesKnowNoSceneGuardOrWire) {
+  // Engines take their parameters as values: the scene schema, its loader,
+  // the SI units built from it and the stability guard belong to the adapters.
+  const std::set<std::string> forbidden = {"scene.pb.h", "scene_loader.h", "units.h",
+                                           "stability_guard.h", "cosim.pb.h"};
+  const auto offending =
+      offending_includes({"fluid_service/engine", "grain_service/engine"}, forbidden, true);
   EXPECT_TRUE(offending.empty()) << joined(offending);
 }
