@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "bounded_file.h"
 #include "input_limits.h"
 
 namespace cosim {
@@ -35,21 +36,7 @@ std::optional<double> plain_number(const std::string& cell) {
 }  // namespace
 
 std::vector<GrainRecord> read_grain_file(const std::string& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    throw BadInput(path + ": grain file not found or unreadable");
-  }
-  // A device, a pipe or a socket could stream for ever.
-  if (!std::filesystem::is_regular_file(status)) {
-    throw BadInput(path + ": a grain file must be a regular file");
-  }
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (ec || bytes > limits::kGrainFileBytes) {
-    throw BadInput(path + ": grain file of " + std::to_string(bytes) +
-                   " bytes is larger than the " + std::to_string(limits::kGrainFileBytes) +
-                   " this product reads");
-  }
+  require_bounded_regular_file(path, "grain file", limits::kGrainFileBytes);
   std::ifstream in(path);
   if (!in) throw BadInput(path + ": grain file not found or unreadable");
   std::vector<GrainRecord> grains;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bounded_file.h"
 #include "input_limits.h"
 #include "scene_validation.h"
 #include "stability_guard.h"
@@ -280,16 +281,7 @@ LoadedScene parse_scene_text(const std::string& text, const std::string& name,
 }
 
 LoadedScene parse_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw BadInput(path + ": scene file not found");
-  }
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (ec || bytes > limits::kSceneFileBytes) {
-    throw BadInput(path + ": scene file of " + std::to_string(bytes) +
-                   " bytes is larger than the " + std::to_string(limits::kSceneFileBytes) +
-                   " this product reads");
-  }
+  require_bounded_regular_file(path, "scene file", limits::kSceneFileBytes);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw BadInput(path + ": cannot read scene file");
   std::stringstream text;
