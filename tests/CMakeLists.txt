@@ -91,6 +91,7 @@ set(TEST_KINDS
     orchestrator/test_checkpoint_box2d_long=behaviour
     orchestrator/test_coupled_drafting=validation
     orchestrator/test_dependency_direction=behaviour
+    orchestrator/test_hostile_messages=behaviour
     orchestrator/test_lockstep=behaviour
     cosim/test_service_process=behaviour
     monitor/test_monitor_field=behaviour

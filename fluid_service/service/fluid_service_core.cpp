@@ -1,6 +1,7 @@
 #include "fluid_service_core.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "bad_input.h"
@@ -89,6 +90,17 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
     if (map.x_size() != n || map.y_size() != n || map.vx_size() != n || map.vy_size() != n ||
         map.omega_size() != n || map.radius_size() != n) {
       throw RunFailure("the boundary map's fields have different lengths");
+    }
+    for (int k = 0; k < n; ++k) {
+      const double fields[] = {map.x(k), map.y(k), map.vx(k), map.vy(k), map.omega(k)};
+      bool finite = std::isfinite(map.radius(k)) && map.radius(k) > 0;
+      for (const double v : fields) finite = finite && std::isfinite(v);
+      if (!finite) {
+        throw RunFailure("the state of grain " + std::to_string(map.id(k)) + " at step " +
+                         std::to_string(request.step()) +
+                         " is not finite or has no positive radius: the grains went unstable "
+                         "or the message is corrupt");
+      }
     }
     bodies_.resize(static_cast<size_t>(n));
     for (int k = 0; k < n; ++k) {

@@ -117,6 +117,22 @@ void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
         throw RunFailure("the loads name " + std::to_string(loads.id_size()) + " bodies, the " +
                          "engine has " + std::to_string(n));
       }
+      // A non-finite load would carry a grain to a non-finite position, which
+      // the contact search cannot place in a cell: refuse it here, named.
+      for (int k = 0; k < loads.id_size(); ++k) {
+        const struct {
+          const char* name;
+          double value;
+        } parts[] = {{"fx", loads.fx(k)}, {"fy", loads.fy(k)}, {"torque", loads.torque(k)}};
+        for (const auto& part : parts) {
+          if (!std::isfinite(part.value)) {
+            throw RunFailure("the hydrodynamic load on grain " + std::to_string(loads.id(k)) +
+                             " is not finite (" + part.name + " = " + std::to_string(part.value) +
+                             ") at step " + std::to_string(request.step()) +
+                             ": the fluid went unstable or the message is corrupt");
+          }
+        }
+      }
       load_x_.assign(loads.fx().begin(), loads.fx().end());
       load_y_.assign(loads.fy().begin(), loads.fy().end());
       load_torque_.assign(loads.torque().begin(), loads.torque().end());
