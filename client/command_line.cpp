@@ -22,10 +22,7 @@ bool CommandLine::next() {
 
 std::string CommandLine::value() {
   if (index_ + 1 >= argc_) fail(word_ + " needs a value");
-  const std::string flag = word_;
-  const std::string text = argv_[++index_];
-  word_ = flag;
-  return text;
+  return argv_[++index_];
 }
 
 double CommandLine::positive_value() {

@@ -2,6 +2,7 @@
 
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/wire_format_lite.h>
 #include <zlib.h>
 
 #include <fstream>
@@ -27,47 +28,69 @@ std::string deterministic_bytes(const pb::Message& message) {
   return bytes;
 }
 
-uint32_t crc32_of(const std::string& bytes) {
+constexpr int kChecksumField = 100;
+
+// CRC-32 of the first `length` bytes.
+uint32_t crc32_of(const std::string& bytes, size_t length) {
   uLong crc = crc32(0L, Z_NULL, 0);
   size_t done = 0;
   // zlib takes lengths as uInt: feed large states in pieces.
-  while (done < bytes.size()) {
-    const size_t piece = std::min<size_t>(bytes.size() - done, 1u << 30);
+  while (done < length) {
+    const size_t piece = std::min<size_t>(length - done, 1u << 30);
     crc = crc32(crc, reinterpret_cast<const Bytef*>(bytes.data() + done), static_cast<uInt>(piece));
     done += piece;
   }
   return static_cast<uint32_t>(crc);
 }
 
-const pb::FieldDescriptor* checksum_field(const pb::Message& message) {
-  const pb::FieldDescriptor* field = message.GetDescriptor()->FindFieldByName("checksum");
-  if (field == nullptr || field->cpp_type() != pb::FieldDescriptor::CPPTYPE_UINT32) {
-    throw std::logic_error(message.GetDescriptor()->name() + " has no checksum field");
+// The checksum is field 100, the highest number, so a deterministic
+// serialization writes it last: the sealed bytes are the open bytes (checksum
+// 0, which proto3 omits) followed by this field. Writing and checking it
+// then needs one pass over the state, not a second serialization.
+std::string checksum_field_bytes(uint32_t crc) {
+  std::string bytes;
+  {
+    pb::io::StringOutputStream stream(&bytes);
+    pb::io::CodedOutputStream coded(&stream);
+    coded.WriteTag(pb::internal::WireFormatLite::MakeTag(
+        kChecksumField, pb::internal::WireFormatLite::WIRETYPE_FIXED32));
+    coded.WriteLittleEndian32(crc);
   }
-  return field;
+  return bytes;
+}
+
+void require_checksum_field(const pb::Message& message) {
+  const pb::Descriptor* type = message.GetDescriptor();
+  const pb::FieldDescriptor* field = type->FindFieldByNumber(kChecksumField);
+  bool highest = true;
+  for (int i = 0; i < type->field_count(); ++i)
+    highest &= type->field(i)->number() <= kChecksumField;
+  if (field == nullptr || field->type() != pb::FieldDescriptor::TYPE_FIXED32 || !highest) {
+    throw std::logic_error(type->name() + " needs its checksum as its highest field, fixed32 100");
+  }
 }
 
 }  // namespace
 
-std::string sealed_bytes(pb::Message& message) {
-  const pb::FieldDescriptor* field = checksum_field(message);
-  const pb::Reflection* reflection = message.GetReflection();
-  reflection->SetUInt32(&message, field, 0);
-  const std::string open = deterministic_bytes(message);
-  reflection->SetUInt32(&message, field, crc32_of(open));
-  return deterministic_bytes(message);
+std::string sealed_bytes(const pb::Message& message) {
+  require_checksum_field(message);
+  const pb::FieldDescriptor* field = message.GetDescriptor()->FindFieldByNumber(kChecksumField);
+  if (message.GetReflection()->GetUInt32(message, field) != 0) {
+    throw std::logic_error("sealed_bytes: the checksum field is set already");
+  }
+  std::string bytes = deterministic_bytes(message);
+  if (bytes.empty() && message.ByteSizeLong() != 0) return {};
+  bytes += checksum_field_bytes(crc32_of(bytes, bytes.size()));
+  return bytes;
 }
 
 bool parse_sealed(const std::string& bytes, pb::Message& message) {
-  if (!message.ParseFromString(bytes)) return false;
-  const pb::FieldDescriptor* field = checksum_field(message);
-  const pb::Reflection* reflection = message.GetReflection();
-  const uint32_t stored = reflection->GetUInt32(message, field);
-  reflection->SetUInt32(&message, field, 0);
-  const bool intact = message.GetReflection()->GetUnknownFields(message).empty() &&
-                      crc32_of(deterministic_bytes(message)) == stored;
-  reflection->SetUInt32(&message, field, stored);
-  return intact;
+  require_checksum_field(message);
+  const size_t trailer = checksum_field_bytes(0).size();
+  if (bytes.size() < trailer) return false;
+  const size_t open = bytes.size() - trailer;
+  if (bytes.compare(open, trailer, checksum_field_bytes(crc32_of(bytes, open))) != 0) return false;
+  return message.ParseFromString(bytes);
 }
 
 wire::ServiceState service_state_header(const std::string& role, const std::string& digest,
@@ -87,8 +110,7 @@ wire::ServiceState service_state_header(const std::string& role, const std::stri
 }
 
 uint64_t write_service_state(const std::string& path, const wire::ServiceState& state) {
-  wire::ServiceState sealed = state;
-  const std::string bytes = sealed_bytes(sealed);
+  const std::string bytes = sealed_bytes(state);
   if (bytes.empty()) throw RunFailure(path + ": cannot encode the checkpoint");
   std::string error;
   if (!io::write_file_atomic(path, bytes, &error)) throw RunFailure(error);

@@ -16,9 +16,10 @@ class Message;
 
 namespace cosim {
 
-// A checkpoint message's bytes with its `checksum` field set to the CRC-32
-// of the message serialized (deterministically) with checksum 0.
-std::string sealed_bytes(google::protobuf::Message& message);
+// A checkpoint message's bytes (its checksum field unset) followed by that
+// field holding the CRC-32 of the bytes before it; empty if it cannot be
+// encoded.
+std::string sealed_bytes(const google::protobuf::Message& message);
 // Parses bytes into message and checks its checksum; false when the bytes do
 // not parse or the checksum does not match (the file is damaged).
 bool parse_sealed(const std::string& bytes, google::protobuf::Message& message);

@@ -104,22 +104,33 @@ std::vector<GrainRecord> read_grain_file(const std::string& path) {
 
 std::optional<GrainOverlap> deepest_overlap(const std::vector<GrainRecord>& grains) {
   if (grains.size() < 2) return std::nullopt;
-  double largest = 0;
-  for (const auto& g : grains) largest = std::max(largest, g.r);
-  // Cells of the largest diameter: overlapping discs sit in neighbouring cells.
-  const double cell = 2 * largest;
+  double largest = 0, x_min = grains[0].x, y_min = grains[0].y, x_max = x_min, y_max = y_min;
+  for (const auto& g : grains) {
+    largest = std::max(largest, g.r);
+    x_min = std::min(x_min, g.x);
+    x_max = std::max(x_max, g.x);
+    y_min = std::min(y_min, g.y);
+    y_max = std::max(y_max, g.y);
+  }
+  // Cells at least one largest diameter wide, so that overlapping discs sit
+  // in neighbouring cells, and at most a million along a side, so that any
+  // finite coordinates give indices that fit an integer.
+  const double cell = std::max(2 * largest, std::max(x_max - x_min, y_max - y_min) * 1e-6);
+  auto cell_of = [&](const GrainRecord& g) {
+    const auto i = static_cast<std::int64_t>((g.x - x_min) / cell);
+    const auto j = static_cast<std::int64_t>((g.y - y_min) / cell);
+    return std::pair{i, j};
+  };
   auto key = [](std::int64_t i, std::int64_t j) { return (i << 32) ^ (j & 0xffffffff); };
   std::unordered_map<std::int64_t, std::vector<size_t>> cells;
   cells.reserve(grains.size());
   for (size_t k = 0; k < grains.size(); ++k) {
-    const auto i = static_cast<std::int64_t>(std::floor(grains[k].x / cell));
-    const auto j = static_cast<std::int64_t>(std::floor(grains[k].y / cell));
+    const auto [i, j] = cell_of(grains[k]);
     cells[key(i, j)].push_back(k);
   }
   std::optional<GrainOverlap> deepest;
   for (size_t a = 0; a < grains.size(); ++a) {
-    const auto i = static_cast<std::int64_t>(std::floor(grains[a].x / cell));
-    const auto j = static_cast<std::int64_t>(std::floor(grains[a].y / cell));
+    const auto [i, j] = cell_of(grains[a]);
     for (std::int64_t di = -1; di <= 1; ++di) {
       for (std::int64_t dj = -1; dj <= 1; ++dj) {
         const auto found = cells.find(key(i + di, j + dj));

@@ -259,12 +259,7 @@ void apply_override(scene::Scene& scene, const std::string& assignment) {
       case pb::FieldDescriptor::CPPTYPE_ENUM: {
         const pb::EnumValueDescriptor* v = field->enum_type()->FindValueByName(value);
         if (v == nullptr) {
-          std::string names;
-          for (int i = 1; i < field->enum_type()->value_count(); ++i) {
-            if (!names.empty()) names += ", ";
-            names += field->enum_type()->value(i)->name();
-          }
-          throw bad_value("one of " + names);
+          throw bad_value("one of " + allowed_enum_names(field->enum_type()));
         }
         reflection->SetEnum(message, field, v);
         break;
@@ -307,6 +302,15 @@ LoadedScene load_scene(const std::string& path, const std::vector<std::string>& 
     throw BadInput(message);
   }
   return loaded;
+}
+
+std::string allowed_enum_names(const pb::EnumDescriptor* type) {
+  std::string names;
+  for (int i = 1; i < type->value_count(); ++i) {
+    if (!names.empty()) names += ", ";
+    names += type->value(i)->name();
+  }
+  return names;
 }
 
 std::string scene_to_text(const scene::Scene& scene) {

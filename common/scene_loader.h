@@ -11,8 +11,9 @@
 #include "scene.pb.h"
 
 namespace google::protobuf {
+class EnumDescriptor;
 class TextFormat;
-}
+}  // namespace google::protobuf
 
 namespace cosim {
 
@@ -48,6 +49,10 @@ LoadedScene parse_scene_text(const std::string& text, const std::string& name,
 // Sets one scalar field by dotted path, e.g. "fluid.resolution.mach=0.05" or
 // "outputs.probes[1].x=0.2". Enum values by name. Throws BadInput.
 void apply_override(scene::Scene& scene, const std::string& assignment);
+
+// The values a user may give an enum field, "A, B, C" (the zero value, each
+// enum's UNSPECIFIED, left out): for messages that say what is allowed.
+std::string allowed_enum_names(const google::protobuf::EnumDescriptor* type);
 
 // The scene in canonical text format, for run folders and digests.
 std::string scene_to_text(const scene::Scene& scene);

@@ -148,13 +148,8 @@ void check_every_field(Problems& problems, const google::protobuf::Message& mess
           const int v = repeated ? reflection->GetRepeatedEnumValue(message, field, i)
                                  : reflection->GetEnumValue(message, field);
           if (field->enum_type()->FindValueByNumber(v) == nullptr) {
-            std::string names;
-            for (int k = 1; k < field->enum_type()->value_count(); ++k) {
-              if (!names.empty()) names += ", ";
-              names += field->enum_type()->value(k)->name();
-            }
-            problems.add(path,
-                         "value " + std::to_string(v) + " is not defined; give one of " + names);
+            problems.add(path, "value " + std::to_string(v) + " is not defined; give one of " +
+                                   allowed_enum_names(field->enum_type()));
           }
           break;
         }

@@ -91,21 +91,20 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
         map.omega_size() != n || map.radius_size() != n) {
       throw RunFailure("the boundary map's fields have different lengths");
     }
+    bodies_.resize(static_cast<size_t>(n));
     for (int k = 0; k < n; ++k) {
-      const double fields[] = {map.x(k), map.y(k), map.vx(k), map.vy(k), map.omega(k)};
-      bool finite = std::isfinite(map.radius(k)) && map.radius(k) > 0;
-      for (const double v : fields) finite = finite && std::isfinite(v);
-      if (!finite) {
+      const fluid::SolidBody body = {map.x(k),  map.y(k),     map.vx(k),
+                                     map.vy(k), map.omega(k), map.radius(k)};
+      const bool finite = std::isfinite(body.x) && std::isfinite(body.y) &&
+                          std::isfinite(body.vx) && std::isfinite(body.vy) &&
+                          std::isfinite(body.omega) && std::isfinite(body.radius);
+      if (!finite || !(body.radius > 0)) {
         throw RunFailure("the state of grain " + std::to_string(map.id(k)) + " at step " +
                          std::to_string(request.step()) +
                          " is not finite or has no positive radius: the grains went unstable "
                          "or the message is corrupt");
       }
-    }
-    bodies_.resize(static_cast<size_t>(n));
-    for (int k = 0; k < n; ++k) {
-      bodies_[static_cast<size_t>(k)] = {map.x(k),  map.y(k),     map.vx(k),
-                                         map.vy(k), map.omega(k), map.radius(k)};
+      bodies_[static_cast<size_t>(k)] = body;
     }
     // Step 0 places the grains; later steps move them before the fluid steps.
     model_->set_bodies(bodies_);

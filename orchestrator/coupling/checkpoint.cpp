@@ -119,8 +119,7 @@ void restore_participant_state(coupling::Participant& participant, int64_t step,
 
 void complete_checkpoint(const std::string& run_folder, const wire::OrchestratorState& state) {
   const std::string folder = checkpoint_folder(run_folder, state.step());
-  wire::OrchestratorState sealed = state;
-  const std::string bytes = sealed_bytes(sealed);
+  const std::string bytes = sealed_bytes(state);
   if (bytes.empty()) throw RunFailure(folder + ": cannot encode the checkpoint");
   std::string error;
   if (!io::write_file_atomic((fs::path(folder) / kOrchestratorStateFile).string(), bytes, &error)) {
