@@ -1,6 +1,6 @@
 # Monitoring clients (docs/monitoring.md): they subscribe to the frames the
 # orchestrator publishes and never talk back to the run.
-add_library(cosim_client STATIC frame_subscriber.cpp command_line.cpp)
+add_library(cosim_client STATIC frame_subscriber.cpp command_line.cpp web_state.cpp)
 target_include_directories(cosim_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim_client PUBLIC cosim_proto cosim_common cppzmq)
 

@@ -103,20 +103,59 @@ std::optional<wire::MonitorFrame> FrameSubscriber::receive_latest(
   return frame;
 }
 
-std::vector<double> column_depths(const wire::MonitorFrame& frame) {
-  std::vector<double> depths;
-  if (!frame.has_field()) return depths;
+namespace {
+
+constexpr uint8_t kInterfaceCode = 1, kFluidCode = 2, kObstacleCode = 3, kGrainCode = 4;
+
+bool field_is_whole(const wire::MonitorFrame& frame) {
+  if (!frame.has_field()) return false;
   const auto& field = frame.field();
-  const size_t nx = static_cast<size_t>(std::max(field.nx(), 0));
-  const size_t ny = static_cast<size_t>(std::max(field.ny(), 0));
-  if (field.fill().size() != nx * ny) return depths;
-  depths.assign(nx, 0.0);
-  for (size_t j = 0; j < ny; ++j) {
-    for (size_t i = 0; i < nx; ++i) {
-      depths[i] += static_cast<uint8_t>(field.fill()[j * nx + i]) / 255.0 * field.dx();
+  const size_t samples =
+      static_cast<size_t>(std::max(field.nx(), 0)) * static_cast<size_t>(std::max(field.ny(), 0));
+  return samples > 0 && field.fill().size() == samples && field.type().size() == samples;
+}
+
+}  // namespace
+
+std::vector<uint8_t> submerged_solids(const wire::MonitorFrame& frame) {
+  std::vector<uint8_t> submerged;
+  if (!field_is_whole(frame)) return submerged;
+  const auto& field = frame.field();
+  const size_t nx = static_cast<size_t>(field.nx()), ny = static_cast<size_t>(field.ny());
+  submerged.assign(nx * ny, 0);
+  for (size_t i = 0; i < nx; ++i) {
+    // Top down: a solid sample is under water when the nearest non-solid
+    // sample above it holds liquid, which carries down through a pile.
+    bool covered = false;
+    for (size_t j = ny; j-- > 0;) {
+      const size_t k = j * nx + i;
+      const auto type = static_cast<uint8_t>(field.type()[k]);
+      if (type == kGrainCode || type == kObstacleCode) {
+        submerged[k] = covered ? 1 : 0;
+      } else {
+        covered = (type == kInterfaceCode || type == kFluidCode) &&
+                  static_cast<uint8_t>(field.fill()[k]) > 0;
+      }
     }
   }
-  return depths;
+  return submerged;
+}
+
+std::vector<double> column_surface_heights(const wire::MonitorFrame& frame) {
+  std::vector<double> heights;
+  if (!field_is_whole(frame)) return heights;
+  const auto& field = frame.field();
+  const size_t nx = static_cast<size_t>(field.nx()), ny = static_cast<size_t>(field.ny());
+  const std::vector<uint8_t> submerged = submerged_solids(frame);
+  heights.assign(nx, 0.0);
+  for (size_t j = 0; j < ny; ++j) {
+    for (size_t i = 0; i < nx; ++i) {
+      const size_t k = j * nx + i;
+      const double fill = submerged[k] != 0 ? 1.0 : static_cast<uint8_t>(field.fill()[k]) / 255.0;
+      heights[i] += fill * field.dx();
+    }
+  }
+  return heights;
 }
 
 namespace {
@@ -157,6 +196,7 @@ io::RgbImage render_frame(const wire::MonitorFrame& frame, int width) {
     const size_t samples =
         static_cast<size_t>(std::max(nx, 0)) * static_cast<size_t>(std::max(ny, 0));
     if (nx > 0 && ny > 0 && field.fill().size() == samples && field.type().size() == samples) {
+      const std::vector<uint8_t> submerged = submerged_solids(frame);
       const double sample_px = field.dx() * pixels_per_metre;
       for (int py = 0; py < height; ++py) {
         const int j = static_cast<int>((height - 1 - py + 0.5) / sample_px);
@@ -178,20 +218,22 @@ io::RgbImage render_frame(const wire::MonitorFrame& frame, int width) {
               image.set_pixel(px, py, kObstacle);
               break;
             case 4:
-              image.set_pixel(px, py, kSand);
+              // The disc drawn below shows the grain; around it, the
+              // sample shows what surrounds the grain.
+              image.set_pixel(px, py, submerged[k] != 0 ? kWater : mix(kSky, kWater, fill));
               break;
             default:
               break;
           }
         }
       }
-      // The free surface at the water depth of each column, a line of 2 px.
-      const std::vector<double> depths = column_depths(frame);
-      for (size_t i = 1; i < depths.size(); ++i) {
-        if (depths[i - 1] <= 0 && depths[i] <= 0) continue;
+      // The free surface at the surface height of each column, a line of 2 px.
+      const std::vector<double> heights = column_surface_heights(frame);
+      for (size_t i = 1; i < heights.size(); ++i) {
+        if (heights[i - 1] <= 0 && heights[i] <= 0) continue;
         const double x0 = (static_cast<double>(i) - 0.5) * sample_px;
         const double x1 = (static_cast<double>(i) + 0.5) * sample_px;
-        image.draw_line(x0, to_px_y(depths[i - 1]), x1, to_px_y(depths[i]), 2.0, kSurface);
+        image.draw_line(x0, to_px_y(heights[i - 1]), x1, to_px_y(heights[i]), 2.0, kSurface);
       }
     }
   }

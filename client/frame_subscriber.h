@@ -47,14 +47,22 @@ std::string read_server_key(const std::string& key_or_file);
 // viewers' --server-key). Throws std::runtime_error on failure.
 void write_key_pair(const std::string& prefix);
 
-// Depth of water in each field column (m): the sum of its samples' fill
-// fractions times the sample size. Empty when the frame has no field.
-std::vector<double> column_depths(const wire::MonitorFrame& frame);
+// Height of the water surface above the bottom of the field in each column
+// (m): the fill fractions of its samples times the sample size, where grain
+// and obstacle samples under water (the nearest non-solid sample above them
+// holds liquid) count as full, so that a submerged grain raises the surface
+// instead of leaving a hole in it. Empty when the frame has no field.
+std::vector<double> column_surface_heights(const wire::MonitorFrame& frame);
+
+// Per field sample (row-major, x fastest): 1 where a grain or obstacle
+// sample lies under water in the sense above, else 0. Empty without a field.
+std::vector<uint8_t> submerged_solids(const wire::MonitorFrame& frame);
 
 // Side view of a frame, width pixels across (rounded to even sizes, as video
-// encoders want): sky, water shaded by fill fraction, obstacles grey, the
-// free surface as a dark line, grains as sand-coloured discs with outlines,
-// and a dashed red ruler at the initial depth h0.
+// encoders want): sky, water shaded by fill fraction (grain samples as the
+// water or sky around them), obstacles grey, the free surface as a dark line,
+// grains as sand-coloured discs with outlines, and a dashed red ruler at the
+// initial depth h0.
 io::RgbImage render_frame(const wire::MonitorFrame& frame, int width);
 
 // "12.3 s", "4 min 05 s", "1 h 02 min".

@@ -6,19 +6,16 @@
 #include <pthread.h>
 
 #include <atomic>
-#include <cmath>
-#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <deque>
-#include <mutex>
 #include <string>
 #include <thread>
 
 #include "command_line.h"
 #include "frame_subscriber.h"
 #include "web_page.h"
+#include "web_state.h"
 
 namespace {
 
@@ -75,188 +72,7 @@ Options parse(int argc, char** argv) {
   return options;
 }
 
-void append_json_string(std::string& out, const std::string& text) {
-  out += '"';
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
-}
-
-void append_json_number(std::string& out, double value) {
-  if (!std::isfinite(value)) {
-    out += "null";
-    return;
-  }
-  char text[32];
-  std::snprintf(text, sizeof text, "%.7g", value);
-  out += text;
-}
-
-std::string probes_json(const cosim::wire::MonitorFrame& f) {
-  std::string out = "{";
-  for (int i = 0; i < f.probes_size(); ++i) {
-    if (i > 0) out += ',';
-    append_json_string(out, f.probes(i).name());
-    out += ':';
-    append_json_number(out, f.probes(i).value());
-  }
-  return out + "}";
-}
-
-// What the page draws, in the page's own terms: the surface as a water depth
-// per column rather than the whole field, which keeps events small.
-std::string frame_json(const cosim::wire::MonitorFrame& f) {
-  std::string out = "{\"scene\":";
-  append_json_string(out, f.scene());
-  auto number = [&out](const char* key, double value) {
-    out += ",\"";
-    out += key;
-    out += "\":";
-    append_json_number(out, value);
-  };
-  auto flag = [&out](const char* key, bool value) {
-    out += ",\"";
-    out += key;
-    out += value ? "\":true" : "\":false";
-  };
-  number("sequence", static_cast<double>(f.sequence()));
-  number("step", static_cast<double>(f.step()));
-  number("total_steps", static_cast<double>(f.total_steps()));
-  number("t", f.t());
-  number("T", f.t_nondimensional());
-  number("wall_seconds", f.wall_seconds());
-  number("steps_per_second", f.steps_per_second());
-  number("eta_seconds", f.eta_seconds());
-  number("mass_drift", f.mass_drift());
-  number("peak_mach", f.peak_mach());
-  number("grain_kinetic_energy", f.grain_kinetic_energy());
-  number("domain_length", f.domain_length());
-  number("domain_height", f.domain_height());
-  number("h0", f.h0());
-  flag("has_fluid", f.has_fluid());
-  flag("has_grains", f.has_grains());
-  flag("final", f.final());
-  out += ",\"status\":";
-  append_json_string(out, f.status());
-  out += ",\"reason\":";
-  append_json_string(out, f.reason());
-  out += ",\"surface\":";
-  if (f.has_field()) {
-    out += "{\"dx\":";
-    append_json_number(out, f.field().dx());
-    out += ",\"depth\":[";
-    const std::vector<double> depths = cosim::client::column_depths(f);
-    for (size_t i = 0; i < depths.size(); ++i) {
-      if (i > 0) out += ',';
-      append_json_number(out, depths[i]);
-    }
-    out += "]}";
-  } else {
-    out += "null";
-  }
-  out += ",\"grains\":[";
-  const int grains = std::min({f.grain_x_size(), f.grain_y_size(), f.grain_radius_size()});
-  for (int g = 0; g < grains; ++g) {
-    if (g > 0) out += ',';
-    out += '[';
-    append_json_number(out, f.grain_x(g));
-    out += ',';
-    append_json_number(out, f.grain_y(g));
-    out += ',';
-    append_json_number(out, f.grain_radius(g));
-    out += ']';
-  }
-  out += "],\"probes\":" + probes_json(f) + "}";
-  return out;
-}
-
-// The latest frame and the probe history, shared between the subscriber
-// thread and the HTTP threads.
-class RunState {
- public:
-  void update(const cosim::wire::MonitorFrame& f) {
-    std::string json = frame_json(f);
-    {
-      std::lock_guard lock(mutex_);
-      if (f.probes_size() > 0 && (history_.empty() || history_T_.back() < f.t_nondimensional())) {
-        history_.push_back(probes_json(f));
-        history_T_.push_back(f.t_nondimensional());
-        if (history_.size() > kHistoryRows) {
-          history_.pop_front();
-          history_T_.pop_front();
-        }
-      }
-      latest_ = std::move(json);
-      ++version_;
-    }
-    changed_.notify_all();
-  }
-
-  // The initial state embedded in the page.
-  std::string initial_state() const {
-    std::lock_guard lock(mutex_);
-    std::string out =
-        "{\"frame\":" + (latest_.empty() ? std::string("null") : latest_) + ",\"history\":[";
-    for (size_t i = 0; i < history_.size(); ++i) {
-      if (i > 0) out += ',';
-      out += "{\"T\":";
-      append_json_number(out, history_T_[i]);
-      out += ",\"probes\":" + history_[i] + "}";
-    }
-    return out + "]}";
-  }
-
-  std::string latest() const {
-    std::lock_guard lock(mutex_);
-    return latest_.empty() ? "null" : latest_;
-  }
-
-  // Waits until there is a frame newer than `seen`; false on timeout or stop.
-  bool wait_newer(uint64_t& seen, std::chrono::milliseconds timeout, std::string& json) {
-    std::unique_lock lock(mutex_);
-    if (!changed_.wait_for(lock, timeout, [&] { return version_ > seen || stopping_; }) ||
-        stopping_) {
-      return false;
-    }
-    seen = version_;
-    json = latest_;
-    return true;
-  }
-
-  void stop() {
-    {
-      std::lock_guard lock(mutex_);
-      stopping_ = true;
-    }
-    changed_.notify_all();
-  }
-  bool stopping() const {
-    std::lock_guard lock(mutex_);
-    return stopping_;
-  }
-
- private:
-  static constexpr size_t kHistoryRows = 4000;
-  mutable std::mutex mutex_;
-  std::condition_variable changed_;
-  std::string latest_;
-  std::deque<std::string> history_;
-  std::deque<double> history_T_;
-  uint64_t version_ = 0;
-  bool stopping_ = false;
-};
-
-std::string page_with_state(const RunState& state) {
+std::string page_with_state(const cosim::client::WebRunState& state) {
   std::string page = cosim::client::kWebPage;
   const std::string placeholder = cosim::client::kInitialStatePlaceholder;
   const size_t at = page.find(placeholder);
@@ -279,7 +95,7 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  RunState state;
+  cosim::client::WebRunState state;
   std::atomic<bool> stop{false};
   std::thread subscriber_thread([&] {
     cosim::client::FrameSubscriber subscriber(options.endpoint, options.server_key);

@@ -2,7 +2,7 @@
 # per GoogleTest case, and one ctest test per tests/cli/*.sh script.
 #
 # Labels (docs/testing.md explains the kinds):
-# - the area (fluid, grain, common, coupling, orchestrator, cosim, monitor, cli);
+# - the area (fluid, grain, common, coupling, orchestrator, cosim, monitor, client, cli);
 # - "long" for test_*_long.cpp and *_long.sh: left out of the default run
 #   (scripts/test runs ctest -LE long); test_*_timing.cpp files run alone
 #   (RUN_SERIAL);
@@ -97,6 +97,8 @@ set(TEST_KINDS
     monitor/test_monitor_field=behaviour
     monitor/test_monitor_stream=behaviour
     monitor/test_monitor_timing=behaviour
+    # monitoring clients
+    client/test_web_state=behaviour
     # shell tests
     cli/accuracy_check=behaviour
     cli/bad_scenes=behaviour
@@ -164,6 +166,8 @@ foreach(source ${TEST_SOURCES})
     set(area_library cosim_common)
   elseif(area STREQUAL "monitor")
     set(area_library cosim_monitor cosim_in_process)
+  elseif(area STREQUAL "client")
+    set(area_library cosim_client)
   else()
     set(area_library cosim_orchestrator)
   endif()
