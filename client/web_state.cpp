@@ -117,6 +117,9 @@ std::string frame_json(const wire::MonitorFrame& f, uint64_t run) {
 }
 
 bool starts_new_run(const wire::MonitorFrame& previous, const wire::MonitorFrame& next) {
+  // The publisher repeats the final frame, same sequence, for viewers that
+  // missed it: a repeat belongs to the run it ends.
+  if (previous.final() && next.final() && next.sequence() == previous.sequence()) return false;
   // Each run numbers its frames from 1 and its steps from 0 (or from a
   // checkpoint's step), so a continuation never goes backwards in either.
   return previous.final() || next.sequence() <= previous.sequence() ||

@@ -22,7 +22,8 @@ std::string frame_json(const wire::MonitorFrame& frame, uint64_t run);
 
 // True when `next` cannot continue the run `previous` belongs to: its
 // sequence or step goes backwards, or its scene or domain differs, or
-// `previous` was the final frame.
+// `previous` was the final frame (of which repeats, same sequence, are not
+// a new run).
 bool starts_new_run(const wire::MonitorFrame& previous, const wire::MonitorFrame& next);
 
 class WebRunState {

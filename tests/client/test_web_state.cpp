@@ -100,6 +100,7 @@ TEST(WebRunState, NewRunSigns) {
   wire::MonitorFrame last = a;
   last.set_final(true);
   EXPECT_TRUE(starts_new_run(last, frame_with_grains(8, 80))) << "after the final frame";
+  EXPECT_FALSE(starts_new_run(last, last)) << "the publisher repeats the final frame";
 }
 
 }  // namespace
