@@ -36,6 +36,7 @@ set(TEST_KINDS
     fluid/test_lbm_gas_skipped=behaviour
     fluid/test_lbm_model=behaviour
     fluid/test_lbm_rest=validation
+    fluid/test_lbm_snapshot_png=behaviour
     fluid/test_lbm_standing_wave=validation
     fluid/test_lbm_standing_wave_long=validation
     fluid/test_lbm_surface_wave_fill=behaviour
@@ -78,6 +79,7 @@ set(TEST_KINDS
     common/test_io_atomic=behaviour
     common/test_io_json=behaviour
     common/test_io_png=behaviour
+    common/test_io_png_axes=behaviour
     common/test_io_vtk=behaviour
     common/test_scene_loader=behaviour
     common/test_stability_guard=behaviour

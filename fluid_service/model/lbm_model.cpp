@@ -75,7 +75,8 @@ class LbmFluidModel final : public FluidModel {
     return write_lbm_fields_vtk(*engine_, units_, path);
   }
   bool write_snapshot_png(const std::string& path) const override {
-    return write_lbm_snapshot_png(*engine_, units_, path);
+    return write_lbm_snapshot_png(*engine_, units_, grains_.discs(),
+                                  grains_.settings().hydraulic_radius_factor, path);
   }
   void sample_fields(int stride, MonitorSample& out) const override {
     sample_lbm_fields(*engine_, units_, stride, out);

@@ -75,7 +75,8 @@ class ShallowWaterModel final : public FluidModel {
     return write_shallow_water_fields_vtk(solver_, path);
   }
   bool write_snapshot_png(const std::string& path) const override {
-    return write_shallow_water_snapshot_png(solver_, h0_, domain_height_, path);
+    return write_shallow_water_snapshot_png(solver_, h0_, domain_height_,
+                                            static_cast<double>(step_count()) * dt(), path);
   }
   void sample_fields(int stride, MonitorSample& out) const override {
     sample_shallow_water_fields(solver_, domain_height_, stride, out);

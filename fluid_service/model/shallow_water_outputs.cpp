@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "io/png_axes.h"
 #include "io/png_image.h"
 #include "io/vtk.h"
 
@@ -22,7 +23,7 @@ bool write_shallow_water_fields_vtk(const ShallowWater1D& solver, const std::str
 }
 
 bool write_shallow_water_snapshot_png(const ShallowWater1D& solver, double h0, double domain_height,
-                                      const std::string& path) {
+                                      double t_seconds, const std::string& path) {
   const int n = solver.cells();
   const int width = std::clamp(n, 400, 1600);
   const double max_depth = *std::max_element(solver.depth().begin(), solver.depth().end());
@@ -41,7 +42,13 @@ bool write_shallow_water_snapshot_png(const ShallowWater1D& solver, double h0, d
   }
   const double ruler = height - h0 * pixels_per_metre;
   image.draw_line(0, ruler, width, ruler, 1.0, {200, 60, 60});
-  return image.write_png(path);
+  const double reference_time =
+      h0 > 0 && solver.gravity() > 0 ? std::sqrt(h0 / solver.gravity()) : 0.0;
+  // The vertical scale differs from the horizontal one, so the frame draws
+  // no scale bar: the axes carry the scales.
+  const io::PictureAxes axes{solver.length(), height / pixels_per_metre,
+                             io::time_caption(t_seconds, reference_time)};
+  return io::frame_picture(image, axes).write_png(path);
 }
 
 }  // namespace cosim::fluid

@@ -13,8 +13,9 @@ bool write_shallow_water_fields_vtk(const ShallowWater1D& solver, const std::str
 
 // Side view: x across, elevation up, water coloured by the Froude number
 // |u|/sqrt(g h0) on viridis from 0 to 1 (saturating above), with a ruler
-// line at h0. False on I/O error.
+// line at h0, framed by axes in physical units and the time t_seconds (and
+// T = t sqrt(g/h0)). False on I/O error.
 bool write_shallow_water_snapshot_png(const ShallowWater1D& solver, double h0, double domain_height,
-                                      const std::string& path);
+                                      double t_seconds, const std::string& path);
 
 }  // namespace cosim::fluid

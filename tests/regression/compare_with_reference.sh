@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Runs every shipped scene (short end times; spl09 to T = 0.5) through the
 # services with two builds, the reference and the current one, and checks that
-# every file they write is byte-identical: profiles, probes, snapshots,
-# ParaView fields, grain states, checkpoints, and summary.json without its
-# timings. A refactoring that changes no physics must pass it.
+# every file they write is byte-identical: profiles, probes, ParaView fields,
+# grain states, checkpoints, and summary.json without its timings; snapshot
+# PNGs only by name (their drawing is not physics). A refactoring that
+# changes no physics must pass it.
 #
 # The reference build is made once from a commit (default: the one in
 # tests/regression/reference_commit) in a git worktree under
@@ -176,7 +177,15 @@ PY
 # Compares two run folders; prints what differs.
 compare_folders() {
   local a="$1" b="$2" f
-  if ! diff -rq --exclude=summary.json --exclude='*.state' "$a" "$b"; then return 1; fi
+  # Snapshot PNGs are pictures, whose drawing changes by design (labels,
+  # axes, grain discs): only their names are compared, not their bytes.
+  if ! diff -rq --exclude=summary.json --exclude='*.state' --exclude='*.png' "$a" "$b"; then
+    return 1
+  fi
+  if [ "$(cd "$a" && find . -name '*.png' | sort)" != "$(cd "$b" && find . -name '*.png' | sort)" ]; then
+    echo "the snapshot PNGs differ in number or name"
+    return 1
+  fi
   while IFS= read -r f; do
     if [ ! -f "$b/$f" ]; then
       echo "only in $a: $f"
