@@ -421,14 +421,36 @@ def measured(rows):
     return [r for r in rows if r["status"] == "ok" and r["error"] and float(r["error"]) > 0]
 
 
+def short_labels(methods):
+    """Each method by the words that tell it from the others, and the words they share."""
+    words = [m.split() for m in methods]
+    shared = [w for w in words[0] if all(w in ws for ws in words[1:])] if len(words) > 1 else []
+    labels = [" ".join(w for w in ws if w not in shared) or "all" for ws in words]
+    return labels, " ".join(shared)
+
+
+def log_axis_labels(axis, low, high):
+    """Numbers at 1, 2, 5 times powers of ten on a log axis (also when it spans less
+    than a decade, where matplotlib's defaults crowd the minor labels)."""
+    import matplotlib.ticker as ticker
+
+    subs = (1.0, 2.0, 5.0) if high / max(low, 1e-300) < 30 else (1.0,)
+    axis.set_major_locator(ticker.LogLocator(base=10, subs=subs))
+    axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(ticker.NullFormatter())
+
+
 def chart_case(path, rows, case):
+    import textwrap
+
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7.5, 5))
+    fig, ax = plt.subplots(figsize=(7.5, 5.2))
     ok = measured(rows)
     methods = list(dict.fromkeys(r["method"] for r in rows))
+    labels, shared = short_labels(methods)
     markers = "osD^v<>phX*"
     for i, m in enumerate(methods):
         rs = sorted([r for r in ok if r["method"] == m], key=lambda r: float(r["cpu_s"]))
@@ -436,9 +458,9 @@ def chart_case(path, rows, case):
             continue
         ax.plot([float(r["cpu_s"]) for r in rs], [float(r["error"]) for r in rs],
                 marker=markers[i % len(markers)], ls="-" if len(rs) > 1 else "none",
-                color=f"C{i % 10}", lw=1, ms=5, label=m)
+                color=f"C{i % 10}", lw=1, ms=5, label=labels[i])
         for r in rs:
-            ax.annotate(r["resolution"], (float(r["cpu_s"]), float(r["error"])), fontsize=6,
+            ax.annotate(r["resolution"], (float(r["cpu_s"]), float(r["error"])), fontsize=7,
                         xytext=(3, 3), textcoords="offset points", color=f"C{i % 10}")
     front = pareto(ok)
     if front:
@@ -446,21 +468,43 @@ def chart_case(path, rows, case):
                 color="k", lw=1.6, alpha=0.5, zorder=0)
         ax.plot([float(r["cpu_s"]) for r in front], [float(r["error"]) for r in front], "o", ms=11,
                 mfc="none", mec="k", label="Pareto front")
-    for t in TARGETS:
-        ax.axhline(t, color="0.6", lw=0.6, ls=":")
-    failed = [r for r in rows if r["status"] != "ok"]
-    if failed:
-        ax.text(0.01, 0.01, "not plotted: " + "; ".join(
-            f"{r['method']} res {r['resolution']} {r['status']}" for r in failed)[:220],
-            transform=ax.transAxes, fontsize=6, va="bottom")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("CPU time of the run, s (user + system, all processes)")
-    ax.set_ylabel("relative error")
-    ax.set_title(f"Speed against accuracy: {case} (labels: resolution)")
+    if ok:
+        cpu = [float(r["cpu_s"]) for r in ok]
+        err = [float(r["error"]) for r in ok]
+        log_axis_labels(ax.xaxis, min(cpu), max(cpu))
+        log_axis_labels(ax.yaxis, min(err), max(err))
+        # The accuracy targets near the data only, so that they do not stretch the axis.
+        low, high = min(err) / 3, max(err) * 3
+        for t in TARGETS:
+            if low <= t <= high:
+                ax.axhline(t, color="0.6", lw=0.6, ls=":")
+    ax.set_xlabel("CPU time of the run (s, user + system, all processes)")
+    ax.set_ylabel("relative error (\u2013)")
+    ax.set_title(f"{case}: error against CPU time (labels: cells per reference length)", fontsize=10)
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
+    entries = len(ax.get_legend_handles_labels()[1])
+    if ok:
+        # Room above the data for the legend, which stays inside the frame.
+        lo, hi = math.log10(min(err)), math.log10(max(err))
+        span = max(hi - lo, 0.3)
+        ax.set_ylim(10 ** (lo - 0.1 * span), 10 ** (hi + (0.25 + 0.1 * ((entries + 1) // 2)) * span))
+    ax.legend(fontsize=8, loc="upper center", framealpha=0.9, ncol=2 if entries > 3 else 1,
+              title=textwrap.shorten(shared, 60) if shared else None, title_fontsize=7)
+    notes = []
+    failed = [r for r in rows if r["status"] != "ok"]
+    if failed:
+        by_status = {}
+        for r in failed:
+            by_status.setdefault((r["status"], labels[methods.index(r["method"])]), []).append(r["resolution"])
+        notes.append("not plotted: " + "; ".join(
+            f"{label} at {', '.join(res)} {status}" for (status, label), res in by_status.items()))
+    if shared and len(shared) > 60:
+        notes.append("every method: " + shared)
+    if notes:
+        fig.text(0.01, 0.01, "\n".join(textwrap.fill(n, 130) for n in notes), fontsize=7, va="bottom")
+    fig.tight_layout(rect=(0, 0.03 * (1 + sum(len(textwrap.wrap(n, 130)) for n in notes)) if notes else 0, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
