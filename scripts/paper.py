@@ -178,27 +178,77 @@ def profile_extremes(x, h, h0):
     return {"max": H[imax], "x_max": x[imax] / h0, "min": H[imin], "x_min": x[imin] / h0}
 
 
+def picture_box(img):
+    """(x0, y0, x1, y1) of the picture inside a snapshot the fluid service framed with
+    axes: the rows and columns of its one-pixel black border."""
+    dark = (img[:, :, :3].max(axis=2) < 0.2)
+    cols = [x for x in range(img.shape[1]) if dark[:, x].mean() > 0.5]
+    rows = [y for y in range(img.shape[0]) if dark[y, :].mean() > 0.5]
+    if len(cols) < 2 or len(rows) < 2:
+        return 0, 0, img.shape[1], img.shape[0]
+    return cols[0] + 1, rows[0] + 1, cols[-1], rows[-1]
+
+
 def snapshot_grid(runs, labels, times, path, title, crop=1.0):
-    """Rows of run snapshots (the PNGs the runs wrote) at the given times."""
-    fig, axes = plt.subplots(len(runs), len(times), figsize=(3.2 * len(times), 1.6 * len(runs) + 0.6), squeeze=False)
-    for r, (run, label) in enumerate(zip(runs, labels)):
+    """The PNGs the runs wrote at the given times, at their own pixel size so that
+    their axes, time stamps and scale bars read at 100 %. crop < 1 keeps that
+    fraction of the domain from the left (with the axes, time and scale bar,
+    which the snapshots draw on the left)."""
+    panels = {}
+    for r, run in enumerate(runs):
         for c, T in enumerate(times):
-            ax = axes[r][c]
-            ax.set_xticks([])
-            ax.set_yticks([])
             png = os.path.join(run, "snapshots", f"snapshot_T{fmt_T(T)}.png")
             if os.path.exists(png):
                 img = mpimg.imread(png)
-                ax.imshow(img[:, : max(1, int(img.shape[1] * crop))])
-            else:
-                ax.text(0.5, 0.5, "not written", ha="center", va="center", transform=ax.transAxes)
-            if r == 0:
-                ax.set_title(f"T = {fmt_T(T)}")
-            if c == 0:
-                ax.set_ylabel(label)
-    fig.suptitle(title)
+                if crop < 1.0:
+                    x0, _, x1, _ = picture_box(img)
+                    img = img[:, : min(img.shape[1], x0 + int((x1 - x0) * crop) + 6)]
+                panels[(r, c)] = img
+    if not panels:
+        return
+    width = max(img.shape[1] for img in panels.values())
+    height = max(img.shape[0] for img in panels.values())
+    # Times across when that fits a page-wide figure, else down.
+    across = len(times) * width <= 1800
+    nrows, ncols = (len(runs), len(times)) if across else (len(times), len(runs))
+    dpi = 100
+    title_px = 34
+    fig = plt.figure(figsize=(ncols * width / dpi, nrows * (height + title_px) / dpi + 0.5), dpi=dpi)
+    for r, label in enumerate(labels):
+        for c, T in enumerate(times):
+            row, col = (r, c) if across else (c, r)
+            ax = fig.add_subplot(nrows, ncols, row * ncols + col + 1)
+            ax.axis("off")
+            img = panels.get((r, c))
+            if img is None:
+                ax.text(0.5, 0.5, f"{label}: no snapshot at T = {fmt_T(T)}", ha="center", va="center",
+                        transform=ax.transAxes)
+                continue
+            ax.imshow(img, interpolation="nearest")
+            ax.set_title(f"{label.replace(chr(10), ', ')}: T = {fmt_T(T)}", fontsize=11, loc="left")
+    fig.suptitle(title, fontsize=13)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.5 / fig.get_figheight()))
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
+def dam_break_figures(dam_out, paper_dir):
+    """Figure 2 from a dam-break run folder: its snapshots and its front against Ritter."""
+    snapshot_grid([dam_out], ["dam break"], DAM_TIMES, os.path.join(paper_dir, "fig2_dam_break_snapshots.png"),
+                  "Dam break on a dry bed (Figure 2 analogue)")
+    probes = read_csv(os.path.join(dam_out, "probes.csv"))
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(probes["T"], probes["front_Z"], label="LBM front x/a")
+    Tr = [0, max(probes["T"])]
+    ax.plot(Tr, [1 + 2 * T for T in Tr], "k--", lw=0.8, label="Ritter (ideal): 1 + 2T")
+    for T in DAM_TIMES:
+        ax.axvline(T, color="0.8", lw=0.6)
+    ax.set_xlabel("T = t sqrt(g/a)  (\u2013)")
+    ax.set_ylabel("front position Z = x/a  (\u2013)")
+    ax.legend(loc="upper left")
+    ax.set_title("Dam-break front (thin lines: the snapshot times)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(os.path.join(paper_dir, "fig2_dam_break_front.png"), dpi=110)
     plt.close(fig)
 
 
@@ -216,22 +266,8 @@ def main():
         dam_out = os.path.join(a.out, "dam_break")
         summary, wall = run_scene(os.path.join(ROOT, "scenes", "dam_break.pbtxt"), dam_out, [], a.reuse)
         dam = {"out": dam_out, "summary": summary, "wall": wall}
-        snapshot_grid([dam_out], ["dam break"], DAM_TIMES, os.path.join(paper_dir, "fig2_dam_break_snapshots.png"),
-                      "Dam break on a dry bed (Figure 2 analogue)")
+        dam_break_figures(dam_out, paper_dir)
         probes = read_csv(os.path.join(dam_out, "probes.csv"))
-        fig, ax = plt.subplots(figsize=(5.5, 4))
-        ax.plot(probes["T"], probes["front_Z"], label="LBM front x/a")
-        Tr = [0, max(probes["T"])]
-        ax.plot(Tr, [1 + 2 * T for T in Tr], "k--", lw=0.8, label="Ritter (ideal): 1 + 2T")
-        for T in DAM_TIMES:
-            ax.axvline(T, color="0.8", lw=0.6)
-        ax.set_xlabel("T = t sqrt(g/a)")
-        ax.set_ylabel("front position Z = x/a")
-        ax.legend()
-        ax.set_title("Dam-break front")
-        fig.tight_layout()
-        fig.savefig(os.path.join(paper_dir, "fig2_dam_break_front.png"), dpi=110)
-        plt.close(fig)
         dam["front"] = []
         for T in [0.5, 0.88, 1, 1.57, 2, 2.5, 3]:
             i = min(range(len(probes["T"])), key=lambda k: abs(probes["T"][k] - T))

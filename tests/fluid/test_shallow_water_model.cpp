@@ -213,8 +213,11 @@ TEST(ShallowWaterModel, WritesFieldsAndSnapshot) {
   png_image image{};
   image.version = PNG_IMAGE_VERSION;
   ASSERT_TRUE(png_image_begin_read_from_file(&image, png_path.c_str())) << image.message;
-  EXPECT_EQ(image.width, 400u);  // 300 cells, at least 400 pixels wide
-  EXPECT_GE(image.height, 200u);
+  // 300 cells drawn at least 400 pixels wide and 200 high, inside the frame
+  // of axes and time stamp.
+  EXPECT_GT(image.width, 400u);
+  EXPECT_LT(image.width, 600u);
+  EXPECT_GT(image.height, 200u);
   png_image_free(&image);
 
   EXPECT_FALSE(model->write_fields((folder / "missing" / "x.vti").string()));
