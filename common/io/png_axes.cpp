@@ -76,7 +76,7 @@ Layout lay_out(const RgbImage& picture, const PictureAxes& axes) {
   const double height_u = axes.height_m * l.unit.per_metre;
   // About one tick per 60 px (text scale 1) across; the same step up the
   // side when it gives at least three intervals there.
-  const int across = std::clamp(picture.width() / (60 * s), 2, 12);
+  const int across = std::clamp(picture.width() / (60 * s), 2, 20);
   l.x_step = round_step_up(width_u / across);
   l.y_step = height_u / l.x_step >= 3
                  ? l.x_step
@@ -131,8 +131,8 @@ RgbImage frame_picture(const RgbImage& picture, const PictureAxes& axes) {
   }
   const std::string x_title = std::string("x (") + l.unit.name + ")";
   const std::string y_title = std::string("y (") + l.unit.name + ")";
-  draw_text(out, l.left + (w - text_width(x_title, s)) / 2, l.top + h + tick + gap + line + 6 * s,
-            x_title, s, kInk);
+  // At the left end, like the caption, so that a crop keeps it.
+  draw_text(out, l.left, l.top + h + tick + gap + line + 6 * s, x_title, s, kInk);
   draw_text_upwards(out, 4 * s, l.top + (h + text_width(y_title, s)) / 2, y_title, s, kInk);
 
   draw_text(out, l.left, 4 * s, axes.caption, s, kInk);

@@ -1,8 +1,8 @@
 // Axes around a picture of a 2D domain, for snapshots a reader can measure:
 // x and y in mm, cm or m with ticks and numbers, axis titles, a caption line
 // (the time stamp) and a scale bar, drawn with the bitmap font of png_text.h.
-// The caption and the scale bar sit at the top left, so that a figure that
-// keeps only the left part of a snapshot keeps them too.
+// The caption, the scale bar and the x axis title sit at the left, so that a
+// figure that keeps only the left part of a snapshot keeps them too.
 #pragma once
 
 #include <string>
