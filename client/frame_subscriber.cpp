@@ -24,6 +24,9 @@ FrameSubscriber::FrameSubscriber(const std::string& endpoint, const std::string&
   }
   // Only the newest frame matters to a viewer that fell behind.
   socket_.set(zmq::sockopt::rcvhwm, 4);
+  // A frame is at most a few megabytes (a down-sampled field, the grains):
+  // a publisher announcing more is dropped before its bytes are buffered.
+  socket_.set(zmq::sockopt::maxmsgsize, kMaxFrameBytes);
   socket_.set(zmq::sockopt::linger, 0);
   socket_.set(zmq::sockopt::subscribe, "");
   socket_.connect(endpoint);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 namespace cosim::client {
 
 inline constexpr const char* kDefaultEndpoint = "tcp://127.0.0.1:5570";
+inline constexpr int64_t kMaxFrameBytes = int64_t{64} << 20;
 
 class FrameSubscriber {
  public:

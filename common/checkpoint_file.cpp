@@ -5,6 +5,8 @@
 #include <google/protobuf/wire_format_lite.h>
 #include <zlib.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -71,6 +73,38 @@ void require_checksum_field(const pb::Message& message) {
 }
 
 }  // namespace
+
+std::string checkpoint_folder(const std::string& run_folder, int64_t step) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%s%010lld", kCheckpointStepPrefix,
+                static_cast<long long>(step));
+  return (std::filesystem::path(run_folder) / kCheckpointsFolder / name).string();
+}
+
+std::string service_state_path(const std::string& checkpoint_folder, const std::string& role) {
+  return (std::filesystem::path(checkpoint_folder) / (role + ".state")).string();
+}
+
+std::string service_state_path_to_write(const std::string& run_folder, const std::string& role,
+                                        int64_t step) {
+  if (step < 1) throw RunFailure("checkpoint of step " + std::to_string(step) + " requested");
+  const std::string folder = checkpoint_folder(run_folder, step);
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw RunFailure(folder + ": cannot create the checkpoint folder: " + ec.message());
+  return service_state_path(folder, role);
+}
+
+std::string service_state_path_to_read(const std::string& run_folder, const std::string& role,
+                                       int64_t step) {
+  if (step < 1) throw BadInput("restore of step " + std::to_string(step) + " requested");
+  const std::string path = service_state_path(checkpoint_folder(run_folder, step), role);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw BadInput(path + ": no " + role + " checkpoint file there");
+  }
+  return path;
+}
 
 std::string sealed_bytes(const pb::Message& message) {
   require_checksum_field(message);

@@ -16,6 +16,24 @@ class Message;
 
 namespace cosim {
 
+inline constexpr const char* kCheckpointsFolder = "checkpoints";
+inline constexpr const char* kCheckpointStepPrefix = "step_";
+
+// <run>/checkpoints/step_<step, 10 digits>
+std::string checkpoint_folder(const std::string& run_folder, int64_t step);
+// <folder>/<role>.state
+std::string service_state_path(const std::string& checkpoint_folder, const std::string& role);
+
+// The file a service saves its state after `step` into, derived from its own
+// run folder (requests name no paths), with its folder created. Throws
+// RunFailure for a step below 1 or a folder that cannot be made.
+std::string service_state_path_to_write(const std::string& run_folder, const std::string& role,
+                                        int64_t step);
+// The file a service restores the state after `step` from. Throws BadInput
+// unless it is a regular file (a device or a FIFO would never end or block).
+std::string service_state_path_to_read(const std::string& run_folder, const std::string& role,
+                                       int64_t step);
+
 // A checkpoint message's bytes (its checksum field unset) followed by that
 // field holding the CRC-32 of the bytes before it; empty if it cannot be
 // encoded.

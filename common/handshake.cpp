@@ -25,8 +25,10 @@ std::string hello_mismatch(const wire::Hello& hello, const std::string& digest,
            ", this side speaks " + std::to_string(wire::PROTOCOL_CURRENT);
   }
   if (hello.scene_digest() != digest) {
-    return "scene digest mismatch: peer runs scene " + hello.scene_digest() + ", this side " +
-           digest + " (start both with the same scene file and --set overrides)";
+    // Neither digest is named: the message goes back to a peer that has not
+    // shown it belongs to this run.
+    return "scene digest mismatch: the peer runs another scene (start both with the same scene "
+           "file and --set overrides)";
   }
   if (!hello.engine().empty() && hello.engine() != engine) {
     return "engine mismatch: peer expects '" + hello.engine() + "', this side runs '" + engine +

@@ -20,6 +20,8 @@
 #include "lockstep.h"
 #include "monitor_publisher.h"
 #include "remote_participant.h"
+#include "request_deadline.h"
+#include "request_gate.h"
 #include "run_folder.h"
 #include "scene_loader.h"
 #include "stability_guard.h"
@@ -36,12 +38,15 @@ constexpr const char* kUsage = R"(usage:
                         [--monitor E] [--monitor-remote] [--monitor-key FILE] [--resume DIR]
                         [--allow-unstable]
   orchestrator services SCENE [--set path=value]... [--accuracy 1%|3%|10%]
+  orchestrator run-folder SCENE [--out DIR] [--resume DIR] [--set path=value]...
   orchestrator accuracy-overrides SCENE --accuracy 1%|3%|10% [--set path=value]...
 
 check     validates a scene and prints the derived lattice, DEM and memory figures
           (with --accuracy, first the choice and why).
 run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
 services  prints the services the scene needs, one a line: fluid, grain.
+run-folder
+          prints the folder `run` writes into (the launcher gives it to the services).
 accuracy-overrides
           prints the --set assignments --accuracy chooses, one a line (the launcher
           passes them to the services); the choice and why go to stderr.
@@ -160,9 +165,9 @@ CommandLine parse_command_line(int argc, char** argv) {
   }
   if (cl.command.empty()) throw cosim::BadInput("no command given (see --help)");
   if (cl.command != "check" && cl.command != "run" && cl.command != "services" &&
-      cl.command != "accuracy-overrides") {
+      cl.command != "run-folder" && cl.command != "accuracy-overrides") {
     throw cosim::BadInput("unknown command '" + cl.command +
-                          "' (choose check, run, services or accuracy-overrides)");
+                          "' (choose check, run, services, run-folder or accuracy-overrides)");
   }
   if (cl.command == "accuracy-overrides" && cl.accuracy.empty()) {
     throw cosim::BadInput("accuracy-overrides: give --accuracy 1%, 3% or 10%");
@@ -236,12 +241,20 @@ void print_check(const cosim::LoadedScene& loaded) {
 cosim::Participants make_remote_participants(const cosim::LoadedScene& loaded,
                                              const CommandLine& cl) {
   cosim::Participants participants;
-  auto remote = [](const std::string& role, const std::string& endpoint) {
+  // The launcher's session token: every request carries it, and the services
+  // serve no other peer.
+  const std::string session_token = cosim::transport::take_session_token_from_environment();
+  auto remote = [&](const char* role, const std::string& endpoint) {
     if (endpoint.empty()) {
-      throw cosim::BadInput("run: the scene needs the " + role + " service: give --" + role +
-                            "-endpoint (scripts/cosim starts the services) or --in-process");
+      throw cosim::BadInput(std::string("run: the scene needs the ") + role + " service: give --" +
+                            role + "-endpoint (scripts/cosim starts the services) or --in-process");
     }
-    return std::make_unique<cosim::transport::RemoteParticipant>(role, endpoint);
+    cosim::transport::Liveness liveness;
+    const auto deadlines = cosim::transport::request_deadlines(loaded, role);
+    liveness.step_reply_deadline = deadlines.step;
+    liveness.other_reply_deadline = deadlines.other;
+    return std::make_unique<cosim::transport::RemoteParticipant>(role, endpoint, liveness,
+                                                                 session_token);
   };
   if (loaded.scene.has_fluid()) participants.fluid = remote("fluid", cl.fluid_endpoint);
   if (loaded.scene.has_grains()) participants.grain = remote("grain", cl.grain_endpoint);
@@ -299,6 +312,14 @@ int main(int argc, char** argv) {
     const cosim::LoadedScene loaded = load_with_choice(
         cl.scene, overrides, accuracy, &warnings,
         cl.allow_unstable ? cosim::GuardPolicy::kWarn : cosim::GuardPolicy::kRefuse);
+    const std::string run_folder =
+        !cl.resume.empty()
+            ? cl.resume
+            : (cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out);
+    if (cl.command == "run-folder") {
+      std::printf("%s\n", run_folder.c_str());
+      return cosim::kExitDone;
+    }
     if (cl.command == "services") {
       // For the launcher, which runs the scene next: the warnings come then.
       if (loaded.scene.has_fluid()) std::printf("fluid\n");
@@ -312,10 +333,7 @@ int main(int argc, char** argv) {
       return cosim::kExitDone;
     }
     cosim::RunOptions options;
-    options.output_folder =
-        !cl.resume.empty()
-            ? cl.resume
-            : (cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out);
+    options.output_folder = run_folder;
     options.resume = !cl.resume.empty();
     options.show_progress = !cl.quiet;
     // A stop signal ends a remote run as a failure, with summary.json written;

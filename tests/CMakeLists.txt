@@ -94,6 +94,7 @@ set(TEST_KINDS
     orchestrator/test_hostile_messages=behaviour
     orchestrator/test_lockstep=behaviour
     cosim/test_service_process=behaviour
+    cosim/test_untrusted_peers=behaviour
     monitor/test_monitor_field=behaviour
     monitor/test_monitor_stream=behaviour
     monitor/test_monitor_timing=behaviour

@@ -1,5 +1,6 @@
 #include "frame.h"
 
+#include <cstring>
 #include <limits>
 
 namespace cosim::transport {
@@ -18,8 +19,10 @@ uint32_t get_u32(const unsigned char* in) {
 
 }  // namespace
 
-void encode_frame(const google::protobuf::MessageLite& message, zmq::message_t& frame) {
-  const size_t payload = message.ByteSizeLong();
+void encode_frame(const google::protobuf::MessageLite& message, zmq::message_t& frame,
+                  std::string_view extra_payload) {
+  const size_t size = message.ByteSizeLong();
+  const size_t payload = size + extra_payload.size();
   if (payload > std::numeric_limits<uint32_t>::max()) {
     throw std::length_error("message of " + std::to_string(payload) + " bytes is too large");
   }
@@ -28,6 +31,9 @@ void encode_frame(const google::protobuf::MessageLite& message, zmq::message_t& 
   put_u32(bytes, kFrameMagic);
   put_u32(bytes + 4, static_cast<uint32_t>(payload));
   message.SerializeWithCachedSizesToArray(bytes + kFrameHeaderBytes);
+  if (!extra_payload.empty()) {
+    std::memcpy(bytes + kFrameHeaderBytes + size, extra_payload.data(), extra_payload.size());
+  }
 }
 
 std::string decode_frame(const void* data, size_t size, google::protobuf::MessageLite& message) {

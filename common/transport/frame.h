@@ -17,10 +17,20 @@ namespace cosim::transport {
 
 inline constexpr size_t kFrameHeaderBytes = 8;
 inline constexpr uint32_t kFrameMagic = 0x6d736f63;  // "cosm", little-endian
+// The largest message either side accepts from its peer (the ZeroMQ limit
+// on each socket that receives one): well above the largest step reply or
+// monitoring field, so that a peer announcing more is refused before its
+// bytes are buffered.
+inline constexpr int64_t kMaxMessageBytes = int64_t{256} << 20;
+// Heartbeats (8 bytes) and subscriptions (a topic) are tiny; CURVE's
+// handshake commands, a few hundred bytes, pass the same limit.
+inline constexpr int64_t kMaxSmallMessageBytes = 4096;
 
 // Serializes `message` into `frame` (its storage is replaced, the object is
-// reused).
-void encode_frame(const google::protobuf::MessageLite& message, zmq::message_t& frame);
+// reused), followed by `extra_payload`: bytes of further fields of the same
+// message type, which protobuf merges into it on parsing.
+void encode_frame(const google::protobuf::MessageLite& message, zmq::message_t& frame,
+                  std::string_view extra_payload = {});
 
 // Parses a frame into `message`; returns an empty string on success, else why
 // the frame was refused.

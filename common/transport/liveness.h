@@ -18,6 +18,13 @@ struct Liveness {
   std::chrono::milliseconds heartbeat_timeout{1500};
   // How long a client waits for a service that has not come up yet.
   std::chrono::milliseconds startup_timeout{10000};
+  // How long a reply may take once its request is sent, however alive the
+  // heartbeat (a wedged main thread, a reply libzmq dropped): a step, and
+  // any other request (a handshake that builds a sample, a checkpoint, the
+  // final outputs). Zero: no limit. The orchestrator derives them from the
+  // scene (request_deadline.h).
+  std::chrono::milliseconds step_reply_deadline{0};
+  std::chrono::milliseconds other_reply_deadline{0};
   // How often wait loops wake to check the clock and the stop flag.
   std::chrono::milliseconds poll_interval{50};
 };

@@ -13,15 +13,21 @@
 #include "bad_input.h"
 #include "endpoint.h"
 #include "frame.h"
+#include "request_gate.h"
 #include "stop_signal.h"
 
 namespace cosim::transport {
 
 namespace {
 
+// `max_message_bytes` is set before bind: libzmq copies a socket's options
+// into its listener when it binds, so a limit set later never applies to the
+// connections that listener accepts.
 zmq::socket_t bound_socket(zmq::context_t& context, zmq::socket_type type,
-                           const std::string& endpoint, const std::string& role) {
+                           const std::string& endpoint, const std::string& role,
+                           int64_t max_message_bytes) {
   zmq::socket_t socket(context, type);
+  socket.set(zmq::sockopt::maxmsgsize, max_message_bytes);
   try {
     socket.bind(endpoint);
   } catch (const zmq::error_t& e) {
@@ -36,7 +42,9 @@ class HeartbeatPublisher {
  public:
   HeartbeatPublisher(zmq::context_t& context, const std::string& endpoint,
                      std::chrono::milliseconds interval, const std::string& role)
-      : socket_(bound_socket(context, zmq::socket_type::pub, endpoint, role)), interval_(interval) {
+      : socket_(
+            bound_socket(context, zmq::socket_type::pub, endpoint, role, kMaxSmallMessageBytes)),
+        interval_(interval) {
     socket_.set(zmq::sockopt::linger, 0);
     thread_ = std::thread([this] { publish(); });
   }
@@ -99,12 +107,11 @@ class IpcFileRemover {
 ServeEnd serve_loop(const CoreBuilder& build_core, const std::string& requests_endpoint,
                     const std::string& beats_endpoint, const ServeOptions& options) {
   zmq::context_t context(1);
-  zmq::socket_t socket =
-      bound_socket(context, zmq::socket_type::rep, requests_endpoint, options.role);
+  zmq::socket_t socket = bound_socket(context, zmq::socket_type::rep, requests_endpoint,
+                                      options.role, options.max_request_bytes);
   // Long enough for the last reply (to Finish) to leave before the process
   // ends; a peer that has gone cannot hold the exit up for longer.
   socket.set(zmq::sockopt::linger, 1000);
-  socket.set(zmq::sockopt::maxmsgsize, options.max_request_bytes);
   HeartbeatPublisher heartbeat(context, beats_endpoint, options.liveness.heartbeat_interval,
                                options.role);
   // Built only now, with the heartbeat running: building a grain sample can
@@ -112,10 +119,9 @@ ServeEnd serve_loop(const CoreBuilder& build_core, const std::string& requests_e
   // hears. Requests that arrive meanwhile wait in the socket.
   ServiceCore& core = build_core();
 
+  RequestGate gate(core, options.role, options.session_token);
   zmq::message_t incoming;
   zmq::message_t outgoing;
-  wire::Request request;
-  wire::Reply reply;
   zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0}};
   while (!stop_requested()) {
     try {
@@ -137,15 +143,12 @@ ServeEnd serve_loop(const CoreBuilder& build_core, const std::string& requests_e
     }
     bool finish = false;
     if (multipart) {
+      wire::Reply reply;
       reject(reply, options.role, "multipart messages are not part of the protocol");
-    } else if (const std::string why = decode_frame(incoming.data(), incoming.size(), request);
-               !why.empty()) {
-      reject(reply, options.role, why);
+      encode_frame(reply, outgoing);
     } else {
-      finish = request.has_finish();
-      core.handle(request, reply);
+      finish = gate.answer(incoming.data(), incoming.size(), outgoing);
     }
-    encode_frame(reply, outgoing);
     socket.send(outgoing, zmq::send_flags::none);
     if (finish) return ServeEnd::kFinished;
   }

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "frame.h"
 #include "liveness.h"
 #include "service_core.h"
 
@@ -15,8 +16,10 @@ struct ServeOptions {
   Liveness liveness;
   // Largest request accepted, so that garbage announcing a huge size cannot
   // exhaust memory.
-  int64_t max_request_bytes = int64_t{256} << 20;
+  int64_t max_request_bytes = kMaxMessageBytes;
   bool handle_stop_signals = true;  // SIGTERM and SIGINT stop serving
+  // Non-empty: every request must carry it (RequestGate).
+  std::string session_token;
 };
 
 enum class ServeEnd {
@@ -25,8 +28,9 @@ enum class ServeEnd {
 };
 
 // Binds `endpoint` (and its heartbeat endpoint), then answers requests until
-// a Finish or a stop signal. Frames that are not well-formed Requests get a
-// non-fatal Error reply and the service keeps serving. Throws BadInput for a
+// a Finish of the bound session or a stop signal. Frames that are not
+// well-formed Requests, or that RequestGate refuses, get a non-fatal Error
+// reply and the service keeps serving. Throws BadInput for a
 // malformed endpoint and RunFailure when it cannot bind.
 ServeEnd serve(ServiceCore& core, const std::string& endpoint, const ServeOptions& options = {});
 

@@ -5,6 +5,7 @@
 
 #include "bad_input.h"
 #include "endpoint.h"
+#include "request_gate.h"
 #include "serve.h"
 #include "stop_signal.h"
 
@@ -20,6 +21,7 @@ struct ServiceCommandLine {
   bool help = false;
   std::string scene;
   std::string endpoint;
+  std::string run_folder;
   std::vector<std::string> overrides;
   bool stop_with_parent = false;
   bool allow_unstable = false;
@@ -27,7 +29,7 @@ struct ServiceCommandLine {
 
 void print_usage(const std::string& program) {
   std::printf(
-      "usage: %s --scene FILE [--set path=value]... --endpoint ENDPOINT\n"
+      "usage: %s --scene FILE [--set path=value]... --endpoint ENDPOINT --run-folder DIR\n"
       "\n"
       "Serves one side of a co-simulation to the orchestrator; scripts/cosim starts it.\n"
       "\n"
@@ -38,12 +40,15 @@ void print_usage(const std::string& program) {
       "--endpoint ENDPOINT   where to listen: ipc://PATH, or tcp://HOST:PORT (HOST is the bind\n"
       "                      address; tcp://:PORT binds %s). The heartbeat goes to\n"
       "                      ipc://PATH.heartbeat or to PORT+1.\n"
+      "--run-folder DIR      where this service writes its outputs and checkpoints (the\n"
+      "                      orchestrator's run folder; requests name no paths)\n"
       "--stop-with-parent    stop (as on SIGTERM) when the parent process ends\n"
       "--allow-unstable      as the orchestrator's: the stability guard only warns\n"
       "\n"
-      "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT.\n"
+      "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT. With %s set in its\n"
+      "environment, it serves only requests that carry that session token.\n"
       "Exit codes: 0 done, 2 bad input, 3 failure.\n",
-      program.c_str(), kDefaultBindAddress);
+      program.c_str(), kDefaultBindAddress, kSessionTokenVariable);
 }
 
 ServiceCommandLine parse(int argc, char** argv) {
@@ -68,6 +73,8 @@ ServiceCommandLine parse(int argc, char** argv) {
       cl.overrides.push_back("grains.engine=" + value("--grain-engine"));
     } else if (a == "--endpoint") {
       cl.endpoint = value("--endpoint");
+    } else if (a == "--run-folder") {
+      cl.run_folder = value("--run-folder");
     } else if (a == "--stop-with-parent") {
       cl.stop_with_parent = true;
     } else if (a == "--allow-unstable") {
@@ -79,6 +86,7 @@ ServiceCommandLine parse(int argc, char** argv) {
   if (cl.scene.empty()) throw BadInput("no scene given (--scene FILE)");
   if (cl.endpoint.empty()) throw BadInput("no endpoint given (--endpoint ENDPOINT)");
   check_endpoint(cl.endpoint);
+  if (cl.run_folder.empty()) throw BadInput("no run folder given (--run-folder DIR)");
   return cl;
 }
 
@@ -101,13 +109,13 @@ int service_main(int argc, char** argv, const std::string& role, const CoreFacto
     const LoadedScene loaded =
         load_scene(cl.scene, cl.overrides, &warnings,
                    cl.allow_unstable ? GuardPolicy::kWarn : GuardPolicy::kRefuse);
-    // The orchestrator's Hello names the run folder before anything is written.
     std::unique_ptr<ServiceCore> core;
     ServeOptions options;
     options.role = role;
+    options.session_token = take_session_token_from_environment();
     serve(
         [&]() -> ServiceCore& {
-          core = make_core(loaded, ".");
+          core = make_core(loaded, cl.run_folder);
           return *core;
         },
         cl.endpoint, options);

@@ -1,5 +1,6 @@
 // What every service executable does, so that each main.cpp stays a thin
-// adapter: parse `--scene FILE [--set path=value]... --endpoint ENDPOINT`,
+// adapter: parse `--scene FILE [--set path=value]... --endpoint ENDPOINT
+// --run-folder DIR`,
 // load the scene, build the service's core, serve it until Finish or a stop
 // signal. Exit codes: 0 done, 2 bad input, 3 failure.
 #pragma once

@@ -33,7 +33,6 @@ void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
           reply.mutable_error()->set_message("fluid service: " + mismatch);
           return;
         }
-        if (!request.hello().run_folder().empty()) folder_ = request.hello().run_folder();
         auto* hello = reply.mutable_hello();
         hello->set_protocol_version(wire::PROTOCOL_CURRENT);
         hello->set_scene_digest(digest_);
@@ -67,6 +66,10 @@ void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
         reply.mutable_error()->set_message("fluid service: empty request");
         return;
     }
+  } catch (const RequestRejected& e) {
+    // The engine has not acted on it: the service goes on.
+    reply.Clear();
+    reply.mutable_error()->set_message(std::string("fluid service: request rejected: ") + e.what());
   } catch (const std::exception& e) {
     failed_ = true;
     reply.Clear();
@@ -78,18 +81,19 @@ void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
 void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& reply) {
   if (failed_) throw RunFailure("the fluid model failed earlier");
   if (request.step() != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
-    throw RunFailure("step " + std::to_string(request.step()) + " requested after step " +
-                     std::to_string(step_));
+    throw RequestRejected("step " + std::to_string(request.step()) + " requested after step " +
+                          std::to_string(step_));
   }
+  check_output_label(request.outputs().profile_label(), "outputs.profile_label");
+  check_output_label(request.outputs().snapshot_label(), "outputs.snapshot_label");
   const auto start = std::chrono::steady_clock::now();
-  stepped_ = true;
   const auto& map = request.bodies();
   const bool coupled = map.id_size() > 0;
   if (coupled) {
     const int n = map.id_size();
     if (map.x_size() != n || map.y_size() != n || map.vx_size() != n || map.vy_size() != n ||
         map.omega_size() != n || map.radius_size() != n) {
-      throw RunFailure("the boundary map's fields have different lengths");
+      throw RequestRejected("the boundary map's fields have different lengths");
     }
     bodies_.resize(static_cast<size_t>(n));
     for (int k = 0; k < n; ++k) {
@@ -99,16 +103,18 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
                           std::isfinite(body.vx) && std::isfinite(body.vy) &&
                           std::isfinite(body.omega) && std::isfinite(body.radius);
       if (!finite || !(body.radius > 0)) {
-        throw RunFailure("the state of grain " + std::to_string(map.id(k)) + " at step " +
-                         std::to_string(request.step()) +
-                         " is not finite or has no positive radius: the grains went unstable "
-                         "or the message is corrupt");
+        throw RequestRejected("the state of grain " + std::to_string(map.id(k)) + " at step " +
+                              std::to_string(request.step()) +
+                              " is not finite or has no positive radius: the grains went unstable "
+                              "or the message is corrupt");
       }
       bodies_[static_cast<size_t>(k)] = body;
     }
     // Step 0 places the grains; later steps move them before the fluid steps.
+    stepped_ = true;
     model_->set_bodies(bodies_);
   }
+  stepped_ = true;
   if (request.step() > 0) {
     model_->step();
     step_ = request.step();
@@ -196,18 +202,33 @@ void FluidServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
 
 void FluidServiceCore::checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply) {
   if (failed_) throw RunFailure("the fluid model failed earlier: no checkpoint");
+  if (request.step() != step_) {
+    throw RequestRejected("checkpoint of step " + std::to_string(request.step()) +
+                          " requested after step " + std::to_string(step_));
+  }
   wire::ServiceState state = service_state_header("fluid", digest_, engine_, step_, request.step());
   state.set_engine_state(model_->save_state());
   state.set_initial_mass(model_->diagnostics().initial_mass);
   save_series(series_.get(), state);
-  reply.set_bytes(write_service_state(request.path(), state));
+  reply.set_bytes(
+      write_service_state(service_state_path_to_write(folder_, "fluid", request.step()), state));
   reply.set_step(step_);
 }
 
+wire::ServiceState FluidServiceCore::read_own_state(int64_t step) const {
+  // A file that is not a state of this run is the request's fault: the model
+  // is untouched.
+  try {
+    return read_service_state(service_state_path_to_read(folder_, "fluid", step), "fluid", digest_,
+                              engine_, step);
+  } catch (const BadInput& e) {
+    throw RequestRejected(e.what());
+  }
+}
+
 void FluidServiceCore::restore(const wire::Restore& request, wire::RestoreReply& reply) {
-  if (stepped_) throw RunFailure("restore requested after the run started");
-  const wire::ServiceState state =
-      read_service_state(request.path(), "fluid", digest_, engine_, request.step());
+  if (stepped_) throw RequestRejected("restore requested after the run started");
+  const wire::ServiceState state = read_own_state(request.step());
   model_->restore_state(state.engine_state());
   step_ = state.step();
   series_ = restore_series((fs::path(folder_) / "fluid.pvd").string(), state);

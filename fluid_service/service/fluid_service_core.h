@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint.pb.h"
 #include "fluid_model.h"
 #include "io/vtk.h"
 #include "scene_loader.h"
@@ -27,9 +28,11 @@ class FluidServiceCore : public ServiceCore {
   void step(const wire::StepRequest& request, wire::StepReply& reply);
   void write_outputs(const wire::OutputRequest& outputs, wire::StepReply& reply);
   // Saves the model, step, initial mass and field series after step_ into
-  // request.path(); restore() reads them back before the first step.
+  // <run>/checkpoints/step_<step>/fluid.state; restore() reads them back
+  // before the first step.
   void checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply);
   void restore(const wire::Restore& request, wire::RestoreReply& reply);
+  wire::ServiceState read_own_state(int64_t step) const;
 
   scene::Scene scene_;
   std::string digest_;
@@ -38,7 +41,7 @@ class FluidServiceCore : public ServiceCore {
   std::unique_ptr<fluid::FluidModel> model_;
   std::unique_ptr<io::PvdSeries> series_;
   std::vector<fluid::ProbeColumn> columns_;
-  fluid::MonitorSample sample_;  // reused between monitoring frames
+  fluid::MonitorSample sample_;           // reused between monitoring frames
   std::vector<fluid::SolidBody> bodies_;  // reused every coupled step
   std::vector<fluid::BodyLoad> loads_;
   int64_t step_ = 0;

@@ -63,7 +63,6 @@ void GrainServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
           reply.mutable_error()->set_message("grain service: " + mismatch);
           return;
         }
-        if (!request.hello().run_folder().empty()) folder_ = request.hello().run_folder();
         auto* hello = reply.mutable_hello();
         hello->set_protocol_version(wire::PROTOCOL_CURRENT);
         hello->set_scene_digest(digest_);
@@ -92,6 +91,10 @@ void GrainServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
         reply.mutable_error()->set_message("grain service: empty request");
         return;
     }
+  } catch (const RequestRejected& e) {
+    // The engine has not acted on it: the service goes on.
+    reply.Clear();
+    reply.mutable_error()->set_message(std::string("grain service: request rejected: ") + e.what());
   } catch (const std::exception& e) {
     failed_ = true;
     reply.Clear();
@@ -103,19 +106,20 @@ void GrainServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
 void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& reply) {
   if (failed_) throw RunFailure("the grain engine failed earlier");
   if (request.step() != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
-    throw RunFailure("step " + std::to_string(request.step()) + " requested after step " +
-                     std::to_string(step_));
+    throw RequestRejected("step " + std::to_string(request.step()) + " requested after step " +
+                          std::to_string(step_));
   }
+  check_output_label(request.outputs().profile_label(), "outputs.profile_label");
+  check_output_label(request.outputs().snapshot_label(), "outputs.snapshot_label");
   const auto start = std::chrono::steady_clock::now();
-  stepped_ = true;
   if (request.step() > 0) {
     const auto& loads = request.loads();
     if (loads.id_size() > 0) {
       const size_t n = setup_.engine->body_count();
       if (static_cast<size_t>(loads.id_size()) != n || loads.fx_size() != loads.id_size() ||
           loads.fy_size() != loads.id_size() || loads.torque_size() != loads.id_size()) {
-        throw RunFailure("the loads name " + std::to_string(loads.id_size()) + " bodies, the " +
-                         "engine has " + std::to_string(n));
+        throw RequestRejected("the loads name " + std::to_string(loads.id_size()) +
+                              " bodies, the " + "engine has " + std::to_string(n));
       }
       // A non-finite load would carry a grain to a non-finite position, which
       // the contact search cannot place in a cell: refuse it here, named.
@@ -126,10 +130,11 @@ void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
         } parts[] = {{"fx", loads.fx(k)}, {"fy", loads.fy(k)}, {"torque", loads.torque(k)}};
         for (const auto& part : parts) {
           if (!std::isfinite(part.value)) {
-            throw RunFailure("the hydrodynamic load on grain " + std::to_string(loads.id(k)) +
-                             " is not finite (" + part.name + " = " + std::to_string(part.value) +
-                             ") at step " + std::to_string(request.step()) +
-                             ": the fluid went unstable or the message is corrupt");
+            throw RequestRejected("the hydrodynamic load on grain " + std::to_string(loads.id(k)) +
+                                  " is not finite (" + part.name + " = " +
+                                  std::to_string(part.value) + ") at step " +
+                                  std::to_string(request.step()) +
+                                  ": the fluid went unstable or the message is corrupt");
           }
         }
       }
@@ -138,6 +143,7 @@ void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
       load_torque_.assign(loads.torque().begin(), loads.torque().end());
       setup_.engine->set_external_loads(load_x_, load_y_, load_torque_);
     }
+    stepped_ = true;
     // The gate opens at the start of the first step that begins at or after
     // the release time (integer steps: no time is accumulated).
     const double step_start = static_cast<double>(request.step() - 1) * dt_;
@@ -154,6 +160,7 @@ void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
       }
     }
   }
+  stepped_ = true;
   // Dry scenes send bodies only when a monitoring frame is due (the stride is
   // the orchestrator's "frame due" signal; grains need no field).
   if (wet_ || request.outputs().monitor_field_stride() > 0)
@@ -293,6 +300,10 @@ void GrainServiceCore::finish(wire::FinishReply& reply) {
 
 void GrainServiceCore::checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply) {
   if (failed_) throw RunFailure("the grain engine failed earlier: no checkpoint");
+  if (request.step() != step_) {
+    throw RequestRejected("checkpoint of step " + std::to_string(request.step()) +
+                          " requested after step " + std::to_string(step_));
+  }
   wire::ServiceState state =
       service_state_header("grain", digest_, setup_.engine_name, step_, request.step());
   state.set_engine_state(setup_.engine->save_state());
@@ -300,14 +311,25 @@ void GrainServiceCore::checkpoint(const wire::Checkpoint& request, wire::Checkpo
   state.mutable_front_times()->Add(front_times_.begin(), front_times_.end());
   state.mutable_fronts()->Add(fronts_.begin(), fronts_.end());
   save_series(series_.get(), state);
-  reply.set_bytes(write_service_state(request.path(), state));
+  reply.set_bytes(
+      write_service_state(service_state_path_to_write(folder_, "grain", request.step()), state));
   reply.set_step(step_);
 }
 
+wire::ServiceState GrainServiceCore::read_own_state(int64_t step) const {
+  // A file that is not a state of this run is the request's fault: the
+  // engine is untouched.
+  try {
+    return read_service_state(service_state_path_to_read(folder_, "grain", step), "grain", digest_,
+                              setup_.engine_name, step);
+  } catch (const BadInput& e) {
+    throw RequestRejected(e.what());
+  }
+}
+
 void GrainServiceCore::restore(const wire::Restore& request, wire::RestoreReply& reply) {
-  if (stepped_) throw RunFailure("restore requested after the run started");
-  const wire::ServiceState state =
-      read_service_state(request.path(), "grain", digest_, setup_.engine_name, request.step());
+  if (stepped_) throw RequestRejected("restore requested after the run started");
+  const wire::ServiceState state = read_own_state(request.step());
   // The engine's walls must match the saved ones before its state goes in.
   if (state.gate_released()) grain::release_gate(setup_);
   setup_.engine->restore_state(state.engine_state());

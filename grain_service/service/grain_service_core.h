@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint.pb.h"
 #include "grain_scene.h"
 #include "io/vtk.h"
 #include "scene_loader.h"
@@ -30,11 +31,13 @@ class GrainServiceCore : public ServiceCore {
   void write_outputs(const wire::OutputRequest& outputs, wire::StepReply& reply);
   void finish(wire::FinishReply& reply);
   // Saves the engine, step, gate, front history and frame series after step_
-  // into request.path(); restore() reads them back before the first step.
+  // into <run>/checkpoints/step_<step>/grain.state; restore() reads them
+  // back before the first step.
   // The DEM restores bit for bit; Box2D loses its contact cache
   // (docs/checkpoints.md).
   void checkpoint(const wire::Checkpoint& request, wire::CheckpointReply& reply);
   void restore(const wire::Restore& request, wire::RestoreReply& reply);
+  wire::ServiceState read_own_state(int64_t step) const;
   double kinetic_energy() const;
 
   scene::Scene scene_;

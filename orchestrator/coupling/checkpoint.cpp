@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kStepPrefix = "step_";
+constexpr const char* kStepPrefix = kCheckpointStepPrefix;
 
 // Checkpoint folders by step, ascending; names that are not step_<digits> are ignored.
 std::vector<std::pair<int64_t, fs::path>> checkpoint_folders(const std::string& run_folder) {
@@ -72,21 +72,9 @@ CheckpointSchedule make_checkpoint_schedule(const scene::Scene& scene, double dt
   return schedule;
 }
 
-std::string checkpoint_folder(const std::string& run_folder, int64_t step) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%s%010lld", kStepPrefix, static_cast<long long>(step));
-  return (fs::path(run_folder) / kCheckpointsFolder / name).string();
-}
-
-std::string service_state_path(const std::string& checkpoint_folder, const std::string& role) {
-  return (fs::path(checkpoint_folder) / (role + ".state")).string();
-}
-
-void save_participant_state(coupling::Participant& participant, int64_t step,
-                            const std::string& path) {
+void save_participant_state(coupling::Participant& participant, int64_t step) {
   wire::Request request;
   request.mutable_checkpoint()->set_step(step);
-  request.mutable_checkpoint()->set_path(path);
   wire::Reply reply;
   participant.exchange(request, reply);
   if (reply.has_error()) {
@@ -100,11 +88,9 @@ void save_participant_state(coupling::Participant& participant, int64_t step,
   }
 }
 
-void restore_participant_state(coupling::Participant& participant, int64_t step,
-                               const std::string& path) {
+void restore_participant_state(coupling::Participant& participant, int64_t step) {
   wire::Request request;
   request.mutable_restore()->set_step(step);
-  request.mutable_restore()->set_path(path);
   wire::Reply reply;
   participant.exchange(request, reply);
   if (reply.has_error()) {

@@ -17,12 +17,12 @@
 #include <string>
 
 #include "checkpoint.pb.h"
+#include "checkpoint_file.h"
 #include "participant.h"
 #include "scene.pb.h"
 
 namespace cosim {
 
-inline constexpr const char* kCheckpointsFolder = "checkpoints";
 inline constexpr const char* kOrchestratorStateFile = "orchestrator.state";
 inline constexpr int kKeptCheckpoints = 2;
 
@@ -40,19 +40,13 @@ struct CheckpointSchedule {
 CheckpointSchedule make_checkpoint_schedule(const scene::Scene& scene, double dt,
                                             int64_t total_steps);
 
-// <run>/checkpoints/step_<step, 10 digits>
-std::string checkpoint_folder(const std::string& run_folder, int64_t step);
-// <folder>/<role>.state
-std::string service_state_path(const std::string& checkpoint_folder, const std::string& role);
-
-// Asks the participant to save its state after `step` into path. Throws
-// RunFailure if it cannot.
-void save_participant_state(coupling::Participant& participant, int64_t step,
-                            const std::string& path);
-// Asks the participant to restore the state saved after `step` at path.
-// Throws BadInput if it refuses (another scene, a damaged file).
-void restore_participant_state(coupling::Participant& participant, int64_t step,
-                               const std::string& path);
+// Asks the participant to save its state after `step` (into
+// service_state_path(checkpoint_folder(its run folder, step), role)).
+// Throws RunFailure if it cannot.
+void save_participant_state(coupling::Participant& participant, int64_t step);
+// Asks the participant to restore the state it saved after `step`. Throws
+// BadInput if it refuses (another scene, a damaged file).
+void restore_participant_state(coupling::Participant& participant, int64_t step);
 
 // Writes orchestrator.state into the checkpoint folder (completing it), then
 // removes all but the last kKeptCheckpoints complete checkpoints and any

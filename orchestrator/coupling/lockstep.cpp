@@ -110,7 +110,6 @@ void LockstepRun::handshake(coupling::Participant& participant, const std::strin
   hello->set_protocol_version(wire::PROTOCOL_CURRENT);
   hello->set_scene_digest(scene_digest(scene_));
   hello->set_engine(engine);
-  hello->set_run_folder(options_.output_folder);
   wire::Reply reply;
   participant.exchange(request, reply);
   if (reply.has_error()) {
@@ -212,7 +211,7 @@ void LockstepRun::save_checkpoint(int64_t step, double wall) {
   state.set_dt(dt_);
   for (auto* participant : {participants_.fluid.get(), participants_.grain.get()}) {
     if (participant == nullptr) continue;
-    save_participant_state(*participant, step, service_state_path(folder, participant->name()));
+    save_participant_state(*participant, step);
     state.add_services(participant->name());
   }
   state.set_probe_bytes(probes_->bytes());
@@ -242,8 +241,7 @@ int64_t LockstepRun::resume_from(const ResumePoint& point) {
   }
   for (auto* participant : {participants_.fluid.get(), participants_.grain.get()}) {
     if (participant == nullptr) continue;
-    restore_participant_state(*participant, state.step(),
-                              service_state_path(point.folder, participant->name()));
+    restore_participant_state(*participant, state.step());
   }
   const std::string path = (fs::path(options_.output_folder) / "probes.csv").string();
   truncate_probe_file(path, state.probe_bytes());

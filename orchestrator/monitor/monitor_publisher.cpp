@@ -85,6 +85,9 @@ MonitorPublisher::MonitorPublisher(const LoadedScene& loaded, PublisherOptions o
   socket_.set(zmq::sockopt::sndhwm, kSendHighWaterMark);
   socket_.set(zmq::sockopt::sndbuf, options_.socket_send_buffer_bytes);
   socket_.set(zmq::sockopt::linger, static_cast<int>(options_.linger.count()));
+  // Subscribers only send subscriptions: a few bytes. Set before bind, where
+  // it takes effect.
+  socket_.set(zmq::sockopt::maxmsgsize, kMaxSubscriptionBytes);
   if (!options_.curve_secret_key.empty()) {
     socket_.set(zmq::sockopt::curve_server, true);
     socket_.set(zmq::sockopt::curve_secretkey, options_.curve_secret_key);

@@ -31,6 +31,9 @@ inline constexpr const char* kDefaultMonitorEndpoint = "tcp://127.0.0.1:5570";
 inline constexpr double kDefaultFrameRateHz = 5;
 // Frames queued per subscriber before ZeroMQ drops newer ones for it.
 inline constexpr int kSendHighWaterMark = 4;
+// Subscribers send subscriptions, a few bytes (CURVE handshakes a few
+// hundred): larger messages drop the connection.
+inline constexpr int64_t kMaxSubscriptionBytes = 4096;
 // The final frame is sent this many more times, this far apart (see send_loop).
 inline constexpr int kFinalFrameRepeats = 3;
 inline constexpr std::chrono::milliseconds kFinalFrameRepeatInterval{100};

@@ -22,7 +22,7 @@ std::string seconds_text(std::chrono::milliseconds duration) {
 }  // namespace
 
 RemoteParticipant::RemoteParticipant(std::string name, const std::string& endpoint,
-                                     Liveness liveness)
+                                     Liveness liveness, const std::string& session_token)
     : name_(std::move(name)),
       endpoint_(connect_endpoint(endpoint)),
       liveness_(liveness),
@@ -36,9 +36,18 @@ RemoteParticipant::RemoteParticipant(std::string name, const std::string& endpoi
   // steps.
   heartbeats_.set(zmq::sockopt::conflate, 1);
   heartbeats_.set(zmq::sockopt::subscribe, "");
+  // Before connect, where the limits take effect: a peer that announces a
+  // larger message is disconnected before its bytes are buffered.
+  requests_.set(zmq::sockopt::maxmsgsize, kMaxMessageBytes);
+  heartbeats_.set(zmq::sockopt::maxmsgsize, kMaxSmallMessageBytes);
   requests_.connect(endpoint_);
   heartbeats_.connect(heartbeat_endpoint(endpoint_));
   connected_at_ = Clock::now();
+  if (!session_token.empty()) {
+    wire::Request stamp;
+    stamp.set_session(session_token);
+    session_field_ = stamp.SerializeAsString();
+  }
 }
 
 RemoteParticipant::~RemoteParticipant() {
@@ -64,7 +73,9 @@ std::string RemoteParticipant::who() const {
 void RemoteParticipant::send(const wire::Request& request) {
   if (in_flight_) throw RunFailure(who() + ": a request was sent before the last reply arrived");
   if (lost_) throw RunFailure(who() + " was lost earlier");
-  encode_frame(request, outgoing_);
+  // Serialized messages concatenate as a merge: the token field appended to
+  // the request's bytes saves copying a large request to stamp it.
+  encode_frame(request, outgoing_, session_field_);
   try {
     // REQ queues the frame until the connection is up, so this does not
     // block on a service that is still starting.
@@ -77,6 +88,8 @@ void RemoteParticipant::send(const wire::Request& request) {
   }
   in_flight_ = true;
   finishing_ = request.has_finish();
+  sent_at_ = Clock::now();
+  deadline_ = request.has_step() ? liveness_.step_reply_deadline : liveness_.other_reply_deadline;
 }
 
 void RemoteParticipant::drain_heartbeats() {
@@ -132,6 +145,15 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
     }
     if (now > deadline) {
       why = who() + " did not answer in time";
+      return false;
+    }
+    // Only once the service was heard: before that, the startup timeout
+    // applies.
+    if (heard_ && deadline_.count() > 0 && now - sent_at_ > deadline_) {
+      lost_ = true;
+      why = who() + " did not reply within " + seconds_text(deadline_) +
+            " although its heartbeat lives: it is wedged (an engine step far longer than the "
+            "scene predicts) or its reply was lost";
       return false;
     }
   }

@@ -18,8 +18,10 @@ namespace cosim::transport {
 class RemoteParticipant : public coupling::Participant {
  public:
   // `name` is the role ("fluid" or "grain"); throws BadInput for a malformed
-  // endpoint.
-  RemoteParticipant(std::string name, const std::string& endpoint, Liveness liveness = {});
+  // endpoint. A non-empty session token goes with every request (the
+  // service refuses requests without its run's token).
+  RemoteParticipant(std::string name, const std::string& endpoint, Liveness liveness = {},
+                    const std::string& session_token = "");
   // Asks a service that accepted the handshake and waits for work to finish
   // (after another one was lost, say), so that it exits cleanly; a lost one,
   // or one that refused the handshake, is left to the launcher.
@@ -31,7 +33,8 @@ class RemoteParticipant : public coupling::Participant {
   const std::string& endpoint() const { return endpoint_; }
   void send(const wire::Request& request) override;
   // Throws RunFailure naming the service when it falls silent, when it never
-  // came up, when its reply is garbled, or when a stop signal arrives.
+  // came up, when its reply is garbled or late (the Liveness deadlines), or
+  // when a stop signal arrives.
   void receive(wire::Reply& reply) override;
 
  private:
@@ -48,6 +51,9 @@ class RemoteParticipant : public coupling::Participant {
   zmq::context_t context_;
   zmq::socket_t requests_;
   zmq::socket_t heartbeats_;
+  std::string session_field_;              // the session token as a serialized Request field
+  std::chrono::milliseconds deadline_{0};  // of the request in flight
+  std::chrono::steady_clock::time_point sent_at_;
   zmq::message_t outgoing_;
   zmq::message_t incoming_;
   zmq::message_t beat_;

@@ -9,7 +9,8 @@ source "$(dirname "$0")/cosim_common.bash"
 endpoint="ipc://$work/fluid"
 mkdir "$work/service_cwd"
 (cd "$work/service_cwd" && exec "$fluid_service" --scene "$scene" "${short_run[@]}" \
-  --set fluid.resolution.mach=0.09 --endpoint "$endpoint" 2>"$work/service.err") &
+  --set fluid.resolution.mach=0.09 --endpoint "$endpoint" --run-folder . \
+  2>"$work/service.err") &
 service=$!
 started_pids+=("$service")
 code=0
@@ -41,7 +42,7 @@ code=0
   fail "bad endpoint: code $code, $(cat "$work/bad.err")"
 code=0
 "$fluid_service" --scene "$root/tests/bad_scenes/unknown_field.pbtxt" --endpoint "$endpoint" \
-  2>"$work/bad.err" || code=$?
+  --run-folder "$work/bad_run" 2>"$work/bad.err" || code=$?
 [ "$code" -eq 2 ] && grep -q "$(head -n 1 "$root/tests/bad_scenes/unknown_field.expect")" \
   "$work/bad.err" || fail "bad scene: code $code, $(cat "$work/bad.err")"
 pass "bad endpoint and bad scene refused with exit 2"

@@ -15,7 +15,7 @@ lose_service() {
   else
     endpoint="tcp://127.0.0.1:$((30000 + RANDOM % 20000))"
   fi
-  "$fluid_service" --scene "$scene" "${long_run[@]}" --endpoint "$endpoint" &
+  "$fluid_service" --scene "$scene" "${long_run[@]}" --endpoint "$endpoint" --run-folder "$out" &
   local service=$!
   started_pids+=("$service")
   "$orchestrator" run "$scene" "${long_run[@]}" --fluid-endpoint "$endpoint" --quiet \

@@ -199,9 +199,6 @@ cosim::wire::Request hello_request(uint32_t version, const std::string& digest,
   hello->set_protocol_version(version);
   hello->set_scene_digest(digest);
   hello->set_engine(engine);
-  hello->set_run_folder(
-      (fs::temp_directory_path() / ("cosim-test-run-" + std::to_string(getpid()))).string());
-  // (ServiceProcess creates and removes that folder.)
   return request;
 }
 
@@ -216,8 +213,8 @@ class ServiceProcess : public testing::TestWithParam<ServiceCase> {
   }
   ~ServiceProcess() override { fs::remove_all(run_folder()); }
 
-  // Where the Hello tells the service to write (the grain service writes its
-  // final state at Finish).
+  // Where the service is told to write on its command line (the grain
+  // service writes its final state at Finish).
   static fs::path run_folder() {
     return fs::temp_directory_path() / ("cosim-test-run-" + std::to_string(getpid()));
   }
@@ -227,8 +224,9 @@ class ServiceProcess : public testing::TestWithParam<ServiceCase> {
   }
 
   std::unique_ptr<ChildProcess> start_service() {
-    std::vector<std::string> args = {case_.executable(), "--scene", case_.scene, "--endpoint",
-                                     endpoint_};
+    std::vector<std::string> args = {case_.executable(),   "--scene", case_.scene,
+                                     "--endpoint",         endpoint_, "--run-folder",
+                                     run_folder().string()};
     for (const auto& o : case_.overrides) {
       args.push_back("--set");
       args.push_back(o);
@@ -318,9 +316,10 @@ TEST_P(ServiceProcess, RefusesAnotherSceneDigestClearly) {
   RawClient client(endpoint_);
   const cosim::wire::Reply reply = client.exchange(hello(1, "0123456789abcdef"));
   ASSERT_TRUE(reply.has_error());
-  EXPECT_NE(reply.error().message().find("scene digest mismatch: peer runs scene 0123456789abcdef"),
-            std::string::npos)
-      << reply.error().message();
+  const std::string message = reply.error().message();
+  EXPECT_NE(message.find("scene digest mismatch"), std::string::npos) << message;
+  // The digest that guards the handshake is not told to a peer that got it wrong.
+  EXPECT_EQ(message.find(digest_), std::string::npos) << message;
 }
 
 TEST_P(ServiceProcess, FinishEndsTheServiceWithExitCodeZero) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "bad_input.h"
 #include "checkpoint.h"
@@ -229,16 +230,20 @@ void expect_state_round_trip(const cosim::LoadedScene& loaded, int64_t steps,
     core.handle(request, reply);
     ASSERT_TRUE(reply.has_step()) << reply.DebugString();
   }
-  auto save = [&](Core& c, const fs::path& path) {
+  // Each core derives its file from its run folder; the first save is kept
+  // aside before the restored core saves over it.
+  const fs::path saved =
+      cosim::service_state_path(cosim::checkpoint_folder(folder.string(), steps),
+                                std::is_same_v<Core, cosim::GrainServiceCore> ? "grain" : "fluid");
+  auto save = [&](Core& c, const fs::path& copy) {
     request.mutable_checkpoint()->set_step(steps);
-    request.mutable_checkpoint()->set_path(path.string());
     c.handle(request, reply);
     ASSERT_TRUE(reply.has_checkpoint()) << reply.DebugString();
+    fs::copy_file(saved, copy, fs::copy_options::overwrite_existing);
   };
   save(core, folder / "first.state");
   Core restored(loaded, folder.string());
   request.mutable_restore()->set_step(steps);
-  request.mutable_restore()->set_path((folder / "first.state").string());
   restored.handle(request, reply);
   ASSERT_TRUE(reply.has_restore()) << reply.DebugString();
   save(restored, folder / "second.state");
@@ -308,7 +313,8 @@ TEST(Checkpoint, ResumingWithAnotherSceneIsBadInput) {
     run(loaded, folder, true);
     FAIL() << "resumed a damaged checkpoint";
   } catch (const cosim::BadInput& e) {
-    EXPECT_NE(std::string(e.what()).find("grain.state: the grain checkpoint is damaged"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("grain.state: the grain checkpoint is damaged"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_EQ(read(folder / "probes.csv"), probes);

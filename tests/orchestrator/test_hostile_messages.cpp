@@ -1,6 +1,7 @@
-// Non-finite numbers from the wire: a service refuses them with a fatal
-// error naming the grain and the quantity (the orchestrator reports it with
-// exit code 3), instead of feeding them to its engine. A NaN load once
+// Non-finite numbers from the wire: a service refuses them with an error
+// naming the grain and the quantity (the orchestrator reports it with exit
+// code 3), instead of feeding them to its engine. The error is not fatal:
+// the engine never saw the numbers, so the service goes on serving. A NaN load once
 // crashed the DEM with SIGSEGV in its contact search.
 #include <gtest/gtest.h>
 
@@ -56,7 +57,7 @@ TEST(HostileMessages, ANonFiniteLoadIsRefusedByTheGrainServiceNamingTheGrain) {
   }
   const auto reply = send(core, request);
   ASSERT_TRUE(reply.has_error());
-  EXPECT_TRUE(reply.error().fatal());
+  EXPECT_FALSE(reply.error().fatal());
   const std::string message = reply.error().message();
   EXPECT_NE(message.find("grain 102"), std::string::npos) << message;
   EXPECT_NE(message.find("fy = nan"), std::string::npos) << message;
@@ -80,6 +81,6 @@ TEST(HostileMessages, ANonFiniteGrainStateIsRefusedByTheFluidServiceNamingTheGra
   bodies->add_radius(0.001);
   const auto reply = send(core, request);
   ASSERT_TRUE(reply.has_error());
-  EXPECT_TRUE(reply.error().fatal());
+  EXPECT_FALSE(reply.error().fatal());
   EXPECT_NE(reply.error().message().find("grain 7"), std::string::npos) << reply.error().message();
 }

@@ -1,0 +1,332 @@
+// The wire trusts no peer: what a service and the orchestrator do with
+// messages above the size limit, with requests from a peer outside the run,
+// with a rejected request, and with a service that stops answering while its
+// heartbeat lives.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <zmq.hpp>
+
+#include "bad_input.h"
+#include "checkpoint_file.h"
+#include "fluid_service_core.h"
+#include "frame.h"
+#include "grain_service_core.h"
+#include "remote_participant.h"
+#include "request_gate.h"
+#include "scene_loader.h"
+#include "serve.h"
+#include "service_core.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+const std::string kScenes = std::string(COSIM_SOURCE_DIR) + "/scenes/";
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+cosim::wire::Reply send(cosim::ServiceCore& core, const cosim::wire::Request& request) {
+  cosim::wire::Reply reply;
+  core.handle(request, reply);
+  return reply;
+}
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder =
+      fs::temp_directory_path() / ("cosim-untrusted-" + std::to_string(getpid()) + "-" + name);
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+std::string ipc_endpoint(const std::string& tag) {
+  static int counter = 0;
+  return "ipc:///tmp/cosim-untrusted-" + std::to_string(getpid()) + "-" + tag + "-" +
+         std::to_string(++counter);
+}
+
+// Answers every request in kind and counts the steps it was given.
+class CountingCore : public cosim::ServiceCore {
+ public:
+  void handle(const cosim::wire::Request& request, cosim::wire::Reply& reply) override {
+    reply.Clear();
+    if (request.has_hello()) {
+      reply.mutable_hello()->set_protocol_version(cosim::wire::PROTOCOL_CURRENT);
+      reply.mutable_hello()->set_role("fluid");
+    } else if (request.has_step()) {
+      ++steps;
+      std::this_thread::sleep_for(step_time);
+      reply.mutable_step()->set_step(request.step().step());
+    } else if (request.has_finish()) {
+      reply.mutable_finish();
+    } else {
+      reply.mutable_error()->set_message("unexpected request");
+    }
+  }
+  int steps = 0;
+  std::chrono::milliseconds step_time{0};
+};
+
+// serve() on its own thread until a Finish arrives.
+class ServedInThread {
+ public:
+  ServedInThread(cosim::ServiceCore& core, const std::string& endpoint,
+                 cosim::transport::ServeOptions options) {
+    options.handle_stop_signals = false;
+    thread_ = std::thread([&core, endpoint, options] {
+      try {
+        cosim::transport::serve(core, endpoint, options);
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "serve: " << e.what();
+      }
+    });
+  }
+  ~ServedInThread() { thread_.join(); }
+  ServedInThread(const ServedInThread&) = delete;
+  ServedInThread& operator=(const ServedInThread&) = delete;
+
+ private:
+  std::thread thread_;
+};
+
+// A bare REQ socket sending whatever bytes a test likes.
+class RawClient {
+ public:
+  explicit RawClient(const std::string& endpoint) : socket_(context_, zmq::socket_type::req) {
+    socket_.set(zmq::sockopt::linger, 0);
+    socket_.connect(endpoint);
+  }
+  // The reply, or nothing within `timeout`.
+  std::optional<cosim::wire::Reply> exchange_bytes(const std::string& bytes,
+                                                   std::chrono::milliseconds timeout) {
+    socket_.send(zmq::buffer(bytes), zmq::send_flags::none);
+    zmq::pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::poll(items, 1, timeout);
+    zmq::message_t message;
+    if (!socket_.recv(message, zmq::recv_flags::dontwait)) return std::nullopt;
+    cosim::wire::Reply reply;
+    EXPECT_EQ(cosim::transport::decode_frame(message.data(), message.size(), reply), "");
+    return reply;
+  }
+  std::optional<cosim::wire::Reply> exchange(
+      const cosim::wire::Request& request,
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
+    zmq::message_t frame;
+    cosim::transport::encode_frame(request, frame);
+    return exchange_bytes(frame.to_string(), timeout);
+  }
+
+ private:
+  zmq::context_t context_{1};
+  zmq::socket_t socket_;
+};
+
+cosim::wire::Request hello_request(const std::string& session = "") {
+  cosim::wire::Request request;
+  request.set_session(session);
+  request.mutable_hello()->set_protocol_version(cosim::wire::PROTOCOL_CURRENT);
+  return request;
+}
+
+cosim::wire::Request step_request(int64_t step, const std::string& session = "") {
+  cosim::wire::Request request;
+  request.set_session(session);
+  request.mutable_step()->set_step(step);
+  return request;
+}
+
+cosim::wire::Request finish_request(const std::string& session = "") {
+  cosim::wire::Request request;
+  request.set_session(session);
+  request.mutable_finish();
+  return request;
+}
+
+}  // namespace
+
+// libzmq applies ZMQ_MAXMSGSIZE to the connections of a listener only if it
+// was set before bind; set after, a 300 MB message was accepted whole.
+TEST(UntrustedPeers, AMessageAboveTheSizeLimitIsRefusedAndTheServiceKeepsServing) {
+  const std::string endpoint = ipc_endpoint("size");
+  CountingCore core;
+  cosim::transport::ServeOptions options;
+  options.role = "fluid";
+  options.max_request_bytes = 1 << 20;
+  ServedInThread served(core, endpoint, options);
+  RawClient flooder(endpoint);
+  const auto flood = flooder.exchange_bytes(std::string(2 << 20, 'x'), std::chrono::seconds(2));
+  EXPECT_FALSE(flood.has_value()) << "a 2 MiB message passed a limit of 1 MiB: "
+                                  << flood->ShortDebugString();
+  RawClient peer(endpoint);
+  const auto reply = peer.exchange(hello_request());
+  ASSERT_TRUE(reply.has_value()) << "the service stopped serving after the oversized message";
+  EXPECT_TRUE(reply->has_hello()) << reply->ShortDebugString();
+  EXPECT_TRUE(peer.exchange(finish_request()).has_value());
+}
+
+// The launcher's token binds the service to its orchestrator: a peer
+// without it can neither greet, step nor end the run, and the run goes on.
+TEST(UntrustedPeers, OnlyTheSessionsOrchestratorIsServed) {
+  const std::string endpoint = ipc_endpoint("session");
+  const std::string token = "0123456789abcdef0123456789abcdef";
+  CountingCore core;
+  cosim::transport::ServeOptions options;
+  options.role = "fluid";
+  options.session_token = token;
+  ServedInThread served(core, endpoint, options);
+  RawClient stranger(endpoint);
+  RawClient orchestrator(endpoint);
+  auto expect_refused = [&](const std::optional<cosim::wire::Reply>& reply, const char* what) {
+    ASSERT_TRUE(reply.has_value()) << what << ": no reply";
+    ASSERT_TRUE(reply->has_error()) << what << ": " << reply->ShortDebugString();
+    EXPECT_FALSE(reply->error().fatal()) << what;
+    EXPECT_NE(reply->error().message().find("request rejected"), std::string::npos) << what;
+    EXPECT_EQ(reply->error().message().find(token), std::string::npos) << "the token was echoed";
+  };
+  expect_refused(stranger.exchange(hello_request()), "a Hello without the token");
+  expect_refused(stranger.exchange(hello_request("wrong")), "a Hello with another token");
+  const auto greeting = orchestrator.exchange(hello_request(token));
+  ASSERT_TRUE(greeting && greeting->has_hello()) << greeting->ShortDebugString();
+  expect_refused(stranger.exchange(step_request(1)), "a stray Step");
+  expect_refused(stranger.exchange(finish_request()), "a stray Finish");
+  expect_refused(orchestrator.exchange(hello_request(token)), "a second handshake");
+  EXPECT_EQ(core.steps, 0) << "a refused request reached the core";
+  const auto step = orchestrator.exchange(step_request(1, token));
+  ASSERT_TRUE(step && step->has_step()) << step->ShortDebugString();
+  EXPECT_EQ(core.steps, 1);
+  const auto finish = orchestrator.exchange(finish_request(token));
+  EXPECT_TRUE(finish && finish->has_finish());
+}
+
+// Without a token (a service started by hand), the first handshake still
+// binds the session, and nothing but a Hello comes before it.
+TEST(UntrustedPeers, WithoutATokenTheFirstHandshakeBindsTheSession) {
+  CountingCore core;
+  cosim::transport::RequestGate gate(core, "fluid", "");
+  bool finished = true;
+  auto exchange = [&](const cosim::wire::Request& request) {
+    zmq::message_t frame;
+    cosim::transport::encode_frame(request, frame);
+    const std::string bytes = gate.answer(frame.to_string(), &finished);
+    cosim::wire::Reply reply;
+    EXPECT_EQ(cosim::transport::decode_frame(bytes.data(), bytes.size(), reply), "");
+    return reply;
+  };
+  EXPECT_TRUE(exchange(step_request(1)).has_error());
+  EXPECT_TRUE(exchange(finish_request()).has_error());
+  EXPECT_FALSE(finished) << "a Finish before the handshake ended the service";
+  EXPECT_TRUE(exchange(hello_request()).has_hello());
+  EXPECT_TRUE(exchange(hello_request()).has_error()) << "a second handshake was accepted";
+  EXPECT_TRUE(exchange(step_request(1)).has_step());
+  EXPECT_EQ(core.steps, 1);
+  EXPECT_TRUE(exchange(finish_request()).has_finish());
+  EXPECT_TRUE(finished);
+}
+
+// A request the core refuses (out of order, a label that is a path) leaves
+// it serving: "failed earlier" belongs to real engine failures only.
+TEST(UntrustedPeers, ARejectedRequestDoesNotPoisonTheService) {
+  const auto loaded = cosim::load_scene(
+      kScenes + "dam_break.pbtxt", {"run.end.T=0.3", "fluid.resolution.cells_per_reference=20"});
+  const fs::path folder = fresh_folder("poison");
+  cosim::FluidServiceCore core(loaded, folder.string());
+  ASSERT_TRUE(send(core, step_request(0)).has_step());
+  const auto out_of_order = send(core, step_request(5));
+  ASSERT_TRUE(out_of_order.has_error());
+  EXPECT_FALSE(out_of_order.error().fatal()) << out_of_order.error().message();
+  auto escape = step_request(1);
+  escape.mutable_step()->mutable_outputs()->set_profile_label("../../escaped");
+  const auto refused = send(core, escape);
+  ASSERT_TRUE(refused.has_error());
+  EXPECT_FALSE(refused.error().fatal()) << refused.error().message();
+  EXPECT_NE(refused.error().message().find("outputs.profile_label"), std::string::npos)
+      << refused.error().message();
+  EXPECT_FALSE(fs::exists(folder.parent_path() / "escaped.csv"));
+  const auto good = send(core, step_request(1));
+  ASSERT_TRUE(good.has_step()) << good.ShortDebugString();
+  EXPECT_EQ(good.step().step(), 1);
+  fs::remove_all(folder);
+}
+
+// Checkpoints go where the service's own run folder says; a restore from
+// something that is not a regular file (a FIFO would block for ever) is
+// refused without harm.
+TEST(UntrustedPeers, CheckpointsGoToTheServicesOwnRunFolder) {
+  const auto loaded = cosim::load_scene(
+      kScenes + "dry_collapse.pbtxt", {"run.end.seconds=0.02", "grains.sample.column_height=0.005",
+                                       "grains.sample.column_width=0.005", "grains.gate_x=0.005"});
+  const fs::path folder = fresh_folder("checkpoint");
+  cosim::GrainServiceCore core(loaded, folder.string());
+  ASSERT_TRUE(send(core, step_request(0)).has_step());
+  ASSERT_TRUE(send(core, step_request(1)).has_step());
+  cosim::wire::Request save;
+  save.mutable_checkpoint()->set_step(1);
+  const auto saved = send(core, save);
+  ASSERT_TRUE(saved.has_checkpoint()) << saved.ShortDebugString();
+  EXPECT_TRUE(fs::is_regular_file(
+      cosim::service_state_path(cosim::checkpoint_folder(folder.string(), 1), "grain")));
+
+  cosim::GrainServiceCore fresh(loaded, folder.string());
+  const std::string fifo =
+      cosim::service_state_path(cosim::checkpoint_folder(folder.string(), 2), "grain");
+  fs::create_directories(fs::path(fifo).parent_path());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  cosim::wire::Request restore;
+  restore.mutable_restore()->set_step(2);
+  const auto start = Clock::now();
+  const auto refused = send(fresh, restore);
+  EXPECT_LT(seconds_since(start), 1.0);
+  ASSERT_TRUE(refused.has_error());
+  EXPECT_FALSE(refused.error().fatal()) << refused.error().message();
+  restore.mutable_restore()->set_step(1);
+  const auto restored = send(fresh, restore);
+  EXPECT_TRUE(restored.has_restore()) << restored.ShortDebugString();
+  fs::remove_all(folder);
+}
+
+// A service whose main thread is stuck while its heartbeat lives is named
+// once the reply deadline passes, instead of being waited for for ever.
+TEST(UntrustedPeers, AWedgedServiceIsNamedAtTheReplyDeadline) {
+  const std::string endpoint = ipc_endpoint("wedged");
+  CountingCore core;
+  core.step_time = std::chrono::milliseconds(4000);
+  cosim::transport::ServeOptions options;
+  options.role = "fluid";
+  ServedInThread served(core, endpoint, options);
+  cosim::transport::Liveness liveness;
+  liveness.step_reply_deadline = std::chrono::milliseconds(800);
+  {
+    cosim::transport::RemoteParticipant fluid("fluid", endpoint, liveness);
+    cosim::wire::Reply reply;
+    fluid.exchange(hello_request(), reply);
+    ASSERT_TRUE(reply.has_hello());
+    const auto start = Clock::now();
+    try {
+      fluid.exchange(step_request(1), reply);
+      ADD_FAILURE() << "a wedged service was waited for until it answered";
+    } catch (const cosim::RunFailure& e) {
+      const double named = seconds_since(start);
+      EXPECT_GE(named, 0.75);
+      EXPECT_LT(named, 2.0);
+      EXPECT_NE(std::string(e.what()).find("did not reply within 0.8 s although its heartbeat "
+                                           "lives"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // The service ends with a Finish once its step is over.
+  RawClient closer(endpoint);
+  EXPECT_TRUE(closer.exchange(finish_request()).has_value());
+}
