@@ -1,8 +1,10 @@
-// How the two ends of a connection tell a busy peer from a lost one. A service
-// publishes a heartbeat from its own thread while the process lives, so a long
+// How the two ends of a connection tell a busy peer from a lost one. While it
+// awaits a reply, the orchestrator pings the service's heartbeat endpoint;
+// the service answers from its own thread while the process lives, so a long
 // engine step is not mistaken for a hang; a killed or stopped (SIGSTOP)
 // process falls silent, and the orchestrator gives up on it after
-// heartbeat_timeout.
+// heartbeat_timeout. A main thread that is alive but stuck is caught by the
+// reply deadlines.
 #pragma once
 
 #include <chrono>
@@ -10,11 +12,11 @@
 namespace cosim::transport {
 
 struct Liveness {
+  // Between two pings.
   std::chrono::milliseconds heartbeat_interval{200};
-  // Counted from the last heartbeat heard. A heartbeat queued while the
-  // orchestrator was busy elsewhere may be a few hundred ms old when heard,
-  // so 1.5 s keeps detection within 2 s of the loss; a sleeping heartbeat
-  // thread is not starved for that long even on a loaded machine.
+  // Counted from the oldest ping not answered: 1.5 s keeps detection within
+  // 2 s of the loss; a sleeping heartbeat thread is not starved for that long
+  // even on a loaded machine.
   std::chrono::milliseconds heartbeat_timeout{1500};
   // How long a client waits for a service that has not come up yet.
   std::chrono::milliseconds startup_timeout{10000};

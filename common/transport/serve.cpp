@@ -1,8 +1,9 @@
 #include "serve.h"
 
-#include <condition_variable>
+#include <algorithm>
+#include <atomic>
 #include <csignal>
-#include <mutex>
+#include <functional>
 #include <thread>
 #include <vector>
 
@@ -23,11 +24,13 @@ namespace {
 // `max_message_bytes` is set before bind: libzmq copies a socket's options
 // into its listener when it binds, so a limit set later never applies to the
 // connections that listener accepts.
-zmq::socket_t bound_socket(zmq::context_t& context, zmq::socket_type type,
-                           const std::string& endpoint, const std::string& role,
-                           int64_t max_message_bytes) {
+zmq::socket_t bound_socket(
+    zmq::context_t& context, zmq::socket_type type, const std::string& endpoint,
+    const std::string& role, int64_t max_message_bytes,
+    const std::function<void(zmq::socket_t&)>& configure = [](zmq::socket_t&) {}) {
   zmq::socket_t socket(context, type);
   socket.set(zmq::sockopt::maxmsgsize, max_message_bytes);
+  configure(socket);
   try {
     socket.bind(endpoint);
   } catch (const zmq::error_t& e) {
@@ -36,49 +39,71 @@ zmq::socket_t bound_socket(zmq::context_t& context, zmq::socket_type type,
   return socket;
 }
 
-// Publishes a sequence number every interval from its own thread, for as long
-// as the process runs, whatever the service's main thread is doing.
-class HeartbeatPublisher {
+// Answers every heartbeat ping with a sequence number, from its own thread,
+// for as long as the process runs, whatever the service's main thread is
+// doing. A ROUTER socket, not a publisher: a publisher keeps every distinct
+// subscription a peer sends until that peer leaves (a flood of them grew
+// one to gigabytes), where a ROUTER frees each ping once answered, and drops
+// answers to a peer that does not read them (a small high-water mark).
+class HeartbeatResponder {
  public:
-  HeartbeatPublisher(zmq::context_t& context, const std::string& endpoint,
-                     std::chrono::milliseconds interval, const std::string& role)
-      : socket_(
-            bound_socket(context, zmq::socket_type::pub, endpoint, role, kMaxSmallMessageBytes)),
-        interval_(interval) {
-    socket_.set(zmq::sockopt::linger, 0);
-    thread_ = std::thread([this] { publish(); });
+  HeartbeatResponder(zmq::context_t& context, const std::string& endpoint, const std::string& role)
+      : socket_(bound_socket(context, zmq::socket_type::router, endpoint, role,
+                             kMaxSmallMessageBytes, [](zmq::socket_t& socket) {
+                               socket.set(zmq::sockopt::sndhwm, kHeartbeatHighWaterMark);
+                               socket.set(zmq::sockopt::linger, 0);
+                             })) {
+    thread_ = std::thread([this] { respond(); });
   }
-  ~HeartbeatPublisher() {
-    {
-      std::lock_guard lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_one();
+  ~HeartbeatResponder() {
+    stopping_.store(true);
     thread_.join();
   }
-  HeartbeatPublisher(const HeartbeatPublisher&) = delete;
-  HeartbeatPublisher& operator=(const HeartbeatPublisher&) = delete;
+  HeartbeatResponder(const HeartbeatResponder&) = delete;
+  HeartbeatResponder& operator=(const HeartbeatResponder&) = delete;
 
  private:
-  void publish() {
+  void respond() {
     // Stop signals belong to the main thread, which polls for them.
     sigset_t all;
     sigfillset(&all);
     pthread_sigmask(SIG_BLOCK, &all, nullptr);
     uint64_t sequence = 0;
-    std::unique_lock lock(mutex_);
-    while (!stopping_) {
-      ++sequence;
-      socket_.send(zmq::buffer(&sequence, sizeof sequence), zmq::send_flags::dontwait);
-      wake_.wait_for(lock, interval_, [this] { return stopping_; });
+    zmq::pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::message_t peer;
+    zmq::message_t part;
+    while (!stopping_.load()) {
+      try {
+        // Wakes at least every kStopCheck for the stop flag.
+        zmq::poll(items, 1, kStopCheck);
+      } catch (const zmq::error_t&) {
+        continue;  // EINTR
+      }
+      try {
+        while (socket_.recv(peer, zmq::recv_flags::dontwait)) {
+          // The peer's routing id, then its ping (whatever it holds).
+          bool more = peer.more();
+          while (more) {
+            (void)socket_.recv(part, zmq::recv_flags::dontwait);
+            more = part.more();
+          }
+          ++sequence;
+          // A peer at its high-water mark, or gone, loses this answer.
+          if (socket_.send(peer, zmq::send_flags::sndmore | zmq::send_flags::dontwait)) {
+            (void)socket_.send(zmq::buffer(&sequence, sizeof sequence), zmq::send_flags::dontwait);
+          }
+        }
+      } catch (const zmq::error_t&) {
+        // A peer that left mid-answer: the next ping is answered afresh.
+      }
     }
   }
 
+  // Answers queued to one peer before further ones are dropped.
+  static constexpr int kHeartbeatHighWaterMark = 8;
+  static constexpr std::chrono::milliseconds kStopCheck{50};
   zmq::socket_t socket_;
-  std::chrono::milliseconds interval_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stopping_ = false;
+  std::atomic<bool> stopping_{false};
   std::thread thread_;
 };
 
@@ -112,8 +137,7 @@ ServeEnd serve_loop(const CoreBuilder& build_core, const std::string& requests_e
   // Long enough for the last reply (to Finish) to leave before the process
   // ends; a peer that has gone cannot hold the exit up for longer.
   socket.set(zmq::sockopt::linger, 1000);
-  HeartbeatPublisher heartbeat(context, beats_endpoint, options.liveness.heartbeat_interval,
-                               options.role);
+  HeartbeatResponder heartbeat(context, beats_endpoint, options.role);
   // Built only now, with the heartbeat running: building a grain sample can
   // take longer than a client waits for a silent service, but not for one it
   // hears. Requests that arrive meanwhile wait in the socket.

@@ -28,14 +28,12 @@ RemoteParticipant::RemoteParticipant(std::string name, const std::string& endpoi
       liveness_(liveness),
       context_(1),
       requests_(context_, zmq::socket_type::req),
-      heartbeats_(context_, zmq::socket_type::sub) {
+      heartbeats_(context_, zmq::socket_type::dealer) {
   // Nothing may hold the orchestrator's exit up once a service is lost.
   requests_.set(zmq::sockopt::linger, 0);
   heartbeats_.set(zmq::sockopt::linger, 0);
-  // Only the latest heartbeat matters: the queue never grows during long
-  // steps.
-  heartbeats_.set(zmq::sockopt::conflate, 1);
-  heartbeats_.set(zmq::sockopt::subscribe, "");
+  // A few pings queue while the service is not up yet; more are dropped.
+  heartbeats_.set(zmq::sockopt::sndhwm, 4);
   // Before connect, where the limits take effect: a peer that announces a
   // larger message is disconnected before its bytes are buffered.
   requests_.set(zmq::sockopt::maxmsgsize, kMaxMessageBytes);
@@ -95,8 +93,20 @@ void RemoteParticipant::send(const wire::Request& request) {
 void RemoteParticipant::drain_heartbeats() {
   while (heartbeats_.recv(beat_, zmq::recv_flags::dontwait)) {
     heard_ = true;
-    last_heartbeat_ = Clock::now();
+    unanswered_since_.reset();
   }
+}
+
+void RemoteParticipant::ping_if_due(Clock::time_point now) {
+  if (now - last_ping_ < liveness_.heartbeat_interval) return;
+  last_ping_ = now;
+  // Dropped when the queue is full (the service is not up, or not reading):
+  // the silence is what counts.
+  try {
+    (void)heartbeats_.send(zmq::message_t(), zmq::send_flags::dontwait);
+  } catch (const zmq::error_t&) {
+  }
+  if (!unanswered_since_) unanswered_since_ = now;
 }
 
 bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadline,
@@ -113,7 +123,7 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
     if (requests_.recv(incoming_, zmq::recv_flags::dontwait)) {
       // A reply is as good a sign of life as a heartbeat.
       heard_ = true;
-      last_heartbeat_ = Clock::now();
+      unanswered_since_.reset();
       in_flight_ = false;
       const std::string garbled = decode_frame(incoming_.data(), incoming_.size(), reply);
       if (!garbled.empty()) {
@@ -126,6 +136,7 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
       return true;
     }
     const auto now = Clock::now();
+    ping_if_due(now);
     if (stop_requested()) {
       why =
           "interrupted by signal " + std::to_string(stop_signal()) + " while waiting for " + who();
@@ -137,7 +148,9 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
             " (is it running, on this endpoint?)";
       return false;
     }
-    if (heard_ && now - last_heartbeat_ > liveness_.heartbeat_timeout) {
+    // Counted from the oldest ping not answered yet: only while a reply is
+    // awaited, so time the orchestrator spends elsewhere is not silence.
+    if (heard_ && unanswered_since_ && now - *unanswered_since_ > liveness_.heartbeat_timeout) {
       lost_ = true;
       why = who() + " stopped answering: no heartbeat for " +
             seconds_text(liveness_.heartbeat_timeout);

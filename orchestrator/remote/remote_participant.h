@@ -1,11 +1,12 @@
 // A service in another process, as a coupling::Participant: requests and
 // replies travel as frames over a ZeroMQ REQ socket, and a second socket
-// listens to the service's heartbeat. Construction only connects; the first
-// receive waits (up to Liveness::startup_timeout) for the service to come up,
+// (DEALER) pings the service's heartbeat thread while a reply is awaited. Construction only
+// connects; the first receive waits (up to Liveness::startup_timeout) for the service to come up,
 // which is how the launcher waits until each service is ready.
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include <zmq.hpp>
@@ -43,6 +44,8 @@ class RemoteParticipant : public coupling::Participant {
   bool await_reply(wire::Reply& reply, std::chrono::steady_clock::time_point deadline,
                    std::string& why);
   void drain_heartbeats();
+  // Sends a heartbeat ping every Liveness::heartbeat_interval.
+  void ping_if_due(std::chrono::steady_clock::time_point now);
   std::string who() const;
 
   std::string name_;
@@ -58,7 +61,9 @@ class RemoteParticipant : public coupling::Participant {
   zmq::message_t incoming_;
   zmq::message_t beat_;
   std::chrono::steady_clock::time_point connected_at_;
-  std::chrono::steady_clock::time_point last_heartbeat_;
+  std::chrono::steady_clock::time_point last_ping_;
+  // When the oldest ping not answered yet (by a heartbeat or a reply) was sent.
+  std::optional<std::chrono::steady_clock::time_point> unanswered_since_;
   bool heard_ = false;      // at least one heartbeat arrived
   bool in_flight_ = false;  // a request awaits its reply
   bool finishing_ = false;  // the request in flight is a Finish

@@ -26,6 +26,7 @@
 #include "scene_loader.h"
 #include "serve.h"
 #include "service_core.h"
+#include "subscription_flood.h"
 
 namespace {
 
@@ -329,4 +330,40 @@ TEST(UntrustedPeers, AWedgedServiceIsNamedAtTheReplyDeadline) {
   // The service ends with a Finish once its step is over.
   RawClient closer(endpoint);
   EXPECT_TRUE(closer.exchange(finish_request()).has_value());
+}
+
+// A flood of distinct subscriptions on the heartbeat grew its PUB socket's
+// subscription tree by about 100 MB per 60,000 random 40-byte topics (and
+// to gigabytes in longer floods), never freed. The heartbeat endpoint keeps
+// nothing a peer sends: neither a subscriber's flood nor a pinger's.
+TEST(UntrustedPeers, AFloodOnTheHeartbeatEndpointKeepsMemoryBounded) {
+  const int port = cosim::testing_support::free_port_pair();
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(port);
+  CountingCore core;
+  cosim::transport::ServeOptions options;
+  options.role = "fluid";
+  ServedInThread served(core, endpoint, options);
+  cosim::transport::RemoteParticipant fluid("fluid", endpoint);
+  cosim::wire::Reply reply;
+  fluid.exchange(hello_request(), reply);
+  ASSERT_TRUE(reply.has_hello());
+  const int64_t before = cosim::testing_support::resident_bytes();
+  for (const char* type : {"SUB", "DEALER"}) {
+    // Held open long enough for the service to have read everything.
+    const int64_t sent = cosim::testing_support::flood_subscriptions(
+        port + 1, 60000, 40, std::chrono::milliseconds(1500), type);
+    // A subscriber is refused at the handshake (its connection is closed);
+    // a pinger's messages are all read.
+    if (std::string(type) == "DEALER") {
+      EXPECT_EQ(sent, 60000);
+    }
+    std::printf("%s flood: %lld messages sent\n", type, static_cast<long long>(sent));
+  }
+  const int64_t grown = cosim::testing_support::resident_bytes() - before;
+  std::printf("resident memory grew by %.1f MB under two floods of 60000 messages\n",
+              static_cast<double>(grown) / 1e6);
+  EXPECT_LT(grown, int64_t{20} << 20);
+  // The run goes on, its heartbeat heard.
+  fluid.exchange(step_request(1), reply);
+  EXPECT_TRUE(reply.has_step()) << reply.ShortDebugString();
 }
