@@ -352,6 +352,13 @@ int main(int argc, char** argv) {
       }
       monitor = std::make_unique<cosim::monitor::MonitorPublisher>(loaded, monitor_options);
       std::fprintf(stderr, "monitor: publishing on %s\n", monitor->endpoint().c_str());
+      if (!monitor_options.curve_secret_key.empty()) {
+        // Public by design: viewers need it to connect.
+        std::fprintf(stderr,
+                     "monitor: encrypted (CURVE); viewers connect with --server-key %s (or "
+                     "the .pub file beside the key)\n",
+                     cosim::monitor::curve_public_key(monitor_options.curve_secret_key).c_str());
+      }
       options.observer = monitor.get();
     }
     cosim::Participants participants =

@@ -22,6 +22,12 @@ PublisherOptions publisher_options(const scene::Scene& scene, const std::string&
   return options;
 }
 
+std::string curve_public_key(const std::string& secret_key) {
+  char public_key[41];
+  if (zmq_curve_public(public_key, secret_key.c_str()) != 0) return "";
+  return std::string(public_key, 40);
+}
+
 std::string read_curve_secret_key(const std::string& file) {
   std::ifstream in(file);
   std::string key;
@@ -58,6 +64,14 @@ MonitorPublisher::MonitorPublisher(const LoadedScene& loaded, PublisherOptions o
     throw BadInput("monitor: " + options_.endpoint +
                    " is not a loopback or ipc endpoint; publishing a run to the network needs "
                    "--monitor-remote");
+  }
+  // Beyond loopback, anyone who reaches the port would read the run (and
+  // could flood the socket): only viewers that know the key may connect.
+  if (!is_local_endpoint(options_.endpoint) && options_.curve_secret_key.empty()) {
+    throw BadInput("monitor: " + options_.endpoint +
+                   " publishes beyond loopback, which needs CURVE: make a key pair with "
+                   "cosim_monitor --keygen PREFIX, give the orchestrator --monitor-key "
+                   "PREFIX.key and the viewers --server-key PREFIX.pub");
   }
   period_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / options_.frame_rate_hz));

@@ -42,7 +42,7 @@ struct PublisherOptions {
   std::string endpoint = kDefaultMonitorEndpoint;
   double frame_rate_hz = kDefaultFrameRateHz;
   // Binding to anything but loopback (or ipc://) publishes the run to the
-  // network: it has to be asked for.
+  // network: it has to be asked for, and needs a CURVE key.
   bool allow_remote = false;
   // The field is down-sampled to at most this many samples across.
   int field_samples_across = 240;
@@ -64,6 +64,10 @@ PublisherOptions publisher_options(const scene::Scene& scene, const std::string&
 // The Z85 secret key in FILE (the first 40 characters of its first line, as
 // `cosim_monitor --keygen` writes it); throws BadInput if it is not one.
 std::string read_curve_secret_key(const std::string& file);
+
+// The Z85 public key of a Z85 secret key (empty if it is not one), for
+// viewers' --server-key.
+std::string curve_public_key(const std::string& secret_key);
 
 // True for ipc://, inproc:// and tcp:// on 127.0.0.0/8, localhost or [::1].
 bool is_local_endpoint(const std::string& endpoint);

@@ -43,6 +43,26 @@ TEST(MonitorEndpoint, OnlyLoopbackAndIpcPassWithoutTheRemoteOption) {
   EXPECT_THROW(MonitorPublisher(loaded, options), cosim::BadInput);
 }
 
+// Beyond loopback, --monitor-remote is not enough: the stream must be
+// encrypted, so that only viewers holding the key can read (or flood) it.
+TEST(MonitorEndpoint, BeyondLoopbackACurveKeyIsRequired) {
+  const auto loaded = dam_break(20, 0.1);
+  PublisherOptions options;
+  options.endpoint = "tcp://*:*";
+  options.allow_remote = true;
+  try {
+    MonitorPublisher publisher(loaded, options);
+    FAIL() << "published beyond loopback without a key on " << publisher.endpoint();
+  } catch (const cosim::BadInput& e) {
+    EXPECT_NE(std::string(e.what()).find("needs CURVE"), std::string::npos) << e.what();
+  }
+  char public_key[41], secret_key[41];
+  ASSERT_EQ(zmq_curve_keypair(public_key, secret_key), 0);
+  options.curve_secret_key = secret_key;
+  EXPECT_NO_THROW(MonitorPublisher(loaded, options));
+  EXPECT_EQ(cosim::monitor::curve_public_key(secret_key), std::string(public_key));
+}
+
 TEST(MonitorEndpoint, SceneBlockThenCommandLine) {
   auto loaded = cosim::load_scene(
       kDamBreak, {"monitoring.endpoint=ipc:///tmp/scene.sock", "monitoring.frame_rate_hz=12"});
