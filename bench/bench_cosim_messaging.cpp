@@ -28,6 +28,7 @@ class EchoCore : public cosim::ServiceCore {
     reply.Clear();
     if (!request.has_step()) {
       if (request.has_finish()) reply.mutable_finish();
+      if (request.has_hello()) reply.mutable_hello()->set_role("echo");
       return;
     }
     auto* step = reply.mutable_step();
@@ -91,6 +92,11 @@ void bench_remote(const std::string& transport, const std::string& endpoint, int
   }
   {
     cosim::transport::RemoteParticipant participant("echo", endpoint);
+    // The service serves nothing before a handshake.
+    cosim::wire::Request hello;
+    hello.mutable_hello();
+    cosim::wire::Reply greeting;
+    participant.exchange(hello, greeting);
     const double us = microseconds_per_step(participant, bodies, steps);
     std::printf("messaging_%s_bodies%d_us_per_step=%.2f\n", transport.c_str(), bodies, us);
     cosim::wire::Request finish;
