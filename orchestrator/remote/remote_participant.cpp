@@ -22,23 +22,30 @@ std::string seconds_text(std::chrono::milliseconds duration) {
 }  // namespace
 
 RemoteParticipant::RemoteParticipant(std::string name, const std::string& endpoint,
-                                     Liveness liveness)
+                                     Liveness liveness, const std::string& session_token)
     : name_(std::move(name)),
       endpoint_(connect_endpoint(endpoint)),
       liveness_(liveness),
       context_(1),
       requests_(context_, zmq::socket_type::req),
-      heartbeats_(context_, zmq::socket_type::sub) {
+      heartbeats_(context_, zmq::socket_type::dealer) {
   // Nothing may hold the orchestrator's exit up once a service is lost.
   requests_.set(zmq::sockopt::linger, 0);
   heartbeats_.set(zmq::sockopt::linger, 0);
-  // Only the latest heartbeat matters: the queue never grows during long
-  // steps.
-  heartbeats_.set(zmq::sockopt::conflate, 1);
-  heartbeats_.set(zmq::sockopt::subscribe, "");
+  // A few pings queue while the service is not up yet; more are dropped.
+  heartbeats_.set(zmq::sockopt::sndhwm, 4);
+  // Before connect, where the limits take effect: a peer that announces a
+  // larger message is disconnected before its bytes are buffered.
+  requests_.set(zmq::sockopt::maxmsgsize, kMaxMessageBytes);
+  heartbeats_.set(zmq::sockopt::maxmsgsize, kMaxSmallMessageBytes);
   requests_.connect(endpoint_);
   heartbeats_.connect(heartbeat_endpoint(endpoint_));
   connected_at_ = Clock::now();
+  if (!session_token.empty()) {
+    wire::Request stamp;
+    stamp.set_session(session_token);
+    session_field_ = stamp.SerializeAsString();
+  }
 }
 
 RemoteParticipant::~RemoteParticipant() {
@@ -64,7 +71,9 @@ std::string RemoteParticipant::who() const {
 void RemoteParticipant::send(const wire::Request& request) {
   if (in_flight_) throw RunFailure(who() + ": a request was sent before the last reply arrived");
   if (lost_) throw RunFailure(who() + " was lost earlier");
-  encode_frame(request, outgoing_);
+  // Serialized messages concatenate as a merge: the token field appended to
+  // the request's bytes saves copying a large request to stamp it.
+  encode_frame(request, outgoing_, session_field_);
   try {
     // REQ queues the frame until the connection is up, so this does not
     // block on a service that is still starting.
@@ -77,13 +86,27 @@ void RemoteParticipant::send(const wire::Request& request) {
   }
   in_flight_ = true;
   finishing_ = request.has_finish();
+  sent_at_ = Clock::now();
+  deadline_ = request.has_step() ? liveness_.step_reply_deadline : liveness_.other_reply_deadline;
 }
 
 void RemoteParticipant::drain_heartbeats() {
   while (heartbeats_.recv(beat_, zmq::recv_flags::dontwait)) {
     heard_ = true;
-    last_heartbeat_ = Clock::now();
+    unanswered_since_.reset();
   }
+}
+
+void RemoteParticipant::ping_if_due(Clock::time_point now) {
+  if (now - last_ping_ < liveness_.heartbeat_interval) return;
+  last_ping_ = now;
+  // Dropped when the queue is full (the service is not up, or not reading):
+  // the silence is what counts.
+  try {
+    (void)heartbeats_.send(zmq::message_t(), zmq::send_flags::dontwait);
+  } catch (const zmq::error_t&) {
+  }
+  if (!unanswered_since_) unanswered_since_ = now;
 }
 
 bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadline,
@@ -100,7 +123,7 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
     if (requests_.recv(incoming_, zmq::recv_flags::dontwait)) {
       // A reply is as good a sign of life as a heartbeat.
       heard_ = true;
-      last_heartbeat_ = Clock::now();
+      unanswered_since_.reset();
       in_flight_ = false;
       const std::string garbled = decode_frame(incoming_.data(), incoming_.size(), reply);
       if (!garbled.empty()) {
@@ -113,6 +136,7 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
       return true;
     }
     const auto now = Clock::now();
+    ping_if_due(now);
     if (stop_requested()) {
       why =
           "interrupted by signal " + std::to_string(stop_signal()) + " while waiting for " + who();
@@ -124,7 +148,9 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
             " (is it running, on this endpoint?)";
       return false;
     }
-    if (heard_ && now - last_heartbeat_ > liveness_.heartbeat_timeout) {
+    // Counted from the oldest ping not answered yet: only while a reply is
+    // awaited, so time the orchestrator spends elsewhere is not silence.
+    if (heard_ && unanswered_since_ && now - *unanswered_since_ > liveness_.heartbeat_timeout) {
       lost_ = true;
       why = who() + " stopped answering: no heartbeat for " +
             seconds_text(liveness_.heartbeat_timeout);
@@ -132,6 +158,15 @@ bool RemoteParticipant::await_reply(wire::Reply& reply, Clock::time_point deadli
     }
     if (now > deadline) {
       why = who() + " did not answer in time";
+      return false;
+    }
+    // Only once the service was heard: before that, the startup timeout
+    // applies.
+    if (heard_ && deadline_.count() > 0 && now - sent_at_ > deadline_) {
+      lost_ = true;
+      why = who() + " did not reply within " + seconds_text(deadline_) +
+            " although its heartbeat lives: it is wedged (an engine step far longer than the "
+            "scene predicts) or its reply was lost";
       return false;
     }
   }
