@@ -1,7 +1,18 @@
 # Scene loading and validation, units, the stability guard, output writers.
 file(GLOB COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
-add_library(cosim_common STATIC ${COMMON_SOURCES})
+# The version and the git commit (common/version.h), regenerated at every
+# build and rewritten only when they change.
+set(VERSION_INFO_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/version_info.cpp)
+add_custom_target(
+  cosim_version_info
+  BYPRODUCTS ${VERSION_INFO_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUTPUT=${VERSION_INFO_SOURCE} -P ${PROJECT_SOURCE_DIR}/cmake/write_version_info.cmake
+  COMMENT "version ${PROJECT_VERSION} and git commit"
+  VERBATIM)
+add_library(cosim_common STATIC ${COMMON_SOURCES} ${VERSION_INFO_SOURCE})
+add_dependencies(cosim_common cosim_version_info)
 target_include_directories(cosim_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosim_common PUBLIC cosim_proto PNG::PNG ZLIB::ZLIB)
 # The step rules of the grain engines (grain_service/engine: DEM and Box2D)

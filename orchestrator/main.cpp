@@ -16,6 +16,7 @@
 
 #include "accuracy_choice.h"
 #include "bad_input.h"
+#include "disk_estimate.h"
 #include "in_process_participant.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
@@ -25,6 +26,7 @@
 #include "stability_guard.h"
 #include "stop_signal.h"
 #include "units.h"
+#include "version.h"
 
 namespace {
 
@@ -37,6 +39,7 @@ constexpr const char* kUsage = R"(usage:
                         [--allow-unstable]
   orchestrator services SCENE [--set path=value]... [--accuracy 1%|3%|10%]
   orchestrator accuracy-overrides SCENE --accuracy 1%|3%|10% [--set path=value]...
+  orchestrator --version
 
 check     validates a scene and prints the derived lattice, DEM and memory figures
           (with --accuracy, first the choice and why).
@@ -111,6 +114,9 @@ CommandLine parse_command_line(int argc, char** argv) {
     };
     if (a == "--help" || a == "-h") {
       cl.command = "help";
+      return cl;
+    } else if (a == "--version") {
+      cl.command = "version";
       return cl;
     } else if (a == "--set") {
       cl.overrides.push_back(value("--set"));
@@ -274,6 +280,10 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return cosim::kExitDone;
     }
+    if (cl.command == "version") {
+      std::printf("%s\n", cosim::version_line().c_str());
+      return cosim::kExitDone;
+    }
     // --accuracy becomes --set overrides ahead of the user's own, so that
     // validation and the guard see the scene as it will run.
     std::optional<cosim::AccuracyChoice> accuracy;
@@ -306,18 +316,26 @@ int main(int argc, char** argv) {
       return cosim::kExitDone;
     }
     for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
-    if (cl.command == "check") {
-      print_check(loaded);
-      std::printf("scene is valid\n");
-      return cosim::kExitDone;
-    }
-    cosim::RunOptions options;
-    options.output_folder =
+    const std::string output_folder =
         !cl.resume.empty()
             ? cl.resume
             : (cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out);
+    const cosim::DiskEstimate disk = cosim::estimate_disk(loaded);
+    const double free_bytes = cosim::free_bytes_at(output_folder);
+    if (cl.command == "check") {
+      print_check(loaded);
+      std::fputs(cosim::describe_disk(disk, output_folder, free_bytes).c_str(), stdout);
+      cosim::check_free_space(disk, output_folder, free_bytes);
+      std::printf("scene is valid\n");
+      return cosim::kExitDone;
+    }
+    // Refused before anything is written; a resumed run has most of it on disk.
+    if (cl.resume.empty()) cosim::check_free_space(disk, output_folder, free_bytes);
+    cosim::RunOptions options;
+    options.output_folder = output_folder;
     options.resume = !cl.resume.empty();
     options.show_progress = !cl.quiet;
+    options.command_line.assign(argv, argv + argc);
     // A stop signal ends a remote run as a failure, with summary.json written;
     // in-process, the default action (exit at once) stands.
     if (!cl.in_process) cosim::transport::install_stop_signal_handlers();

@@ -64,8 +64,9 @@ MARKERS = {"stable": "o", "inaccurate": "s", "unstable": "x", "refused": "D"}
 
 
 def read_probes(path):
+    # probes.csv starts with a "# units:" comment line (docs/outputs.md).
     with open(path) as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     return rows
 
 

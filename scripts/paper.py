@@ -144,8 +144,9 @@ def run_scene(scene, out, sets, reuse):
 
 
 def read_csv(path):
+    # Run outputs start with a "# units:" comment line (docs/outputs.md).
     with open(path) as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 

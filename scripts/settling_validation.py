@@ -183,7 +183,8 @@ def first_crossing(ts, us, level):
 def read_run(folder):
     ts, us = [], []
     with open(os.path.join(folder, "probes.csv")) as f:
-        for row in csv.DictReader(f):
+        # The "# units:" line first (docs/outputs.md).
+        for row in csv.DictReader(line for line in f if not line.startswith("#")):
             ts.append(float(row["t"]))
             us.append(-float(row["grains_mean_vy"]))
     summary = {}

@@ -77,8 +77,9 @@ EXIT_STATUS = {0: "ok", 2: "refused", 3: "unstable"}
 # with: an analytic reference, or the run of the case's reference point.
 
 def read_columns(path):
+    # Run outputs start with a "# units:" comment line (docs/outputs.md).
     with open(path) as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 

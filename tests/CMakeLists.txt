@@ -93,6 +93,7 @@ set(TEST_KINDS
     orchestrator/test_dependency_direction=behaviour
     orchestrator/test_hostile_messages=behaviour
     orchestrator/test_lockstep=behaviour
+    orchestrator/test_run_outputs=behaviour
     cosim/test_service_process=behaviour
     monitor/test_monitor_field=behaviour
     monitor/test_monitor_stream=behaviour
@@ -110,6 +111,8 @@ set(TEST_KINDS
     cli/make_samples_further=behaviour
     cli/monitor_clients=behaviour
     cli/monitor_web=behaviour
+    cli/paraview_files=behaviour
+    cli/paraview_state=behaviour
     cli/paper_checks=validation
     cli/paper_checks_long=validation
     cli/services_per_scene=behaviour
@@ -229,4 +232,8 @@ endforeach()
 # The browser test exits 77 only when Chromium cannot run on the machine.
 if(TEST cli_monitor_web)
   set_tests_properties(cli_monitor_web PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+# Likewise the ParaView state test, only when no virtual X display starts.
+if(TEST cli_paraview_state)
+  set_tests_properties(cli_paraview_state PROPERTIES SKIP_RETURN_CODE 77)
 endif()

@@ -7,14 +7,35 @@
 
 namespace cosim::io {
 
-CsvTable::CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {
+std::string csv_units_line(const std::vector<std::string>& columns,
+                           const std::vector<std::string>& units) {
+  if (units.size() != columns.size())
+    throw std::invalid_argument("CSV units: " + std::to_string(units.size()) + " units for " +
+                                std::to_string(columns.size()) + " columns");
+  std::string line = "# units: ";
+  for (size_t c = 0; c < columns.size(); ++c) {
+    if (units[c].empty() || units[c].find_first_of(",=\n\r") != std::string::npos)
+      throw std::invalid_argument("CSV units: unit of " + columns[c] +
+                                  " is empty or holds , = or a line break");
+    if (c) line += ',';
+    line += columns[c];
+    line += '=';
+    line += units[c];
+  }
+  line += '\n';
+  return line;
+}
+
+CsvTable::CsvTable(std::vector<std::string> columns, std::vector<std::string> units)
+    : columns_(std::move(columns)) {
   if (columns_.empty()) throw std::invalid_argument("CsvTable: no columns");
   for (const auto& name : columns_) {
     // A comma, quote or line break would need quoting, which this writer does
     // not do; column names in this project are identifiers.
-    if (name.find_first_of(",\"\n\r") != std::string::npos)
+    if (name.find_first_of(",\"\n\r=") != std::string::npos)
       throw std::invalid_argument("CsvTable: column name needs quoting: " + name);
   }
+  units_line_ = csv_units_line(columns_, units);
 }
 
 void CsvTable::add_row(std::span<const double> values) {
@@ -27,6 +48,7 @@ void CsvTable::add_row(std::span<const double> values) {
 std::string CsvTable::to_string() const {
   std::string text;
   text.reserve(values_.size() * 20 + columns_.size() * 10);
+  text += units_line_;
   for (size_t c = 0; c < columns_.size(); ++c) {
     if (c) text += ',';
     text += columns_[c];

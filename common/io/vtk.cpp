@@ -6,12 +6,15 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include <zlib.h>
+
 #include "io/atomic_file.h"
 #include "io/number_format.h"
 
 namespace cosim::io {
 
 size_t VtkArray::value_count() const {
+  if (is_string()) return strings.size();
   return std::visit([](const auto& v) { return v.size(); }, values);
 }
 
@@ -23,6 +26,7 @@ const char* VtkArray::vtk_type() const {
     const char* operator()(const std::vector<int32_t>&) const { return "Int32"; }
     const char* operator()(const std::vector<int64_t>&) const { return "Int64"; }
   };
+  if (is_string()) return "String";
   return std::visit(Namer{}, values);
 }
 
@@ -102,6 +106,44 @@ void VtkArraySet::add_vectors(const std::string& name, std::span<const float> x,
   arrays_.push_back(make_vectors(name, x, y, z));
 }
 
+// ------------------------------------------------------------- field data
+
+void VtkFieldData::check_new(const std::string& name) const {
+  if (name.empty()) throw std::invalid_argument("VTK field array without a name");
+  for (const auto& array : arrays_)
+    if (array.name == name) throw std::invalid_argument("VTK field array name used twice: " + name);
+}
+
+void VtkFieldData::add_number(const std::string& name, double value) {
+  check_new(name);
+  arrays_.push_back({name, 1, std::vector<double>{value}, {}});
+}
+
+void VtkFieldData::add_integer(const std::string& name, int64_t value) {
+  check_new(name);
+  arrays_.push_back({name, 1, std::vector<int64_t>{value}, {}});
+}
+
+void VtkFieldData::add_strings(const std::string& name, std::vector<std::string> values) {
+  check_new(name);
+  if (values.empty()) throw std::invalid_argument("VTK string array without values: " + name);
+  for (const auto& v : values)
+    if (v.find('\0') != std::string::npos)
+      throw std::invalid_argument("VTK string array " + name + " holds a NUL byte");
+  arrays_.push_back({name, 1, {}, std::move(values)});
+}
+
+void add_frame_stamp(VtkFieldData& field_data, const VtkFrameStamp& stamp,
+                     std::vector<std::string> units) {
+  field_data.add_number("TIME", stamp.time_s);
+  field_data.add_number("TimeValue", stamp.time_s);
+  field_data.add_number("T", stamp.time_nondimensional);
+  field_data.add_integer("step", stamp.step);
+  field_data.add_strings("scene", {stamp.scene.empty() ? std::string("unnamed") : stamp.scene});
+  units.insert(units.begin(), {"TIME=s", "TimeValue=s", "T=1", "step=1"});
+  field_data.add_strings("units", std::move(units));
+}
+
 // ------------------------------------------------------------- XML output
 
 namespace {
@@ -133,13 +175,65 @@ const char* byte_order() {
   return std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian";
 }
 
-std::string file_header(const char* type) {
+std::string file_header(const char* type, VtkEncoding encoding) {
   std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"";
   out += type;
   out += "\" version=\"1.0\" byte_order=\"";
   out += byte_order();
-  out += "\" header_type=\"UInt64\">\n";
+  out += "\" header_type=\"UInt64\"";
+  if (encoding == VtkEncoding::kZlibAppended) out += " compressor=\"vtkZLibDataCompressor\"";
+  out += ">\n";
   return out;
+}
+
+// VTK's default block size for compressed data.
+constexpr size_t kCompressedBlockBytes = 32768;
+// Z_BEST_SPEED: the fields of a large lattice compress about as well as at
+// zlib's default level (they are mostly runs of equal values) in a fraction of
+// the time, and every frame is compressed while the run waits.
+constexpr int kZlibLevel = 1;
+
+void append_uint64(std::string& out, uint64_t value) {
+  char bytes[sizeof value];
+  std::memcpy(bytes, &value, sizeof value);
+  out.append(bytes, sizeof bytes);
+}
+
+// One compressed block as vtkZLibDataCompressor lays it out (see the encoding
+// notes in vtk.h).
+void append_compressed(std::string& out, const char* data, size_t size) {
+  const size_t full = size / kCompressedBlockBytes;
+  const size_t last = size % kCompressedBlockBytes;
+  const size_t blocks = full + (last ? 1 : 0);
+  const size_t header_at = out.size();
+  append_uint64(out, blocks);
+  append_uint64(out, kCompressedBlockBytes);
+  append_uint64(out, last);
+  for (size_t b = 0; b < blocks; ++b) append_uint64(out, 0);  // sizes, filled in below
+  std::string buffer;
+  for (size_t b = 0; b < blocks; ++b) {
+    const size_t piece = (b == full) ? last : kCompressedBlockBytes;
+    uLongf compressed = compressBound(static_cast<uLong>(piece));
+    buffer.resize(compressed);
+    const int status = compress2(reinterpret_cast<Bytef*>(buffer.data()), &compressed,
+                                 reinterpret_cast<const Bytef*>(data + b * kCompressedBlockBytes),
+                                 static_cast<uLong>(piece), kZlibLevel);
+    if (status != Z_OK)
+      throw std::runtime_error("zlib compress2 failed: " + std::to_string(status));
+    out.append(buffer.data(), compressed);
+    const uint64_t compressed_size = compressed;
+    std::memcpy(out.data() + header_at + (3 + b) * sizeof(uint64_t), &compressed_size,
+                sizeof compressed_size);
+  }
+}
+
+std::string joined_strings(const std::vector<std::string>& strings) {
+  std::string bytes;
+  for (const auto& s : strings) {
+    bytes += s;
+    bytes += '\0';
+  }
+  return bytes;
 }
 
 // Emits DataArray elements, inline (ASCII) or as blocks of the appended
@@ -148,7 +242,9 @@ class DataArrayWriter {
  public:
   explicit DataArrayWriter(VtkEncoding encoding) : encoding_(encoding) {}
 
-  void write(std::string& out, const VtkArray& array, const std::string& indent) {
+  // field: a FieldData array, which names its tuple count.
+  void write(std::string& out, const VtkArray& array, const std::string& indent,
+             bool field = false) {
     out += indent;
     out += "<DataArray type=\"";
     out += array.vtk_type();
@@ -159,19 +255,38 @@ class DataArrayWriter {
       out += '"';
     }
     out += " NumberOfComponents=\"" + std::to_string(array.components) + '"';
-    if (encoding_ == VtkEncoding::kRawAppended) {
+    if (field) out += " NumberOfTuples=\"" + std::to_string(array.tuples()) + '"';
+    if (encoding_ != VtkEncoding::kAscii) {
       out += " format=\"appended\" offset=\"" + std::to_string(appended_.size()) + "\"/>\n";
-      std::visit([this](const auto& v) { append_block(v); }, array.values);
+      if (array.is_string()) {
+        const std::string bytes = joined_strings(array.strings);
+        append_block(bytes.data(), bytes.size());
+      } else {
+        std::visit(
+            [this](const auto& v) {
+              append_block(reinterpret_cast<const char*>(v.data()),
+                           v.size() * sizeof(typename std::decay_t<decltype(v)>::value_type));
+            },
+            array.values);
+      }
     } else {
       out += " format=\"ascii\">\n";
-      std::visit([&](const auto& v) { append_ascii(out, v, indent + "  "); }, array.values);
+      if (array.is_string()) {
+        // VTK's ASCII form of a string array: each byte as a number, each
+        // string closed by a 0.
+        std::vector<int32_t> codes;
+        for (const unsigned char c : joined_strings(array.strings)) codes.push_back(c);
+        append_ascii(out, codes, indent + "  ");
+      } else {
+        std::visit([&](const auto& v) { append_ascii(out, v, indent + "  "); }, array.values);
+      }
       out += indent;
       out += "</DataArray>\n";
     }
   }
 
   void finish(std::string& out) const {
-    if (encoding_ == VtkEncoding::kRawAppended && !appended_.empty()) {
+    if (encoding_ != VtkEncoding::kAscii && !appended_.empty()) {
       out += "  <AppendedData encoding=\"raw\">\n   _";
       out += appended_;
       out += "\n  </AppendedData>\n";
@@ -180,13 +295,13 @@ class DataArrayWriter {
   }
 
  private:
-  template <typename T>
-  void append_block(const std::vector<T>& values) {
-    const uint64_t bytes = values.size() * sizeof(T);
-    char header[sizeof bytes];
-    std::memcpy(header, &bytes, sizeof bytes);
-    appended_.append(header, sizeof header);
-    if (bytes) appended_.append(reinterpret_cast<const char*>(values.data()), bytes);
+  void append_block(const char* data, size_t bytes) {
+    if (encoding_ == VtkEncoding::kZlibAppended) {
+      append_compressed(appended_, data, bytes);
+      return;
+    }
+    append_uint64(appended_, bytes);
+    if (bytes) appended_.append(data, bytes);
   }
 
   template <typename T>
@@ -221,6 +336,14 @@ std::string triple(const std::array<double, 3>& v) {
   return out;
 }
 
+void write_field_data(std::string& out, const VtkFieldData& field_data, DataArrayWriter& writer,
+                      const std::string& indent) {
+  if (field_data.empty()) return;
+  out += indent + "<FieldData>\n";
+  for (const auto& array : field_data.arrays()) writer.write(out, array, indent + "  ", true);
+  out += indent + "</FieldData>\n";
+}
+
 }  // namespace
 
 // -------------------------------------------------------------- ImageData
@@ -232,22 +355,37 @@ size_t cell_count(const std::array<int, 3>& cells) {
   return static_cast<size_t>(cells[0]) * static_cast<size_t>(cells[1]) *
          static_cast<size_t>(cells[2]);
 }
+size_t point_count(const std::array<int, 3>& cells) {
+  cell_count(cells);
+  const size_t z_points = cells[2] == 1 ? 1 : static_cast<size_t>(cells[2]) + 1;
+  return (static_cast<size_t>(cells[0]) + 1) * (static_cast<size_t>(cells[1]) + 1) * z_points;
+}
 }  // namespace
 
 VtkImageData::VtkImageData(std::array<int, 3> cells, std::array<double, 3> origin,
                            std::array<double, 3> spacing)
-    : cells_(cells), origin_(origin), spacing_(spacing), cell_data_(cell_count(cells)) {}
+    : cells_(cells),
+      origin_(origin),
+      spacing_(spacing),
+      cell_data_(cell_count(cells)),
+      point_data_(point_count(cells)) {}
 
 std::string VtkImageData::to_string(VtkEncoding encoding) const {
   const int z_points = cells_[2] == 1 ? 0 : cells_[2];
   const std::string extent = "0 " + std::to_string(cells_[0]) + " 0 " + std::to_string(cells_[1]) +
                              " 0 " + std::to_string(z_points);
-  std::string out = file_header("ImageData");
+  std::string out = file_header("ImageData", encoding);
   out += "  <ImageData WholeExtent=\"" + extent + "\" Origin=\"" + triple(origin_) +
          "\" Spacing=\"" + triple(spacing_) + "\">\n";
-  out += "    <Piece Extent=\"" + extent + "\">\n";
-  out += "      <CellData>\n";
   DataArrayWriter writer(encoding);
+  write_field_data(out, field_data_, writer, "    ");
+  out += "    <Piece Extent=\"" + extent + "\">\n";
+  if (!point_data_.arrays().empty()) {
+    out += "      <PointData>\n";
+    for (const auto& array : point_data_.arrays()) writer.write(out, array, "        ");
+    out += "      </PointData>\n";
+  }
+  out += "      <CellData>\n";
   for (const auto& array : cell_data_.arrays()) writer.write(out, array, "        ");
   out += "      </CellData>\n    </Piece>\n  </ImageData>\n";
   writer.finish(out);
@@ -276,11 +414,12 @@ VtkPolyData::VtkPolyData(std::span<const double> x, std::span<const double> y,
 std::string VtkPolyData::to_string(VtkEncoding encoding) const {
   const size_t n = points();
   const std::string count = std::to_string(n);
-  std::string out = file_header("PolyData");
+  std::string out = file_header("PolyData", encoding);
   out += "  <PolyData>\n";
+  DataArrayWriter writer(encoding);
+  write_field_data(out, field_data_, writer, "    ");
   out += "    <Piece NumberOfPoints=\"" + count + "\" NumberOfVerts=\"" + count +
          "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
-  DataArrayWriter writer(encoding);
   out += "      <PointData>\n";
   for (const auto& array : point_data_.arrays()) writer.write(out, array, "        ");
   out += "      </PointData>\n";
@@ -299,8 +438,8 @@ std::string VtkPolyData::to_string(VtkEncoding encoding) const {
     connectivity[i] = static_cast<int64_t>(i);
     offsets[i] = static_cast<int64_t>(i + 1);
   }
-  VtkArray connectivity_array{"connectivity", 1, std::move(connectivity)};
-  VtkArray offsets_array{"offsets", 1, std::move(offsets)};
+  VtkArray connectivity_array{"connectivity", 1, std::move(connectivity), {}};
+  VtkArray offsets_array{"offsets", 1, std::move(offsets), {}};
   out += "      <Verts>\n";
   writer.write(out, connectivity_array, "        ");
   writer.write(out, offsets_array, "        ");

@@ -2,12 +2,16 @@
 // point sets such as discs, and a PVD collection (.pvd) of time frames.
 //
 // Encodings:
-//  - kRawAppended (default): every array is a block in one <AppendedData
-//    encoding="raw"> section at the end of the file, as VTK's own writers do:
-//    after the '_' marker each block is a UInt64 byte count followed by the
-//    values in the machine's byte order (declared in byte_order), and each
-//    DataArray's offset attribute is its block's position after the '_'.
-//    Compact and exact, but the binary tail makes the file not pure XML.
+//  - kZlibAppended (default): as ParaView itself writes (vtkZLibDataCompressor,
+//    header_type UInt64): every array is a block of one <AppendedData
+//    encoding="raw"> section; a block is the header [number of blocks,
+//    uncompressed block size (32 KiB), uncompressed size of the last partial
+//    block or 0, compressed size of each block], all UInt64, followed by the
+//    zlib streams of each 32 KiB piece of the values. Each DataArray's offset
+//    is its block's position after the '_' marker.
+//  - kRawAppended: the same section uncompressed: each block is a UInt64 byte
+//    count followed by the values in the machine's byte order (byte_order).
+//    The binary tail makes both appended forms not pure XML.
 //  - kAscii: values inline as text with round-trip precision; larger, pure
 //    XML, for debugging and for tools that parse the XML.
 //
@@ -26,7 +30,7 @@
 
 namespace cosim::io {
 
-enum class VtkEncoding { kRawAppended, kAscii };
+enum class VtkEncoding { kZlibAppended, kRawAppended, kAscii };
 
 // A named array of tuples, stored interleaved (x0 y0 z0 x1 y1 z1 ...).
 struct VtkArray {
@@ -36,9 +40,34 @@ struct VtkArray {
                std::vector<int64_t>>
       values;
 
+  // Used only by FieldData string arrays (type String), which hold these
+  // instead of numbers: each written as its bytes and a terminating NUL.
+  std::vector<std::string> strings;
+
   size_t value_count() const;
   size_t tuples() const { return value_count() / static_cast<size_t>(components); }
-  const char* vtk_type() const;  // "Float32", "Float64", "UInt8", "Int32", "Int64"
+  const char* vtk_type() const;  // "Float32", "Float64", "UInt8", "Int32", "Int64", "String"
+  bool is_string() const { return !strings.empty(); }
+};
+
+// FieldData: arrays that belong to the whole dataset rather than to its
+// points or cells (the frame's time, step, scene, units). ParaView lists them
+// in the Information panel and in a spreadsheet view of Field Data; its
+// Annotate Time filter shows TIME.
+class VtkFieldData {
+ public:
+  // Each throws std::invalid_argument if the name is empty or already used,
+  // or (strings) if there are no values.
+  void add_number(const std::string& name, double value);
+  void add_integer(const std::string& name, int64_t value);
+  void add_strings(const std::string& name, std::vector<std::string> values);
+
+  const std::vector<VtkArray>& arrays() const { return arrays_; }
+  bool empty() const { return arrays_.empty(); }
+
+ private:
+  void check_new(const std::string& name) const;
+  std::vector<VtkArray> arrays_;
 };
 
 // A set of named arrays that all have the same number of tuples.
@@ -66,10 +95,24 @@ class VtkArraySet {
   std::vector<VtkArray> arrays_;
 };
 
-// A uniform grid of cells with cell data. Extents are in cells; origin is the
-// corner of the first cell and spacing the cell size, in metres. A grid with
-// one cell along z is written flat (point extent 0 0 in z), so 2D fields open
-// as a plane.
+// What every frame of a run carries in its FieldData: TIME and TimeValue (the
+// physical time in s; VTK's XML readers take a file's time from TimeValue), T
+// (non-dimensional time), step (the coupling step), scene (its name) and units
+// ("name=unit" for each array of the file, "1" for a pure number).
+struct VtkFrameStamp {
+  double time_s = 0;
+  double time_nondimensional = 0;
+  int64_t step = 0;
+  std::string scene;
+};
+void add_frame_stamp(VtkFieldData& field_data, const VtkFrameStamp& stamp,
+                     std::vector<std::string> units);
+
+// A uniform grid of cells with cell data and point data. Extents are in
+// cells; origin is the corner of the first cell and spacing the cell size, in
+// metres. A grid with one cell along z is written flat (point extent 0 0 in z),
+// so 2D fields open as a plane. Point data has one tuple per grid point,
+// (nx + 1)(ny + 1) for a flat grid, x fastest.
 class VtkImageData {
  public:
   VtkImageData(std::array<int, 3> cells, std::array<double, 3> origin,
@@ -77,10 +120,14 @@ class VtkImageData {
 
   VtkArraySet& cell_data() { return cell_data_; }
   const VtkArraySet& cell_data() const { return cell_data_; }
+  VtkArraySet& point_data() { return point_data_; }
+  const VtkArraySet& point_data() const { return point_data_; }
+  VtkFieldData& field_data() { return field_data_; }
+  const VtkFieldData& field_data() const { return field_data_; }
   std::array<int, 3> cells() const { return cells_; }
 
-  std::string to_string(VtkEncoding encoding = VtkEncoding::kRawAppended) const;
-  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kRawAppended,
+  std::string to_string(VtkEncoding encoding = VtkEncoding::kZlibAppended) const;
+  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kZlibAppended,
              std::string* error = nullptr) const;
 
  private:
@@ -88,6 +135,8 @@ class VtkImageData {
   std::array<double, 3> origin_;
   std::array<double, 3> spacing_;
   VtkArraySet cell_data_;
+  VtkArraySet point_data_;
+  VtkFieldData field_data_;
 };
 
 // Points with point data, each point also a vertex cell so that ParaView draws
@@ -100,15 +149,18 @@ class VtkPolyData {
 
   VtkArraySet& point_data() { return point_data_; }
   const VtkArraySet& point_data() const { return point_data_; }
+  VtkFieldData& field_data() { return field_data_; }
+  const VtkFieldData& field_data() const { return field_data_; }
   size_t points() const { return point_data_.tuples(); }
 
-  std::string to_string(VtkEncoding encoding = VtkEncoding::kRawAppended) const;
-  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kRawAppended,
+  std::string to_string(VtkEncoding encoding = VtkEncoding::kZlibAppended) const;
+  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kZlibAppended,
              std::string* error = nullptr) const;
 
  private:
   std::vector<double> coordinates_;  // interleaved x y z
   VtkArraySet point_data_;
+  VtkFieldData field_data_;
 };
 
 // A time series of data files. Each add() rewrites the .pvd atomically, so a

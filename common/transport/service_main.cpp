@@ -7,6 +7,7 @@
 #include "endpoint.h"
 #include "serve.h"
 #include "stop_signal.h"
+#include "version.h"
 
 namespace cosim::transport {
 
@@ -18,6 +19,7 @@ constexpr int kExitFailure = 3;
 
 struct ServiceCommandLine {
   bool help = false;
+  bool version = false;
   std::string scene;
   std::string endpoint;
   std::vector<std::string> overrides;
@@ -28,6 +30,7 @@ struct ServiceCommandLine {
 void print_usage(const std::string& program) {
   std::printf(
       "usage: %s --scene FILE [--set path=value]... --endpoint ENDPOINT\n"
+      "       %s --version\n"
       "\n"
       "Serves one side of a co-simulation to the orchestrator; scripts/cosim starts it.\n"
       "\n"
@@ -43,7 +46,7 @@ void print_usage(const std::string& program) {
       "\n"
       "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT.\n"
       "Exit codes: 0 done, 2 bad input, 3 failure.\n",
-      program.c_str(), kDefaultBindAddress);
+      program.c_str(), program.c_str(), kDefaultBindAddress);
 }
 
 ServiceCommandLine parse(int argc, char** argv) {
@@ -57,6 +60,9 @@ ServiceCommandLine parse(int argc, char** argv) {
     };
     if (a == "--help" || a == "-h") {
       cl.help = true;
+      return cl;
+    } else if (a == "--version") {
+      cl.version = true;
       return cl;
     } else if (a == "--scene") {
       cl.scene = value("--scene");
@@ -90,6 +96,10 @@ int service_main(int argc, char** argv, const std::string& role, const CoreFacto
     const ServiceCommandLine cl = parse(argc, argv);
     if (cl.help) {
       print_usage(program);
+      return kExitDone;
+    }
+    if (cl.version) {
+      std::printf("%s\n", version_line().c_str());
       return kExitDone;
     }
     if (cl.stop_with_parent) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "grain_coupling.h"
+#include "io/vtk.h"
 #include "monitor_sample.h"
 #include "scene.pb.h"
 #include "units.h"
@@ -53,8 +54,9 @@ class FluidModel {
   // Free-surface elevation above the bed in each column, as (x, h) in metres.
   virtual std::vector<std::pair<double, double>> surface_profile() const = 0;
 
-  // ParaView ImageData (.vti) of the fields; PNG snapshot. Return false on I/O error.
-  virtual bool write_fields(const std::string& path) const = 0;
+  // ParaView ImageData (.vti) of the fields, stamped with the frame's time,
+  // step and scene; PNG snapshot. Return false on I/O error.
+  virtual bool write_fields(const std::string& path, const io::VtkFrameStamp& stamp) const = 0;
   virtual bool write_snapshot_png(const std::string& path) const = 0;
 
   // Fill fraction and cell types down-sampled by stride (>= 1), for monitoring.

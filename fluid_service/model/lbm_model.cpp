@@ -71,8 +71,8 @@ class LbmFluidModel final : public FluidModel {
   std::vector<std::pair<double, double>> surface_profile() const override {
     return lbm_surface_profile(*engine_, units_);
   }
-  bool write_fields(const std::string& path) const override {
-    return write_lbm_fields_vtk(*engine_, units_, path);
+  bool write_fields(const std::string& path, const io::VtkFrameStamp& stamp) const override {
+    return write_lbm_fields_vtk(*engine_, units_, stamp, path);
   }
   bool write_snapshot_png(const std::string& path) const override {
     return write_lbm_snapshot_png(*engine_, units_, path);

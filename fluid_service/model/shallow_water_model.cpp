@@ -71,8 +71,8 @@ class ShallowWaterModel final : public FluidModel {
   std::vector<std::pair<double, double>> surface_profile() const override {
     return shallow_water_surface_profile(solver_);
   }
-  bool write_fields(const std::string& path) const override {
-    return write_shallow_water_fields_vtk(solver_, path);
+  bool write_fields(const std::string& path, const io::VtkFrameStamp& stamp) const override {
+    return write_shallow_water_fields_vtk(solver_, stamp, path);
   }
   bool write_snapshot_png(const std::string& path) const override {
     return write_shallow_water_snapshot_png(solver_, h0_, domain_height_, path);

@@ -10,7 +10,8 @@
 
 namespace cosim::fluid {
 
-bool write_shallow_water_fields_vtk(const ShallowWater1D& solver, const std::string& path) {
+bool write_shallow_water_fields_vtk(const ShallowWater1D& solver, const io::VtkFrameStamp& stamp,
+                                    const std::string& path) {
   const double dx = solver.dx();
   io::VtkImageData image({solver.cells(), 1, 1}, {0.0, 0.0, 0.0}, {dx, dx, dx});
   const std::vector<double> u = solver.velocity();
@@ -18,6 +19,7 @@ bool write_shallow_water_fields_vtk(const ShallowWater1D& solver, const std::str
   image.cell_data().add_scalars("depth", solver.depth());
   image.cell_data().add_scalars("discharge", solver.discharge());
   image.cell_data().add_vectors("velocity", u, zero);
+  io::add_frame_stamp(image.field_data(), stamp, {"depth=m", "discharge=m^2/s", "velocity=m/s"});
   return image.write(path);
 }
 

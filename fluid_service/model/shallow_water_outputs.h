@@ -4,12 +4,14 @@
 
 #include <string>
 
+#include "io/vtk.h"
 #include "shallow_water.h"
 
 namespace cosim::fluid {
 
 // depth, discharge and velocity per cell. False on I/O error.
-bool write_shallow_water_fields_vtk(const ShallowWater1D& solver, const std::string& path);
+bool write_shallow_water_fields_vtk(const ShallowWater1D& solver, const io::VtkFrameStamp& stamp,
+                                    const std::string& path);
 
 // Side view: x across, elevation up, water coloured by the Froude number
 // |u|/sqrt(g h0) on viridis from 0 to 1 (saturating above), with a ruler

@@ -8,6 +8,7 @@
 #include "checkpoint_file.h"
 #include "io/csv.h"
 #include "scene_setup.h"
+#include "units.h"
 
 namespace cosim {
 
@@ -156,7 +157,7 @@ void FluidServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
   }
   if (!outputs.profile_label().empty()) {
     fs::create_directories(folder / "profiles");
-    io::CsvTable table({"x", "h"});
+    io::CsvTable table({"x", "h"}, {"m", "m"});
     for (const auto& [x, h] : model_->surface_profile()) table.add_row({x, h});
     std::string error;
     const auto path = folder / "profiles" / ("surface_" + outputs.profile_label() + ".csv");
@@ -184,11 +185,13 @@ void FluidServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
     char name[64];
     std::snprintf(name, sizeof name, "fluid_%08lld.vti", static_cast<long long>(step_));
     const auto path = folder / "fields" / name;
-    if (!model_->write_fields(path.string())) {
+    const double time = static_cast<double>(step_) * model_->dt();
+    const io::VtkFrameStamp stamp{time, time / reference_time(scene_), step_, scene_.name()};
+    if (!model_->write_fields(path.string(), stamp)) {
       throw RunFailure(path.string() + ": cannot write the fields");
     }
     std::string error;
-    if (!series_->add(static_cast<double>(step_) * model_->dt(), path.string(), &error)) {
+    if (!series_->add(time, path.string(), &error)) {
       throw RunFailure(error);
     }
   }

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -11,7 +14,9 @@
 #include "box2d_time_step.h"
 #include "dem_time_step.h"
 #include "grain_file.h"
+#include "io/atomic_file.h"
 #include "io/csv.h"
+#include "io/number_format.h"
 #include "io/vtk.h"
 #include "sub_step_count.h"
 #include "units.h"
@@ -130,6 +135,17 @@ GrainSetup build_grain_setup(const scene::Scene& scene, const std::string& scene
     for (const GrainRecord& r : read_grain_file(resolve(scene_dir, grains.grain_file()))) {
       setup.initial_grains.push_back({r.id, r.x, r.y, r.r});
     }
+    // Measured the way the sample generator measures its columns, so that a
+    // generated sample saved to a file reports the same value.
+    GrainSample measured;
+    measured.grains = setup.initial_grains;
+    double width = 0, d_max = 0;
+    for (const SampleGrain& g : measured.grains) {
+      width = std::max(width, g.x + g.r);
+      d_max = std::max(d_max, 2 * g.r);
+    }
+    measure_sample(measured, width, d_max);
+    setup.packing_fraction = measured.packing_fraction;
   } else {
     throw BadInput("grains: give either a sample to generate or a grain_file");
   }
@@ -255,7 +271,7 @@ double front_settling_time(const std::vector<double>& times, const std::vector<d
 
 bool write_deposit_profile_csv(const std::string& path, const BodyStates& states,
                                const DepositAnalysis& deposit, double bin, std::string* error) {
-  io::CsvTable table({"x", "height"});
+  io::CsvTable table({"x", "height"}, {"m", "m"});
   const int bins = std::max(1, static_cast<int>(std::ceil(deposit.front / bin)));
   std::vector<double> top(static_cast<std::size_t>(bins), 0.0);
   for (std::size_t i = 0; i < states.size(); ++i) {
@@ -276,7 +292,8 @@ bool write_deposit_profile_csv(const std::string& path, const BodyStates& states
 }
 
 bool write_grain_vtp(const std::string& path, const BodyStates& states,
-                     const std::vector<double>& contact_force, std::string* error) {
+                     const std::vector<double>& contact_force, const io::VtkFrameStamp& stamp,
+                     std::string* error) {
   io::VtkPolyData data(states.x, states.y);
   auto& points = data.point_data();
   points.add_scalars("radius", states.radius);
@@ -290,11 +307,72 @@ bool write_grain_vtp(const std::string& path, const BodyStates& states,
     points.add_scalars("contact_force", zeros);
   }
   points.add_scalars("id", states.id);
-  return data.write(path, io::VtkEncoding::kRawAppended, error);
+  io::add_frame_stamp(data.field_data(), stamp,
+                      {"radius=m", "velocity=m/s", "angular_velocity=rad/s", "angle=rad",
+                       "contact_force=N/m", "id=1"});
+  return data.write(path, io::VtkEncoding::kZlibAppended, error);
+}
+
+namespace {
+const std::vector<std::string> kFrameColumns = {"step",  "t",  "T",  "id",    "x",     "y",
+                                                "angle", "vx", "vy", "omega", "radius"};
+const std::vector<std::string> kFrameUnits = {"1",   "s",   "1",   "1",     "m", "m",
+                                              "rad", "m/s", "m/s", "rad/s", "m"};
+}  // namespace
+
+bool append_grain_frame_csv(const std::string& path, const BodyStates& states,
+                            const io::VtkFrameStamp& stamp, std::string* error) {
+  std::error_code ec;
+  const bool fresh =
+      !std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0;
+  std::string text;
+  if (fresh) {
+    text = io::csv_units_line(kFrameColumns, kFrameUnits);
+    for (std::size_t c = 0; c < kFrameColumns.size(); ++c) {
+      if (c) text += ',';
+      text += kFrameColumns[c];
+    }
+    text += '\n';
+  }
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    io::append_number(text, stamp.step);
+    for (const double v :
+         {stamp.time_s, stamp.time_nondimensional, static_cast<double>(states.id[i]), states.x[i],
+          states.y[i], states.angle[i], states.vx[i], states.vy[i], states.omega[i],
+          states.radius[i]}) {
+      text += ',';
+      io::append_number(text, v);
+    }
+    text += '\n';
+  }
+  std::ofstream out(path, std::ios::app | std::ios::binary);
+  out << text;
+  out.flush();
+  if (!out) {
+    if (error) *error = path + ": cannot append the grain frame";
+    return false;
+  }
+  return true;
+}
+
+bool cut_grain_frames_csv(const std::string& path, int64_t last_step, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return true;
+  std::string kept, line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const bool row = line[0] >= '0' && line[0] <= '9';
+    if (row && std::strtoll(line.c_str(), nullptr, 10) > last_step) continue;
+    kept += line;
+    kept += '\n';
+  }
+  in.close();
+  return io::write_file_atomic(path, kept, error);
 }
 
 bool write_final_state_csv(const std::string& path, const BodyStates& states, std::string* error) {
-  io::CsvTable table({"id", "x", "y", "r", "vx", "vy", "omega"});
+  io::CsvTable table({"id", "x", "y", "r", "vx", "vy", "omega"},
+                     {"1", "m", "m", "m", "m/s", "m/s", "rad/s"});
   for (std::size_t i = 0; i < states.size(); ++i) {
     table.add_row({static_cast<double>(states.id[i]), states.x[i], states.y[i], states.radius[i],
                    states.vx[i], states.vy[i], states.omega[i]});

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "grain_engine.h"
+#include "io/vtk.h"
 #include "sample_generation.h"
 #include "scene.pb.h"
 
@@ -48,8 +49,11 @@ struct GrainSetup {
   std::vector<SampleGrain> initial_grains;  // as placed, m
   double column_width = 0;                  // m, initial extent of the grains in x (from x = 0)
   double column_height = 0;                 // m, top of the highest grain
-  double packing_fraction = 0;              // of a generated sample; 0 for a grain file
-  double mean_radius = 0;                   // m
+  // Of the column: the generator's for a generated sample, measured on the
+  // grains (measure_sample) for a grain file; 0 when the column is too low
+  // for the measuring band (a grain or two).
+  double packing_fraction = 0;
+  double mean_radius = 0;  // m
 
   // grains.rough_bed: the fixed grains of the bed (x, y = r, r; ids are the
   // engine's fixed-disc indices), and the height of its highest top, by which
@@ -105,9 +109,20 @@ bool write_deposit_profile_csv(const std::string& path, const BodyStates& states
 // ------------------------------------------------------------ writers
 
 // ParaView PolyData: one point per grain with radius, velocity (vector),
-// angular_velocity, contact_force (sum of contact-force magnitudes, N/m) and id.
+// angular_velocity, angle, contact_force (sum of contact-force magnitudes, N/m)
+// and id; FieldData: the frame stamp and the units.
 bool write_grain_vtp(const std::string& path, const BodyStates& states,
-                     const std::vector<double>& contact_force, std::string* error = nullptr);
+                     const std::vector<double>& contact_force, const io::VtkFrameStamp& stamp,
+                     std::string* error = nullptr);
+
+// grains.csv, long form: appends one row per grain (step,t,T,id,x,y,angle,vx,
+// vy,omega,radius; SI) for the frame, with the units line and header first
+// when the file is new or empty. One write per frame, flushed.
+bool append_grain_frame_csv(const std::string& path, const BodyStates& states,
+                            const io::VtkFrameStamp& stamp, std::string* error = nullptr);
+// Keeps the header and the rows of steps <= last_step (a restored run
+// continues from there); a missing file stays missing.
+bool cut_grain_frames_csv(const std::string& path, int64_t last_step, std::string* error = nullptr);
 
 // CSV id,x,y,r,vx,vy,omega (SI).
 bool write_final_state_csv(const std::string& path, const BodyStates& states,

@@ -237,9 +237,12 @@ void GrainServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
     std::snprintf(name, sizeof name, "grains_%08lld.vtp", static_cast<long long>(step_));
     const auto path = folder / "fields" / name;
     std::string error;
+    const double time = static_cast<double>(step_) * dt_;
+    const io::VtkFrameStamp stamp{time, time / reference_time(scene_), step_, scene_.name()};
     if (!grain::write_grain_vtp(path.string(), states_, setup_.engine->contact_force_magnitudes(),
-                                &error) ||
-        !series_->add(static_cast<double>(step_) * dt_, path.string(), &error)) {
+                                stamp, &error) ||
+        !series_->add(time, path.string(), &error) ||
+        !grain::append_grain_frame_csv((folder / "grains.csv").string(), states_, stamp, &error)) {
       throw RunFailure(error);
     }
   }
@@ -315,6 +318,10 @@ void GrainServiceCore::restore(const wire::Restore& request, wire::RestoreReply&
   front_times_.assign(state.front_times().begin(), state.front_times().end());
   fronts_.assign(state.fronts().begin(), state.fronts().end());
   series_ = restore_series((fs::path(folder_) / "grains.pvd").string(), state);
+  std::string error;
+  if (!grain::cut_grain_frames_csv((fs::path(folder_) / "grains.csv").string(), step_, &error)) {
+    throw RunFailure(error);
+  }
   setup_.engine->read_states(states_);
   reply.set_step(step_);
 }

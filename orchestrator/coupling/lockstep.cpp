@@ -95,6 +95,7 @@ class LockstepRun {
                            coupling::ParticipantChannel&) = coupling::advance_serial;
   double dt_ = 0;
   double reference_time_ = 1;
+  std::string started_utc_;  // when run() began, for the provenance
   OutputSchedule schedule_;
   std::unique_ptr<ProbeFile> probes_;
   coupling::ParticipantChannel fluid_, grain_;  // each absent when the scene lacks it
@@ -188,6 +189,8 @@ void LockstepRun::write_summary(const std::string& status, const std::string& re
   record.steps_planned = schedule_.total_steps;
   record.steps = steps;
   record.wall_seconds = wall;
+  record.command_line = options_.command_line;
+  record.started_utc = started_utc_;
   if (fluid_.present()) {
     record.fluid = ParticipantRecord{fluid_.clock.compute, fluid_.clock.total, fluid_.diagnostics,
                                      fluid_facts_};
@@ -274,6 +277,7 @@ int LockstepRun::run() {
   }
   if (scene_.coupling().scheme() == scene::PARALLEL) advance_coupled_ = coupling::advance_parallel;
   reference_time_ = reference_time(scene_);
+  started_utc_ = utc_now_iso8601();
   std::optional<ResumePoint> resume;
   if (options_.resume) resume = find_resume_point(options_.output_folder, scene_digest(scene_));
   if (participants_.fluid) {
@@ -291,7 +295,10 @@ int LockstepRun::run() {
     throw RunFailure(error);
   }
   const int64_t first_step = resume ? resume_from(*resume) : 0;
-  if (!resume) probes_ = std::make_unique<ProbeFile>((folder / "probes.csv").string());
+  if (!resume) {
+    probes_ =
+        std::make_unique<ProbeFile>((folder / "probes.csv").string(), probe_column_units(scene_));
+  }
 
   ProgressDisplay progress(scene_.name(), schedule_.total_steps, options_.show_progress);
   progress.resume_at(first_step);

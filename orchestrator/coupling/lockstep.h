@@ -52,6 +52,8 @@ struct RunOptions {
   // Continue the run in output_folder from its last complete checkpoint
   // (coupling/checkpoint.h) instead of starting afresh.
   bool resume = false;
+  // The program's whole command line, for summary.json's provenance.
+  std::vector<std::string> command_line{};
 };
 
 struct Participants {

@@ -1,13 +1,66 @@
 #include "run_summary.h"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
 
 #include "handshake.h"
 #include "io/json.h"
 #include "units.h"
+#include "version.h"
 
 namespace cosim {
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm parts{};
+  gmtime_r(&now, &parts);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &parts);
+  return text;
+}
+
+void set_fact(io::JsonObject& object, const std::string& key, const std::string& value) {
+  if (value == "true" || value == "false") {
+    object.set(key, value == "true");
+    return;
+  }
+  if (!value.empty() && value.find_first_of(" \t\n") == std::string::npos) {
+    const char* begin = value.c_str();
+    char* end = nullptr;
+    const bool integer = value.find_first_of(".eEnNiI") == std::string::npos;
+    if (integer) {
+      errno = 0;
+      const long long n = std::strtoll(begin, &end, 10);
+      if (end != begin && *end == '\0' && errno == 0) {
+        object.set(key, static_cast<int64_t>(n));
+        return;
+      }
+    }
+    errno = 0;
+    const double x = std::strtod(begin, &end);
+    // Names such as "nan" or "infinity" are not numbers here; a finite
+    // value that overflowed is not either.
+    if (end != begin && *end == '\0' && errno == 0 && std::isfinite(x)) {
+      object.set(key, x);
+      return;
+    }
+  }
+  object.set(key, value);
+}
+
+namespace {
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+}  // namespace
 
 void write_run_summary(const std::string& output_folder, const LoadedScene& loaded,
                        const RunRecord& record) {
@@ -18,6 +71,11 @@ void write_run_summary(const std::string& output_folder, const LoadedScene& load
   summary.set("scene", scene.name()).set("scene_file", loaded.path);
   summary.set("scene_digest", scene_digest(scene));
   summary.set_strings("overrides", loaded.overrides);
+  auto& provenance = summary.object("provenance");
+  provenance.set("version", product_version()).set("git_commit", build_commit());
+  provenance.set("date", record.started_utc.empty() ? utc_now_iso8601() : record.started_utc);
+  provenance.set("host", host_name());
+  provenance.set_strings("command_line", record.command_line);
   summary.set("status", record.status);
   if (!record.failure.empty()) summary.set("failure", record.failure);
   if (scene.has_fluid() && scene.fluid().model() != scene::SHALLOW_WATER) {
@@ -52,12 +110,12 @@ void write_run_summary(const std::string& output_folder, const LoadedScene& load
     conservation.set("relative_mass_drift",
                      initial != 0 ? (diagnostics.total_mass() - initial) / initial : 0.0);
     auto& facts = summary.object("fluid");
-    for (const auto& [key, value] : record.fluid->facts) facts.set(key, value);
+    for (const auto& [key, value] : record.fluid->facts) set_fact(facts, key, value);
   }
   if (record.grain) {
     add_clock("grain", *record.grain);
     auto& facts = summary.object("grains");
-    for (const auto& [key, value] : record.grain->facts) facts.set(key, value);
+    for (const auto& [key, value] : record.grain->facts) set_fact(facts, key, value);
   }
   std::string error;
   if (!summary.write((std::filesystem::path(output_folder) / "summary.json").string(), &error)) {

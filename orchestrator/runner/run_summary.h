@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cosim.pb.h"
+#include "io/json.h"
 #include "scene_loader.h"
 
 namespace cosim {
@@ -31,7 +32,17 @@ struct RunRecord {
   double wall_seconds = 0;
   std::optional<ParticipantRecord> fluid;  // absent in dry scenes
   std::optional<ParticipantRecord> grain;  // absent in grain-free scenes
+  std::vector<std::string> command_line;   // the orchestrator's, argv[0] first
+  std::string started_utc;                 // ISO 8601
 };
+
+// Now, UTC, as 2026-12-20T05:30:00Z.
+std::string utc_now_iso8601();
+
+// A closing fact's text as JSON: a number if it reads as one in full (an
+// integer if it has no '.', 'e' or "inf"/"nan"), true/false as booleans,
+// anything else as a string.
+void set_fact(io::JsonObject& object, const std::string& key, const std::string& value);
 
 // Writes <output_folder>/summary.json; a write error goes to stderr (the run's
 // outcome does not change).

@@ -31,6 +31,15 @@ short_dry=(--set run.end.seconds=0.02 --set grains.sample.column_height=0.005
   --set grains.sample.column_width=0.005 --set grains.gate_x=0.005)
 long_dry=()
 
+# Two discs settling in a tank with a free surface, with ParaView frames at
+# t = 0, 0.01 and 0.02 s (a 96 x 240 lattice, a second or two): for the
+# tests of the ParaView files and the ParaView state script.
+paraview_run=(--set grains.grain_file=two_grains.csv --set domain.length=0.012
+  --set "fluid.water[0].x1=0.012" --set "fluid.water[0].y1=0.027"
+  --set fluid.resolution.cells_per_reference=8 --set coupling.hydraulic_radius_factor=0.75
+  --set coupling.force=AVERAGE_TWO_STEPS --set run.end.seconds=0.02
+  --set outputs.probe_interval.seconds=0.001 --set outputs.field_interval.seconds=0.01)
+
 fail() {
   echo "FAIL $*"
   failures=$((failures + 1))
@@ -61,16 +70,21 @@ wait_for_lines() {
   return 1
 }
 
-# probes.csv as the lockstep loop writes it: a header, then rows with as many
-# numeric fields, every line complete.
+# probes.csv as the lockstep loop writes it: the units line (a unit for every
+# column), a header, then rows with as many numeric fields, every line complete.
 valid_probes_csv() {
   python3 - "$1" <<'PY'
 import csv, math, sys
 path = sys.argv[1]
 text = open(path).read()
 assert text.endswith("\n"), "last line incomplete"
-rows = list(csv.reader(text.splitlines()))
+lines = text.splitlines()
+assert lines[0].startswith("# units: "), lines[0]
+units = [c.split("=", 1) for c in lines[0][len("# units: "):].split(",")]
+rows = list(csv.reader(lines[1:]))
 assert rows[0][:3] == ["step", "t", "T"], rows[0]
+assert [name for name, _ in units] == rows[0], (units, rows[0])
+assert all(unit and unit != "unknown" for _, unit in units), units
 assert len(rows) > 1, "no data rows"
 for row in rows[1:]:
     assert len(row) == len(rows[0]), row

@@ -44,7 +44,7 @@ lose_service() {
   valid_probes_csv "$out/probes.csv" || fail "$signal/$transport: probes.csv invalid"
   summary_status_is "$out/summary.json" failed || fail "$signal/$transport: summary.json"
   any_alive "$service" "$run" && fail "$signal/$transport: a process is left"
-  pass "$signal/$transport: exit 3 after $seconds s, $(($(wc -l <"$out/probes.csv") - 1)) rows kept"
+  pass "$signal/$transport: exit 3 after $seconds s, $(($(wc -l <"$out/probes.csv") - 2)) rows kept"
 }
 
 lose_service KILL ipc

@@ -82,7 +82,7 @@ interrupt_and_resume() {
     fail "$name/$how: the interrupted run says completed"
   fi
   local steps_before
-  steps_before=$(($(wc -l <"$out/probes.csv") - 1))
+  steps_before=$(($(wc -l <"$out/probes.csv") - 2))
   if ! "$launcher" run "$scene_file" "$@" --transport "$transport" --quiet --resume "$out" \
     >"$out.resume.out" 2>"$out.resume.err"; then
     fail "$name/$how: resume failed: $(cat "$out.resume.err")"

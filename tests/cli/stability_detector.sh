@@ -44,7 +44,7 @@ check_unstable_run() {  # label, launcher arguments...
   # of the named one, and summary.json counts the same steps.
   python3 - "$out/probes.csv" "$out/summary.json" "$step" <<'PY' || fail "$label: outputs"
 import csv, json, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")))
 summary = json.load(open(sys.argv[2]))
 step = int(sys.argv[3])
 last = int(rows[-1]["step"])
@@ -53,7 +53,7 @@ assert 0 < step - last <= 100, (step, last)
 assert summary["steps"] == step - 1, (summary["steps"], step)
 assert "at step %d" % step in summary["failure"], summary["failure"]
 PY
-  pass "$label: exit 3 at step $step, $(($(wc -l <"$out/probes.csv") - 1)) probe rows kept"
+  pass "$label: exit 3 at step $step, $(($(wc -l <"$out/probes.csv") - 2)) probe rows kept"
 }
 
 check_unstable_run services

@@ -132,7 +132,7 @@ TEST(Json, CopiesAreDeepAndSelfAssignmentOfAChildIsSafe) {
 }
 
 TEST(Csv, HeaderAndRowsWithRoundTripPrecision) {
-  CsvTable table({"step", "t", "front"});
+  CsvTable table({"step", "t", "front"}, {"1", "s", "m"});
   const auto values = tricky_doubles();
   for (size_t i = 0; i + 2 < values.size(); i += 3)
     table.add_row({values[i], values[i + 1], values[i + 2]});
@@ -141,6 +141,8 @@ TEST(Csv, HeaderAndRowsWithRoundTripPrecision) {
 
   std::istringstream in(text);
   std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "# units: step=1,t=s,front=m");
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line, "step,t,front");
   size_t row = 0;
@@ -161,11 +163,14 @@ TEST(Csv, HeaderAndRowsWithRoundTripPrecision) {
 }
 
 TEST(Csv, RejectsRowsOfTheWrongWidthAndBadNames) {
-  CsvTable table({"x", "h"});
+  CsvTable table({"x", "h"}, {"m", "m"});
   EXPECT_THROW(table.add_row({1.0}), std::invalid_argument);
   EXPECT_THROW(table.add_row({1.0, 2.0, 3.0}), std::invalid_argument);
-  EXPECT_THROW(CsvTable({"a,b"}), std::invalid_argument);
-  EXPECT_THROW(CsvTable(std::vector<std::string>{}), std::invalid_argument);
+  EXPECT_THROW(CsvTable({"a,b"}, {"m"}), std::invalid_argument);
+  EXPECT_THROW(CsvTable(std::vector<std::string>{}, {}), std::invalid_argument);
+  EXPECT_THROW(CsvTable({"x", "h"}, {"m"}), std::invalid_argument);
+  EXPECT_THROW(CsvTable({"x"}, {"m,s"}), std::invalid_argument);
+  EXPECT_THROW(CsvTable({"x"}, {""}), std::invalid_argument);
 }
 
 TEST(Csv, WritesAtomically) {
@@ -174,14 +179,14 @@ TEST(Csv, WritesAtomically) {
       fs::temp_directory_path() / ("cosim_io_csv_" + std::to_string(::getpid()));
   fs::remove_all(folder);
   fs::create_directories(folder);
-  CsvTable table({"x", "h"});
+  CsvTable table({"x", "h"}, {"m", "m"});
   table.add_row({0.5, 0.25});
   std::string error;
   ASSERT_TRUE(table.write((folder / "surface.csv").string(), &error)) << error;
   std::ifstream in(folder / "surface.csv");
   std::stringstream s;
   s << in.rdbuf();
-  EXPECT_EQ(s.str(), "x,h\n0.5,0.25\n");
+  EXPECT_EQ(s.str(), "# units: x=m,h=m\nx,h\n0.5,0.25\n");
   size_t files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(folder)) ++files;
   EXPECT_EQ(files, 1u);

@@ -1,9 +1,12 @@
 // VTK XML writers: the files parse as XML (a small strict reader below) with
 // the element structure ParaView expects (VTK file format documentation,
 // "VTK XML Formats"), and every array reads back with the right size and the
-// exact values, in both the ASCII and the raw appended encodings.
+// exact values, in the ASCII, raw appended and zlib-compressed appended
+// encodings (the compressed blocks decoded here with zlib's uncompress, as
+// the format documentation lays them out).
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +18,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include "io/vtk.h"
 
@@ -192,11 +196,54 @@ size_t files_in(const fs::path& folder) {
 size_t type_size(const std::string& type) {
   if (type == "Float64" || type == "Int64") return 8;
   if (type == "Float32" || type == "Int32") return 4;
-  if (type == "UInt8") return 1;
+  if (type == "UInt8" || type == "String") return 1;
   throw std::runtime_error("unexpected type " + type);
 }
 
-// The values of one DataArray as doubles, from either encoding.
+uint64_t uint64_at(const std::string& text, size_t at) {
+  if (at + 8 > text.size()) throw std::runtime_error("header runs past the end of the file");
+  uint64_t v;
+  std::memcpy(&v, text.data() + at, sizeof v);
+  return v;
+}
+
+// The bytes of the appended block at offset, decompressed if the file names
+// the zlib compressor.
+std::string appended_bytes(const XmlReader& reader, size_t offset) {
+  const std::string& text = reader.text();
+  const size_t start = reader.appended_start() + offset;
+  const bool compressed =
+      text.substr(0, reader.appended_start()).find("compressor=\"vtkZLibDataCompressor\"") !=
+      std::string::npos;
+  if (!compressed) {
+    const uint64_t bytes = uint64_at(text, start);
+    if (start + 8 + bytes > text.size())
+      throw std::runtime_error("block runs past the end of the file");
+    return text.substr(start + 8, bytes);
+  }
+  const uint64_t blocks = uint64_at(text, start);
+  const uint64_t block_size = uint64_at(text, start + 8);
+  const uint64_t last_size = uint64_at(text, start + 16);
+  std::string out;
+  size_t at = start + 24 + 8 * blocks;
+  for (uint64_t b = 0; b < blocks; ++b) {
+    const uint64_t compressed_size = uint64_at(text, start + 24 + 8 * b);
+    if (at + compressed_size > text.size())
+      throw std::runtime_error("compressed block runs past the end of the file");
+    uLongf expected = (b + 1 == blocks && last_size != 0) ? last_size : block_size;
+    std::string piece(expected, '\0');
+    uLongf got = expected;
+    if (uncompress(reinterpret_cast<Bytef*>(piece.data()), &got,
+                   reinterpret_cast<const Bytef*>(text.data() + at), compressed_size) != Z_OK ||
+        got != expected)
+      throw std::runtime_error("a compressed block does not inflate to its stated size");
+    out += piece;
+    at += compressed_size;
+  }
+  return out;
+}
+
+// The values of one DataArray as doubles, from any encoding.
 std::vector<double> array_values(const Element& array, const XmlReader& reader) {
   const std::string& type = array.attribute("type");
   std::vector<double> out;
@@ -208,14 +255,11 @@ std::vector<double> array_values(const Element& array, const XmlReader& reader) 
   }
   EXPECT_EQ(array.attribute("format"), "appended");
   const size_t offset = std::stoul(array.attribute("offset"));
-  const char* block = reader.text().data() + reader.appended_start() + offset;
-  uint64_t bytes;
-  std::memcpy(&bytes, block, sizeof bytes);
+  const std::string bytes_read = appended_bytes(reader, offset);
+  const uint64_t bytes = bytes_read.size();
   const size_t size = type_size(type);
   if (bytes % size != 0) throw std::runtime_error("block size not a multiple of the type");
-  const char* data = block + sizeof bytes;
-  if (reader.appended_start() + offset + sizeof bytes + bytes > reader.text().size())
-    throw std::runtime_error("block runs past the end of the file");
+  const char* data = bytes_read.data();
   for (size_t k = 0; k < bytes / size; ++k) {
     const char* p = data + k * size;
     if (type == "Float64") {
@@ -349,10 +393,83 @@ TEST_P(VtkEncodings, PolyDataOfDiscsReadsBack) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothEncodings, VtkEncodings,
-                         ::testing::Values(VtkEncoding::kRawAppended, VtkEncoding::kAscii),
+                         ::testing::Values(VtkEncoding::kZlibAppended, VtkEncoding::kRawAppended,
+                                           VtkEncoding::kAscii),
                          [](const ::testing::TestParamInfo<VtkEncoding>& param_info) {
-                           return param_info.param == VtkEncoding::kAscii ? "Ascii" : "RawAppended";
+                           switch (param_info.param) {
+                             case VtkEncoding::kAscii:
+                               return "Ascii";
+                             case VtkEncoding::kRawAppended:
+                               return "RawAppended";
+                             default:
+                               return "ZlibAppended";
+                           }
                          });
+
+// Strings of a String DataArray: NUL-terminated bytes (appended) or their
+// byte codes closed by 0 (ASCII).
+std::vector<std::string> string_values(const Element& array, const XmlReader& reader) {
+  const auto codes = array_values(array, reader);
+  std::vector<std::string> out(1);
+  for (const double c : codes) {
+    if (c == 0) {
+      out.emplace_back();
+    } else {
+      out.back() += static_cast<char>(c);
+    }
+  }
+  out.pop_back();
+  return out;
+}
+
+TEST_P(VtkEncodings, FieldDataPointDataAndLargeArraysReadBack) {
+  // 200 x 100 cells of doubles: 160,000 bytes, five 32 KiB blocks and a
+  // partial one when compressed.
+  const int nx = 200, ny = 100;
+  const size_t n = static_cast<size_t>(nx) * ny;
+  const size_t points = static_cast<size_t>(nx + 1) * (ny + 1);
+  std::vector<double> field(n);
+  for (size_t i = 0; i < n; ++i) field[i] = std::sin(0.001 * static_cast<double>(i * i));
+  std::vector<float> corner(points);
+  for (size_t i = 0; i < points; ++i) corner[i] = static_cast<float>(i % 17) / 16.0f;
+  VtkImageData image({nx, ny, 1}, {0, 0, 0}, {0.5, 0.5, 0.5});
+  image.cell_data().add_scalars("field", field);
+  image.point_data().add_scalars("corner", corner);
+  image.field_data().add_number("TIME", 0.125);
+  image.field_data().add_integer("step", 42);
+  image.field_data().add_strings("scene", {"a & b"});
+  image.field_data().add_strings("units", {"field=m", "corner=1"});
+  EXPECT_THROW(image.field_data().add_number("step", 1.0), std::invalid_argument);
+  EXPECT_THROW(image.field_data().add_strings("none", {}), std::invalid_argument);
+  EXPECT_THROW(image.point_data().add_scalars("short", std::vector<double>(n)),
+               std::invalid_argument);
+
+  XmlReader reader(image.to_string(GetParam()));
+  const auto root = reader.parse();
+  if (GetParam() == VtkEncoding::kZlibAppended) {
+    EXPECT_EQ(root->attribute("compressor"), "vtkZLibDataCompressor");
+  } else {
+    EXPECT_EQ(root->attributes.count("compressor"), 0u);
+  }
+  const Element& grid = root->child("ImageData");
+  const Element& field_data = grid.child("FieldData");
+  const Element& time = array_named(field_data, "TIME");
+  EXPECT_EQ(time.attribute("NumberOfTuples"), "1");
+  EXPECT_EQ(array_values(time, reader), (std::vector<double>{0.125}));
+  EXPECT_EQ(array_named(field_data, "step").attribute("type"), "Int64");
+  EXPECT_EQ(array_values(array_named(field_data, "step"), reader), (std::vector<double>{42}));
+  const Element& units = array_named(field_data, "units");
+  EXPECT_EQ(units.attribute("type"), "String");
+  EXPECT_EQ(units.attribute("NumberOfTuples"), "2");
+  EXPECT_EQ(string_values(units, reader), (std::vector<std::string>{"field=m", "corner=1"}));
+  EXPECT_EQ(string_values(array_named(field_data, "scene"), reader),
+            (std::vector<std::string>{"a & b"}));
+  const Element& piece = grid.child("Piece");
+  EXPECT_EQ(array_values(array_named(piece.child("CellData"), "field"), reader), field);
+  const auto corner_read = array_values(array_named(piece.child("PointData"), "corner"), reader);
+  ASSERT_EQ(corner_read.size(), points);
+  for (size_t i = 0; i < points; ++i) EXPECT_EQ(static_cast<float>(corner_read[i]), corner[i]);
+}
 
 TEST(Vtk, ThreeDimensionalExtentAndEmptyPolyData) {
   VtkImageData volume({2, 3, 4}, {0, 0, 0}, {1, 1, 1});

@@ -40,9 +40,11 @@ inline SettlingRun run_settling(double end, double interval, const std::string& 
   SettlingRun run;
   run.exit_code = run_scene(loaded, participants, options);
 
-  // probes.csv: step,t,T,...,grains_mean_vy,...
+  // probes.csv: the units line, then step,t,T,...,grains_mean_vy,...
   std::ifstream probes(folder / "probes.csv");
   std::string line;
+  EXPECT_TRUE(std::getline(probes, line));
+  EXPECT_EQ(line.rfind("# units: ", 0), 0u) << line;
   EXPECT_TRUE(std::getline(probes, line));
   int t_column = -1, vy_column = -1;
   {

@@ -66,7 +66,10 @@ Outcome run_point(double density, int substeps, const std::string& force, double
 
   std::ifstream probes(folder / "probes.csv");
   std::string line;
-  if (!std::getline(probes, line)) return outcome;
+  // The units comment line, then the header.
+  while (std::getline(probes, line) && line.rfind("#", 0) == 0) {
+  }
+  if (line.empty()) return outcome;
   int vmax_column = -1, energy_column = -1, vy_column = -1;
   {
     std::stringstream header(line);

@@ -99,7 +99,7 @@ TEST(LbmModel, RunWritesFieldsSnapshotsAndFacts) {
   std::filesystem::create_directories(dir);
   const std::string vti = (dir / "fields.vti").string();
   const std::string png = (dir / "snapshot.png").string();
-  ASSERT_TRUE(model->write_fields(vti));
+  ASSERT_TRUE(model->write_fields(vti, {}));
   ASSERT_TRUE(model->write_snapshot_png(png));
   std::ifstream in(vti, std::ios::binary);
   std::stringstream text;

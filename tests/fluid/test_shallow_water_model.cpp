@@ -199,7 +199,7 @@ TEST(ShallowWaterModel, WritesFieldsAndSnapshot) {
   fs::create_directories(folder);
 
   const fs::path vti = folder / "fields.vti";
-  ASSERT_TRUE(model->write_fields(vti.string()));
+  ASSERT_TRUE(model->write_fields(vti.string(), {}));
   std::ifstream in(vti, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
@@ -217,6 +217,6 @@ TEST(ShallowWaterModel, WritesFieldsAndSnapshot) {
   EXPECT_GE(image.height, 200u);
   png_image_free(&image);
 
-  EXPECT_FALSE(model->write_fields((folder / "missing" / "x.vti").string()));
+  EXPECT_FALSE(model->write_fields((folder / "missing" / "x.vti").string(), {}));
   fs::remove_all(folder);
 }

@@ -1,6 +1,7 @@
 // The scene-level builder, the deposit analysis and the grain writers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -152,6 +153,8 @@ TEST(GrainWriters, ProfileVtpAndFinalState) {
   std::istringstream profile(read_all((dir / "profile.csv").string()));
   std::string line;
   std::getline(profile, line);
+  EXPECT_EQ(line, "# units: x=m,height=m");
+  std::getline(profile, line);
   EXPECT_EQ(line, "x,height");
   std::vector<std::pair<double, double>> rows;
   while (std::getline(profile, line)) {
@@ -162,7 +165,7 @@ TEST(GrainWriters, ProfileVtpAndFinalState) {
   EXPECT_DOUBLE_EQ(rows[2].first, 1.25);
   EXPECT_NEAR(rows[2].second, 1 + std::sqrt(1 - 0.0625), 1e-12);
 
-  ASSERT_TRUE(write_grain_vtp((dir / "grains.vtp").string(), s, {1.0, 2.0, 0.0}));
+  ASSERT_TRUE(write_grain_vtp((dir / "grains.vtp").string(), s, {1.0, 2.0, 0.0}, {}));
   const std::string vtp = read_all((dir / "grains.vtp").string());
   for (const char* name : {"radius", "velocity", "angular_velocity", "contact_force"}) {
     EXPECT_NE(vtp.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
@@ -172,9 +175,30 @@ TEST(GrainWriters, ProfileVtpAndFinalState) {
   ASSERT_TRUE(write_final_state_csv((dir / "final.csv").string(), s));
   std::istringstream final_state(read_all((dir / "final.csv").string()));
   std::getline(final_state, line);
+  EXPECT_EQ(line, "# units: id=1,x=m,y=m,r=m,vx=m/s,vy=m/s,omega=rad/s");
+  std::getline(final_state, line);
   EXPECT_EQ(line, "id,x,y,r,vx,vy,omega");
   std::getline(final_state, line);
   EXPECT_EQ(line, "0,1,1,1,0.5,0,0");
+
+  // grains.csv: a header with the first frame, rows per frame; cutting back
+  // to a step keeps the frames up to it.
+  const std::string trajectories = (dir / "grains.csv").string();
+  std::string error;
+  s.angle = {0.5, 0, 0};
+  ASSERT_TRUE(append_grain_frame_csv(trajectories, s, {0.25, 0.5, 10, ""}, &error)) << error;
+  s.x[0] = 1.5;
+  ASSERT_TRUE(append_grain_frame_csv(trajectories, s, {0.5, 1.0, 20, ""}, &error)) << error;
+  const std::string two_frames = read_all(trajectories);
+  EXPECT_EQ(two_frames.substr(0, two_frames.find("0,1,1,0.5")),
+            "# units: step=1,t=s,T=1,id=1,x=m,y=m,angle=rad,vx=m/s,vy=m/s,omega=rad/s,radius=m\n"
+            "step,t,T,id,x,y,angle,vx,vy,omega,radius\n10,0.25,0.5,");
+  EXPECT_NE(two_frames.find("20,0.5,1,0,1.5,1,0.5,0.5,0,0,1\n"), std::string::npos);
+  EXPECT_EQ(std::count(two_frames.begin(), two_frames.end(), '\n'), 2 + 6);
+  ASSERT_TRUE(cut_grain_frames_csv(trajectories, 15, &error)) << error;
+  const std::string one_frame = read_all(trajectories);
+  EXPECT_EQ(std::count(one_frame.begin(), one_frame.end(), '\n'), 2 + 3);
+  EXPECT_EQ(one_frame, two_frames.substr(0, one_frame.size()));
   std::filesystem::remove_all(dir);
 }
 

@@ -61,7 +61,8 @@ std::string summary_without_timing(const std::string& text) {
   while (std::getline(in, line)) {
     bool timing = false;
     for (const char* key : {"\"wall_time_s\"", "\"steps_per_second\"", "\"compute_s\"",
-                            "\"messaging_and_waiting_s\"", "\"fluid_wall_seconds\"", "\"mlups\""}) {
+                            "\"messaging_and_waiting_s\"", "\"fluid_wall_seconds\"", "\"mlups\"",
+                            "\"date\""}) {  // the provenance's date: when this part started
       timing = timing || line.find(key) != std::string::npos;
     }
     if (!timing) out += line + "\n";
@@ -308,7 +309,8 @@ TEST(Checkpoint, ResumingWithAnotherSceneIsBadInput) {
     run(loaded, folder, true);
     FAIL() << "resumed a damaged checkpoint";
   } catch (const cosim::BadInput& e) {
-    EXPECT_NE(std::string(e.what()).find("grain.state: the grain checkpoint is damaged"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("grain.state: the grain checkpoint is damaged"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_EQ(read(folder / "probes.csv"), probes);

@@ -34,7 +34,8 @@ struct Grain {
 std::vector<Grain> final_state(const fs::path& path) {
   std::ifstream in(path);
   std::string line;
-  std::getline(in, line);
+  while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+  }  // the units line, then the header
   std::vector<Grain> grains;
   while (std::getline(in, line)) {
     std::stringstream row(line);
@@ -51,9 +52,10 @@ double summary_number(const fs::path& folder, const std::string& key) {
   std::stringstream s;
   s << in.rdbuf();
   const std::string text = s.str();
-  const auto at = text.find("\"" + key + "\": \"");
+  // Facts are JSON numbers.
+  const auto at = text.find("\"" + key + "\": ");
   if (at == std::string::npos) return NAN;
-  return std::stod(text.substr(at + key.size() + 5));
+  return std::stod(text.substr(at + key.size() + 4));
 }
 
 int run(const cosim::LoadedScene& loaded, const fs::path& folder, bool resume,

@@ -57,8 +57,12 @@ TEST(Lockstep, WritesProbesOnScheduleAndASummary) {
   auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
   ASSERT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitDone);
 
-  const auto rows = lines(read(folder / "probes.csv"));
+  auto rows = lines(read(folder / "probes.csv"));
   ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0],
+            "# units: step=1,t=s,T=1,front=m,front_Z=1,column=m,column_H=1,mass=kg/m,vmax=m/s,"
+            "vmax_mach=1");
+  rows.erase(rows.begin());
   EXPECT_EQ(rows[0], "step,t,T,front,front_Z,column,column_H,mass,vmax,vmax_mach");
   // Rows every round(0.1 T / dt) steps, and always at the last step: the
   // interval is rounded once, so rows sit on exact multiples of it.
@@ -107,9 +111,12 @@ TEST(Lockstep, AFailingServiceStopsTheRunWithExit3AndKeepsOutputsValid) {
   const std::string summary = read(folder / "summary.json");
   EXPECT_NE(summary.find("\"status\": \"failed\""), std::string::npos);
   EXPECT_NE(summary.find("failed at step 5"), std::string::npos) << summary;
-  // Probes every step: the header and steps 0 to 4, each row complete.
-  const auto rows = lines(read(folder / "probes.csv"));
-  ASSERT_EQ(rows.size(), 6u);
+  // Probes every step: the units, the header and steps 0 to 4, each row
+  // complete.
+  auto rows = lines(read(folder / "probes.csv"));
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows[0].rfind("# units: step=1,", 0), 0u) << rows[0];
+  rows.erase(rows.begin());
   for (const auto& row : rows) EXPECT_EQ(std::count(row.begin(), row.end(), ','), 9) << row;
 }
 
@@ -167,8 +174,11 @@ TEST(Lockstep, ADryGrainSceneRunsThroughTheGrainService) {
   auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
   ASSERT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitDone);
   const auto rows = lines(read(folder / "probes.csv"));
-  ASSERT_GE(rows.size(), 2u);
-  EXPECT_EQ(rows[0], "step,t,T,grains_front,grains_kinetic_energy,grains_mean_vx,grains_mean_vy");
+  ASSERT_GE(rows.size(), 3u);
+  EXPECT_EQ(rows[0],
+            "# units: step=1,t=s,T=1,grains_front=m,grains_kinetic_energy=J/m,grains_mean_vx=m/s,"
+            "grains_mean_vy=m/s");
+  EXPECT_EQ(rows[1], "step,t,T,grains_front,grains_kinetic_energy,grains_mean_vx,grains_mean_vy");
   EXPECT_TRUE(fs::exists(folder / "final_state.csv"));
   EXPECT_NE(read(folder / "summary.json").find("\"runout_m\""), std::string::npos);
 }

@@ -1,0 +1,199 @@
+#include "disk_estimate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "bad_input.h"
+#include "grain_file.h"
+#include "scene_validation.h"
+#include "units.h"
+
+namespace cosim {
+
+namespace {
+
+// Per-cell sizes, measured on the default scene (spl09, 2637 x 494 cells,
+// docs/outputs.md "Disk use"): a compressed .vti frame holds about this many
+// bytes per liquid cell (velocity and pressure doubles hardly compress) and
+// per gas cell (runs of zeros); a checkpoint stores the distributions of
+// liquid cells only, and a few bytes of every cell.
+constexpr double kFrameBytesPerLiquidCell = 38.0;
+constexpr double kFrameBytesPerGasCell = 0.5;
+constexpr double kCheckpointBytesPerLiquidCellAndReal = 2 * 9 + 2;  // f, f', fill, mass
+constexpr double kCheckpointBytesPerCell = 2.0;                     // flags, marks
+// A grain in a compressed .vtp frame, and its row of grains.csv.
+constexpr double kVtpBytesPerGrain = 100.0;
+constexpr double kCsvBytesPerGrain = 200.0;
+// A PNG snapshot, per pixel (flat colours compress well).
+constexpr double kSnapshotBytesPerPixel = 0.15;
+
+int64_t frames_over(double end, double interval) {
+  if (!(interval > 0) || !(end > 0)) return 0;
+  const double n = end / interval;
+  const auto whole = static_cast<int64_t>(std::floor(n + 1e-9));
+  // Frames at 0, interval, ... and one at the end when it falls between.
+  return whole + 1 + (std::fabs(n - std::round(n)) > 1e-9 ? 1 : 0);
+}
+
+bool has_time(const scene::Time& time) {
+  return time.has_t() || time.has_seconds();
+}
+
+int64_t grain_count(const LoadedScene& loaded) {
+  const auto& grains = loaded.scene.grains();
+  if (grains.has_sample()) {
+    const auto& s = grains.sample();
+    if (s.count() > 0) return s.count();
+    const double d = 0.5 * (s.d_min() + s.d_max());
+    const double disc = std::numbers::pi * d * d / 4;
+    return disc > 0 ? static_cast<int64_t>(0.85 * s.column_width() * s.column_height() / disc) : 0;
+  }
+  if (grains.has_grain_file()) {
+    return static_cast<int64_t>(
+        read_grain_file(resolve_scene_path(loaded, grains.grain_file())).size());
+  }
+  return 0;
+}
+
+// Share of the domain the scene's water boxes fill at the start.
+double liquid_share(const scene::Scene& scene) {
+  const double area = scene.domain().length() * scene.domain().height();
+  if (!(area > 0)) return 1;
+  double water = 0;
+  for (const auto& box : scene.fluid().water()) {
+    const double w = std::clamp(box.x1(), 0.0, scene.domain().length()) -
+                     std::clamp(box.x0(), 0.0, scene.domain().length());
+    const double h = std::clamp(box.y1(), 0.0, scene.domain().height()) -
+                     std::clamp(box.y0(), 0.0, scene.domain().height());
+    if (w > 0 && h > 0) water += w * h;
+  }
+  return std::clamp(water / area, 0.0, 1.0);
+}
+
+}  // namespace
+
+DiskEstimate estimate_disk(const LoadedScene& loaded) {
+  const scene::Scene& scene = loaded.scene;
+  const auto& outputs = scene.outputs();
+  DiskEstimate e;
+  const double end = to_seconds(scene.run().end(), scene);
+  if (has_time(outputs.field_interval())) {
+    e.field_frames = frames_over(end, to_seconds(outputs.field_interval(), scene));
+  }
+  if (has_time(scene.run().checkpoint_interval())) {
+    const double every = to_seconds(scene.run().checkpoint_interval(), scene);
+    // Checkpoints after steps strictly inside the run.
+    if (every > 0) e.checkpoints = std::max<int64_t>(0, frames_over(end, every) - 2);
+  }
+  for (const auto& time : outputs.snapshots()) e.snapshots += to_seconds(time, scene) <= end;
+  const bool lbm = scene.has_fluid() && scene.fluid().model() != scene::SHALLOW_WATER;
+  const int64_t grains = scene.has_grains() ? grain_count(loaded) : 0;
+
+  double cells = 0, liquid = 0;
+  if (lbm) {
+    const LatticeUnits u = derive_lattice_units(scene);
+    cells = static_cast<double>(u.nx) * static_cast<double>(u.ny);
+    liquid = liquid_share(scene) * cells;
+    const double real = scene.fluid().precision() == scene::FLOAT ? 4.0 : 8.0;
+    e.fields_bytes = static_cast<double>(e.field_frames) *
+                     (liquid * kFrameBytesPerLiquidCell + (cells - liquid) * kFrameBytesPerGasCell);
+    e.checkpoints_bytes =
+        static_cast<double>(e.checkpoints) *
+        (liquid * real * kCheckpointBytesPerLiquidCellAndReal + cells * kCheckpointBytesPerCell);
+    const int scale = std::clamp(1600 / std::max(u.nx, 1), 1, 8);
+    e.snapshots_bytes =
+        static_cast<double>(e.snapshots) * cells * scale * scale * kSnapshotBytesPerPixel;
+  } else if (scene.has_fluid()) {
+    const double n = scene.fluid().shallow_water_cells();
+    e.fields_bytes = static_cast<double>(e.field_frames) * n * 5 * 8;
+    e.checkpoints_bytes = static_cast<double>(e.checkpoints) * n * 3 * 8;
+    e.snapshots_bytes = static_cast<double>(e.snapshots) * 1600 * 800 * kSnapshotBytesPerPixel;
+  } else if (scene.has_grains()) {
+    e.snapshots_bytes = static_cast<double>(e.snapshots) * 1600 * 800 * kSnapshotBytesPerPixel;
+  }
+  if (scene.has_grains()) {
+    const double n = static_cast<double>(grains);
+    e.grains_bytes =
+        static_cast<double>(e.field_frames) * n * (kVtpBytesPerGrain + kCsvBytesPerGrain);
+    e.checkpoints_bytes += static_cast<double>(e.checkpoints) * n * 200;
+  }
+  // probes.csv at about 500 rows of some 20 columns, profiles, summary.
+  e.tables_bytes =
+      500.0 * 20 * 20 + static_cast<double>(outputs.profiles_size()) * 40 * 4000 + 64 * 1024;
+  return e;
+}
+
+double free_bytes_at(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path at = fs::absolute(folder.empty() ? fs::path(".") : fs::path(folder), ec);
+  if (ec) return -1;
+  while (!at.empty() && !fs::exists(at, ec)) {
+    if (at == at.parent_path()) break;
+    at = at.parent_path();
+  }
+  const fs::space_info space = fs::space(at, ec);
+  if (ec) return -1;
+  return static_cast<double>(space.available);
+}
+
+std::string format_bytes(double bytes) {
+  char text[32];
+  if (bytes >= 1e9) {
+    std::snprintf(text, sizeof text, "%.2f GB", bytes / 1e9);
+  } else if (bytes >= 1e6) {
+    std::snprintf(text, sizeof text, "%.0f MB", bytes / 1e6);
+  } else {
+    std::snprintf(text, sizeof text, "%.0f kB", std::ceil(bytes / 1e3));
+  }
+  return text;
+}
+
+std::string describe_disk(const DiskEstimate& e, const std::string& folder, double free_bytes) {
+  char line[256];
+  std::string out;
+  std::snprintf(line, sizeof line, "disk estimate for %s/: %s", folder.c_str(),
+                format_bytes(e.total()).c_str());
+  out += line;
+  if (free_bytes >= 0) {
+    out += " of " + format_bytes(free_bytes) + " free";
+  }
+  out += "\n";
+  std::snprintf(line, sizeof line, "  fields:      %s (%lld fluid frames, zlib-compressed .vti)\n",
+                format_bytes(e.fields_bytes).c_str(), static_cast<long long>(e.field_frames));
+  out += line;
+  if (e.grains_bytes > 0) {
+    std::snprintf(line, sizeof line, "  grains:      %s (%lld frames of .vtp and grains.csv)\n",
+                  format_bytes(e.grains_bytes).c_str(), static_cast<long long>(e.field_frames));
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "  checkpoints: %s (%lld)\n",
+                format_bytes(e.checkpoints_bytes).c_str(), static_cast<long long>(e.checkpoints));
+  out += line;
+  std::snprintf(line, sizeof line, "  snapshots:   %s (%lld PNG)\n",
+                format_bytes(e.snapshots_bytes).c_str(), static_cast<long long>(e.snapshots));
+  out += line;
+  std::snprintf(line, sizeof line, "  tables:      %s (probes, profiles, summary)\n",
+                format_bytes(e.tables_bytes).c_str());
+  out += line;
+  return out;
+}
+
+void check_free_space(const DiskEstimate& e, const std::string& folder, double free_bytes) {
+  if (free_bytes < 0 || e.total() <= free_bytes) return;
+  std::string fix = "choose an output folder on a larger disk (--out DIR)";
+  if (e.fields_bytes > 0.25 * e.total()) {
+    fix += ", write fewer frames (--set outputs.field_interval.T=...)";
+  }
+  if (e.checkpoints_bytes > 0.25 * e.total()) {
+    fix += ", save fewer checkpoints (--set run.checkpoint_interval.T=...)";
+  }
+  fix += " or free space there";
+  throw BadInput(folder + ": the run needs about " + format_bytes(e.total()) + " of disk and " +
+                 format_bytes(free_bytes) + " is free: " + fix);
+}
+
+}  // namespace cosim
