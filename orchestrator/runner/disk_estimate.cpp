@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "bad_input.h"
+#include "checkpoint.h"
 #include "grain_file.h"
 #include "scene_validation.h"
 #include "units.h"
@@ -15,20 +16,25 @@ namespace cosim {
 
 namespace {
 
-// Per-cell sizes, measured on the default scene (spl09, 2637 x 494 cells,
-// docs/outputs.md "Disk use"): a compressed .vti frame holds about this many
-// bytes per liquid cell (velocity and pressure doubles hardly compress) and
-// per gas cell (runs of zeros); a checkpoint stores the distributions of
-// liquid cells only, and a few bytes of every cell.
-constexpr double kFrameBytesPerLiquidCell = 38.0;
-constexpr double kFrameBytesPerGasCell = 0.5;
-constexpr double kCheckpointBytesPerLiquidCellAndReal = 2 * 9 + 2;  // f, f', fill, mass
-constexpr double kCheckpointBytesPerCell = 2.0;                     // flags, marks
-// A grain in a compressed .vtp frame, and its row of grains.csv.
-constexpr double kVtpBytesPerGrain = 100.0;
+// Sizes measured on the default scene (spl09, 2637 x 494 cells, two thirds
+// liquid; docs/outputs.md "Disk use"): a compressed .vti frame held 0.5, 12
+// and 17 bytes per liquid cell at T = 0, 0.25 and 0.5, growing as the
+// motion spreads (the velocity and pressure doubles of moving water hardly
+// compress): 20 is taken for a run's mean, extrapolated rather than
+// measured to T = 4; next to nothing per gas cell. A checkpoint holds the whole lattice
+// uncompressed: two sets of 9 distributions, fill twice and mass in double,
+// flag bytes (228 MB measured for spl09 in double).
+constexpr double kFrameBytesPerLiquidCell = 20.0;
+constexpr double kFrameBytesPerGasCell = 0.1;
+constexpr double kCheckpointDistributionsPerCell = 2 * 9;
+constexpr double kCheckpointBytesPerCell = 3 * 8 + 2 + 1;
+// A grain in a compressed .vtp frame (29 kB for spl09's 407 at T = 0.25),
+// and its row of grains.csv (some 11 numbers of up to 20 characters).
+constexpr double kVtpBytesPerGrain = 75.0;
 constexpr double kCsvBytesPerGrain = 200.0;
-// A PNG snapshot, per pixel (flat colours compress well).
-constexpr double kSnapshotBytesPerPixel = 0.15;
+// A PNG snapshot, per pixel (flat colours compress well: 12 to 15 kB for
+// spl09's 2637 x 494).
+constexpr double kSnapshotBytesPerPixel = 0.02;
 
 int64_t frames_over(double end, double interval) {
   if (!(interval > 0) || !(end > 0)) return 0;
@@ -100,16 +106,14 @@ DiskEstimate estimate_disk(const LoadedScene& loaded) {
     const double real = scene.fluid().precision() == scene::FLOAT ? 4.0 : 8.0;
     e.fields_bytes = static_cast<double>(e.field_frames) *
                      (liquid * kFrameBytesPerLiquidCell + (cells - liquid) * kFrameBytesPerGasCell);
-    e.checkpoints_bytes =
-        static_cast<double>(e.checkpoints) *
-        (liquid * real * kCheckpointBytesPerLiquidCellAndReal + cells * kCheckpointBytesPerCell);
+    e.checkpoint_bytes = cells * (real * kCheckpointDistributionsPerCell + kCheckpointBytesPerCell);
     const int scale = std::clamp(1600 / std::max(u.nx, 1), 1, 8);
     e.snapshots_bytes =
         static_cast<double>(e.snapshots) * cells * scale * scale * kSnapshotBytesPerPixel;
   } else if (scene.has_fluid()) {
     const double n = scene.fluid().shallow_water_cells();
     e.fields_bytes = static_cast<double>(e.field_frames) * n * 5 * 8;
-    e.checkpoints_bytes = static_cast<double>(e.checkpoints) * n * 3 * 8;
+    e.checkpoint_bytes = n * 3 * 8;
     e.snapshots_bytes = static_cast<double>(e.snapshots) * 1600 * 800 * kSnapshotBytesPerPixel;
   } else if (scene.has_grains()) {
     e.snapshots_bytes = static_cast<double>(e.snapshots) * 1600 * 800 * kSnapshotBytesPerPixel;
@@ -118,8 +122,10 @@ DiskEstimate estimate_disk(const LoadedScene& loaded) {
     const double n = static_cast<double>(grains);
     e.grains_bytes =
         static_cast<double>(e.field_frames) * n * (kVtpBytesPerGrain + kCsvBytesPerGrain);
-    e.checkpoints_bytes += static_cast<double>(e.checkpoints) * n * 200;
+    e.checkpoint_bytes += n * 200;
   }
+  e.checkpoints_kept = std::min<int64_t>(e.checkpoints, kKeptCheckpoints);
+  e.checkpoints_bytes = static_cast<double>(e.checkpoints_kept) * e.checkpoint_bytes;
   // probes.csv at about 500 rows of some 20 columns, profiles, summary.
   e.tables_bytes =
       500.0 * 20 * 20 + static_cast<double>(outputs.profiles_size()) * 40 * 4000 + 64 * 1024;
@@ -158,9 +164,8 @@ std::string describe_disk(const DiskEstimate& e, const std::string& folder, doub
   std::snprintf(line, sizeof line, "disk estimate for %s/: %s", folder.c_str(),
                 format_bytes(e.total()).c_str());
   out += line;
-  if (free_bytes >= 0) {
-    out += " of " + format_bytes(free_bytes) + " free";
-  }
+  if (e.peak() > e.total()) out += " (" + format_bytes(e.peak()) + " at most while it runs)";
+  if (free_bytes >= 0) out += "; " + format_bytes(free_bytes) + " free";
   out += "\n";
   std::snprintf(line, sizeof line, "  fields:      %s (%lld fluid frames, zlib-compressed .vti)\n",
                 format_bytes(e.fields_bytes).c_str(), static_cast<long long>(e.field_frames));
@@ -170,8 +175,10 @@ std::string describe_disk(const DiskEstimate& e, const std::string& folder, doub
                   format_bytes(e.grains_bytes).c_str(), static_cast<long long>(e.field_frames));
     out += line;
   }
-  std::snprintf(line, sizeof line, "  checkpoints: %s (%lld)\n",
-                format_bytes(e.checkpoints_bytes).c_str(), static_cast<long long>(e.checkpoints));
+  std::snprintf(
+      line, sizeof line, "  checkpoints: %s (%lld written, the newest %lld kept, %s each)\n",
+      format_bytes(e.checkpoints_bytes).c_str(), static_cast<long long>(e.checkpoints),
+      static_cast<long long>(e.checkpoints_kept), format_bytes(e.checkpoint_bytes).c_str());
   out += line;
   std::snprintf(line, sizeof line, "  snapshots:   %s (%lld PNG)\n",
                 format_bytes(e.snapshots_bytes).c_str(), static_cast<long long>(e.snapshots));
@@ -183,7 +190,7 @@ std::string describe_disk(const DiskEstimate& e, const std::string& folder, doub
 }
 
 void check_free_space(const DiskEstimate& e, const std::string& folder, double free_bytes) {
-  if (free_bytes < 0 || e.total() <= free_bytes) return;
+  if (free_bytes < 0 || e.peak() <= free_bytes) return;
   std::string fix = "choose an output folder on a larger disk (--out DIR)";
   if (e.fields_bytes > 0.25 * e.total()) {
     fix += ", write fewer frames (--set outputs.field_interval.T=...)";
@@ -192,7 +199,7 @@ void check_free_space(const DiskEstimate& e, const std::string& folder, double f
     fix += ", save fewer checkpoints (--set run.checkpoint_interval.T=...)";
   }
   fix += " or free space there";
-  throw BadInput(folder + ": the run needs about " + format_bytes(e.total()) + " of disk and " +
+  throw BadInput(folder + ": the run needs about " + format_bytes(e.peak()) + " of disk and " +
                  format_bytes(free_bytes) + " is free: " + fix);
 }
 

@@ -1,9 +1,9 @@
 // What a run will write to disk, estimated before it starts (cosim check
 // prints it; check and run refuse a run that needs more than the output
-// folder's free space). The sizes of the compressed frames and of the
-// checkpoints depend on how much of the lattice holds liquid: the estimate
-// takes the scene's initial water, with per-cell sizes measured on the
-// default scene (docs/outputs.md).
+// folder's free space). The size of a compressed frame depends on how much
+// of the lattice holds liquid: the estimate takes the scene's initial water,
+// with per-cell sizes measured on the default scene (docs/outputs.md, "Disk
+// use").
 #pragma once
 
 #include <cstdint>
@@ -15,16 +15,22 @@ namespace cosim {
 
 struct DiskEstimate {
   int64_t field_frames = 0;
-  int64_t checkpoints = 0;
+  int64_t checkpoints = 0;       // written
+  int64_t checkpoints_kept = 0;  // left at the end (the newest kKeptCheckpoints)
   int64_t snapshots = 0;
   double fields_bytes = 0;       // fluid .vti frames
   double grains_bytes = 0;       // grain .vtp frames and grains.csv
-  double checkpoints_bytes = 0;  // checkpoints/
+  double checkpoint_bytes = 0;   // one checkpoint
+  double checkpoints_bytes = 0;  // checkpoints/ at the end
   double snapshots_bytes = 0;    // snapshots/*.png
   double tables_bytes = 0;       // probes.csv, profiles, summary.json, .pvd
+  // What the finished run leaves.
   double total() const {
     return fields_bytes + grains_bytes + checkpoints_bytes + snapshots_bytes + tables_bytes;
   }
+  // The most it holds at once: a new checkpoint is complete before the
+  // oldest kept one is removed.
+  double peak() const { return total() + (checkpoints > checkpoints_kept ? checkpoint_bytes : 0); }
 };
 
 DiskEstimate estimate_disk(const LoadedScene& loaded);
@@ -40,7 +46,7 @@ std::string format_bytes(double bytes);
 std::string describe_disk(const DiskEstimate& estimate, const std::string& folder,
                           double free_bytes);
 
-// Throws BadInput with the fix when the estimate exceeds the free space.
+// Throws BadInput with the fix when the estimate's peak exceeds the free space.
 void check_free_space(const DiskEstimate& estimate, const std::string& folder, double free_bytes);
 
 }  // namespace cosim

@@ -55,6 +55,11 @@ TEST(DiskEstimate, DefaultSceneCountsItsFramesCheckpointsAndSnapshots) {
   // inside the run (7), snapshots at T = 0, 0.04, 0.08, 0.5, 1, 2, 4 (7).
   EXPECT_EQ(e.field_frames, 17);
   EXPECT_EQ(e.checkpoints, 7);
+  EXPECT_EQ(e.checkpoints_kept, 2);  // coupling/checkpoint.h keeps the newest two
+  EXPECT_EQ(e.checkpoints_bytes, 2 * e.checkpoint_bytes);
+  EXPECT_EQ(e.peak(), e.total() + e.checkpoint_bytes);
+  // A checkpoint of spl09 measured 228 MB (2637 x 494 cells in double).
+  EXPECT_NEAR(e.checkpoint_bytes / 228e6, 1.0, 0.05);
   EXPECT_EQ(e.snapshots, 7);
   EXPECT_GT(e.fields_bytes, 0);
   EXPECT_GT(e.grains_bytes, 0);
@@ -67,7 +72,7 @@ TEST(DiskEstimate, DefaultSceneCountsItsFramesCheckpointsAndSnapshots) {
   EXPECT_NE(text.find("fields:"), std::string::npos) << text;
   EXPECT_NE(text.find("(17 fluid frames"), std::string::npos) << text;
   EXPECT_NE(text.find("checkpoints:"), std::string::npos) << text;
-  EXPECT_NE(text.find("1000.00 GB free"), std::string::npos) << text;
+  EXPECT_NE(text.find("; 1000.00 GB free"), std::string::npos) << text;
 }
 
 TEST(DiskEstimate, FewerFramesAndNoCheckpointsNeedLess) {
@@ -85,10 +90,11 @@ TEST(DiskEstimate, FewerFramesAndNoCheckpointsNeedLess) {
 TEST(DiskEstimate, RefusesWithTheFixWhenTheFolderHasNoRoom) {
   const auto loaded = cosim::load_scene(kScenes + "collapse/spl09.pbtxt", {});
   const cosim::DiskEstimate e = cosim::estimate_disk(loaded);
-  EXPECT_NO_THROW(cosim::check_free_space(e, "out", e.total() * 1.01));
+  EXPECT_NO_THROW(cosim::check_free_space(e, "out", e.peak() * 1.01));
+  EXPECT_THROW(cosim::check_free_space(e, "out", e.peak() * 0.99), cosim::BadInput);
   EXPECT_NO_THROW(cosim::check_free_space(e, "out", -1));  // unknown: no refusal
   try {
-    cosim::check_free_space(e, "out", e.total() / 2);
+    cosim::check_free_space(e, "out", e.peak() / 2);
     FAIL() << "no refusal";
   } catch (const cosim::BadInput& error) {
     const std::string message = error.what();

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Runs every shipped scene (short end times; spl09 to T = 0.5) through the
 # services with two builds, the reference and the current one, and checks that
-# every file they write is byte-identical: profiles, probes, snapshots,
-# ParaView fields, grain states, checkpoints, and summary.json without its
-# timings. A refactoring that changes no physics must pass it.
+# they write the same physics (tests/regression/compare_run_folders.py): the
+# arrays of every ParaView frame byte for byte (decoded, compressed or not),
+# the rows of every CSV file (its comment lines aside), snapshots, .pvd series
+# and checkpoints byte for byte (the checkpoints' wall-clock fields aside),
+# and every value of summary.json but its timings and provenance. A
+# refactoring that changes no physics must pass it.
 #
 # The reference build is made once from a commit (default: the one in
 # tests/regression/reference_commit) in a git worktree under
@@ -25,7 +28,7 @@ usage: tests/regression/compare_with_reference.sh [options]
   --list                print the cases and exit
   --keep DIR            keep the run folders in DIR (default: a temporary folder)
 
-Exit 0 when every case is byte-identical, 1 when one differs, 2 on bad options.
+Exit 0 when every case writes the same physics, 1 when one differs, 2 on bad options.
 EOF
 }
 
@@ -121,27 +124,11 @@ else
   trap 'rm -rf "$work"' EXIT
 fi
 
-# summary.json without what differs between two runs of the same build:
-# timings, and the scene file's absolute path.
-strip_summary() {
-  /usr/bin/python3 - "$1" <<'PY'
-import json, re, sys
-volatile = re.compile(r"^(scene_file|time_split|wall_time_s|steps_per_second|mlups"
-                      r"|.*_wall_seconds|.*_seconds_per_step|.*_compute_s)$")
-def strip(value):
-    if isinstance(value, dict):
-        return {k: strip(v) for k, v in value.items() if not volatile.match(k)}
-    if isinstance(value, list):
-        return [strip(v) for v in value]
-    return value
-with open(sys.argv[1]) as f:
-    print(json.dumps(strip(json.load(f)), indent=1, sort_keys=True))
-PY
-}
-
 # Checkpoint files hold, besides the state, the wall-clock time of the run so
 # far (the orchestrator's clocks, the LBM model's compute time) and a checksum
 # that covers it: those are zeroed in a copy, the rest must match byte for byte.
+# So is the byte size of probes.csv, which its units line changed (its rows
+# are compared with the file's).
 python_wire="$work/python_wire"
 mkdir -p "$python_wire"
 protoc --python_out="$python_wire" -I "$root/proto" "$root/proto/cosim.proto" \
@@ -155,7 +142,7 @@ def canonical(path):
     if path.endswith("orchestrator.state"):
         m = checkpoint_pb2.OrchestratorState()
         m.ParseFromString(data)
-        for field in ("fluid_clock", "grain_clock", "wall_s", "checksum"):
+        for field in ("fluid_clock", "grain_clock", "wall_s", "checksum", "probe_bytes"):
             if field in m.DESCRIPTOR.fields_by_name:
                 m.ClearField(field)
         return m.SerializeToString(deterministic=True)
@@ -176,7 +163,7 @@ PY
 # Compares two run folders; prints what differs.
 compare_folders() {
   local a="$1" b="$2" f
-  if ! diff -rq --exclude=summary.json --exclude='*.state' "$a" "$b"; then return 1; fi
+  if ! /usr/bin/python3 "$root/tests/regression/compare_run_folders.py" "$a" "$b"; then return 1; fi
   while IFS= read -r f; do
     if [ ! -f "$b/$f" ]; then
       echo "only in $a: $f"
@@ -189,10 +176,6 @@ compare_folders() {
   done < <(cd "$a" && find . -name '*.state' | sort)
   if [ "$(cd "$a" && find . -name '*.state' | sort)" != "$(cd "$b" && find . -name '*.state' | sort)" ]; then
     echo "the checkpoint files differ in number or name"
-    return 1
-  fi
-  if [ -f "$a/summary.json" ] &&
-    ! diff <(strip_summary "$a/summary.json") <(strip_summary "$b/summary.json"); then
     return 1
   fi
 }
@@ -236,7 +219,7 @@ for c in "${cases[@]}"; do
       echo "FAIL $name: outputs differ: $(head -8 "$work/$name.diff" | tr '\n' ' ')"
       ok=0
     else
-      echo "ok   $name: $files files byte-identical ($((SECONDS - start)) s)"
+      echo "ok   $name: $files files with the same physics ($((SECONDS - start)) s)"
     fi
   fi
   [ "$ok" -eq 1 ] || failures=$((failures + 1))
@@ -247,5 +230,5 @@ if [ "$compared" -eq 0 ]; then
   exit 2
 fi
 echo "reference $reference_commit ($reference_build) against $current_build:" \
-  "$((compared - failures)) of $compared cases byte-identical"
+  "$((compared - failures)) of $compared cases with the same physics"
 [ "$failures" -eq 0 ]
