@@ -31,7 +31,7 @@
 namespace {
 
 constexpr const char* kUsage = R"(usage:
-  orchestrator check    SCENE [--set path=value]... [--accuracy 1%|3%|10%]
+  orchestrator check    SCENE [--out DIR] [--set path=value]... [--accuracy 1%|3%|10%]
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
                         [--accuracy 1%|3%|10%]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
@@ -42,7 +42,8 @@ constexpr const char* kUsage = R"(usage:
   orchestrator --version
 
 check     validates a scene and prints the derived lattice, DEM and memory figures
-          (with --accuracy, first the choice and why).
+          (with --accuracy, first the choice and why) and the disk the run will write
+          into DIR (--out); refuses (exit 2) when DIR's disk has not that much free.
 run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
 services  prints the services the scene needs, one a line: fluid, grain.
 accuracy-overrides
