@@ -16,6 +16,7 @@
 
 #include "accuracy_choice.h"
 #include "bad_input.h"
+#include "disk_estimate.h"
 #include "in_process_participant.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
@@ -27,11 +28,12 @@
 #include "stability_guard.h"
 #include "stop_signal.h"
 #include "units.h"
+#include "version.h"
 
 namespace {
 
 constexpr const char* kUsage = R"(usage:
-  orchestrator check    SCENE [--set path=value]... [--accuracy 1%|3%|10%]
+  orchestrator check    SCENE [--out DIR] [--set path=value]... [--accuracy 1%|3%|10%]
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
                         [--accuracy 1%|3%|10%]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
@@ -40,9 +42,11 @@ constexpr const char* kUsage = R"(usage:
   orchestrator services SCENE [--set path=value]... [--accuracy 1%|3%|10%]
   orchestrator run-folder SCENE [--out DIR] [--resume DIR] [--set path=value]...
   orchestrator accuracy-overrides SCENE --accuracy 1%|3%|10% [--set path=value]...
+  orchestrator --version
 
 check     validates a scene and prints the derived lattice, DEM and memory figures
-          (with --accuracy, first the choice and why).
+          (with --accuracy, first the choice and why) and the disk the run will write
+          into DIR (--out); refuses (exit 2) when DIR's disk has not that much free.
 run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
 services  prints the services the scene needs, one a line: fluid, grain.
 run-folder
@@ -116,6 +120,9 @@ CommandLine parse_command_line(int argc, char** argv) {
     };
     if (a == "--help" || a == "-h") {
       cl.command = "help";
+      return cl;
+    } else if (a == "--version") {
+      cl.command = "version";
       return cl;
     } else if (a == "--set") {
       cl.overrides.push_back(value("--set"));
@@ -287,6 +294,10 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return cosim::kExitDone;
     }
+    if (cl.command == "version") {
+      std::printf("%s\n", cosim::version_line().c_str());
+      return cosim::kExitDone;
+    }
     // --accuracy becomes --set overrides ahead of the user's own, so that
     // validation and the guard see the scene as it will run.
     std::optional<cosim::AccuracyChoice> accuracy;
@@ -327,15 +338,22 @@ int main(int argc, char** argv) {
       return cosim::kExitDone;
     }
     for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    const cosim::DiskEstimate disk = cosim::estimate_disk(loaded);
+    const double free_bytes = cosim::free_bytes_at(run_folder);
     if (cl.command == "check") {
       print_check(loaded);
+      std::fputs(cosim::describe_disk(disk, run_folder, free_bytes).c_str(), stdout);
+      cosim::check_free_space(disk, run_folder, free_bytes);
       std::printf("scene is valid\n");
       return cosim::kExitDone;
     }
+    // Refused before anything is written; a resumed run has most of it on disk.
+    if (cl.resume.empty()) cosim::check_free_space(disk, run_folder, free_bytes);
     cosim::RunOptions options;
     options.output_folder = run_folder;
     options.resume = !cl.resume.empty();
     options.show_progress = !cl.quiet;
+    options.command_line.assign(argv, argv + argc);
     // A stop signal ends a remote run as a failure, with summary.json written;
     // in-process, the default action (exit at once) stands.
     if (!cl.in_process) cosim::transport::install_stop_signal_handlers();

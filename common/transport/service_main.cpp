@@ -8,6 +8,7 @@
 #include "request_gate.h"
 #include "serve.h"
 #include "stop_signal.h"
+#include "version.h"
 
 namespace cosim::transport {
 
@@ -19,6 +20,7 @@ constexpr int kExitFailure = 3;
 
 struct ServiceCommandLine {
   bool help = false;
+  bool version = false;
   std::string scene;
   std::string endpoint;
   std::string run_folder;
@@ -30,6 +32,7 @@ struct ServiceCommandLine {
 void print_usage(const std::string& program) {
   std::printf(
       "usage: %s --scene FILE [--set path=value]... --endpoint ENDPOINT --run-folder DIR\n"
+      "       %s --version\n"
       "\n"
       "Serves one side of a co-simulation to the orchestrator; scripts/cosim starts it.\n"
       "\n"
@@ -48,7 +51,7 @@ void print_usage(const std::string& program) {
       "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT. With %s set in its\n"
       "environment, it serves only requests that carry that session token.\n"
       "Exit codes: 0 done, 2 bad input, 3 failure.\n",
-      program.c_str(), kDefaultBindAddress, kSessionTokenVariable);
+      program.c_str(), program.c_str(), kDefaultBindAddress, kSessionTokenVariable);
 }
 
 ServiceCommandLine parse(int argc, char** argv) {
@@ -62,6 +65,9 @@ ServiceCommandLine parse(int argc, char** argv) {
     };
     if (a == "--help" || a == "-h") {
       cl.help = true;
+      return cl;
+    } else if (a == "--version") {
+      cl.version = true;
       return cl;
     } else if (a == "--scene") {
       cl.scene = value("--scene");
@@ -98,6 +104,10 @@ int service_main(int argc, char** argv, const std::string& role, const CoreFacto
     const ServiceCommandLine cl = parse(argc, argv);
     if (cl.help) {
       print_usage(program);
+      return kExitDone;
+    }
+    if (cl.version) {
+      std::printf("%s\n", version_line().c_str());
       return kExitDone;
     }
     if (cl.stop_with_parent) {

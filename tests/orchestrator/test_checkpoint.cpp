@@ -62,7 +62,8 @@ std::string summary_without_timing(const std::string& text) {
   while (std::getline(in, line)) {
     bool timing = false;
     for (const char* key : {"\"wall_time_s\"", "\"steps_per_second\"", "\"compute_s\"",
-                            "\"messaging_and_waiting_s\"", "\"fluid_wall_seconds\"", "\"mlups\""}) {
+                            "\"messaging_and_waiting_s\"", "\"fluid_wall_seconds\"", "\"mlups\"",
+                            "\"date\""}) {  // the provenance's date: when this part started
       timing = timing || line.find(key) != std::string::npos;
     }
     if (!timing) out += line + "\n";
