@@ -25,7 +25,7 @@ target_include_directories(cosim_web PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/web)
 target_link_libraries(cosim_web PRIVATE cosim_client PkgConfig::CPP_HTTPLIB Threads::Threads)
 
 # The Python client's wire module, generated into the build folder (never
-# committed): client/python/cosim_watch.py finds it there.
+# committed): cosim.Monitor (client/python/cosim/monitor.py) finds it there.
 set(COSIM_PYTHON_PROTO_DIR ${CMAKE_CURRENT_BINARY_DIR}/python)
 add_custom_command(
   OUTPUT ${COSIM_PYTHON_PROTO_DIR}/cosim_pb2.py

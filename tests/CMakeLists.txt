@@ -112,6 +112,7 @@ set(TEST_KINDS
     cli/monitor_web=behaviour
     cli/paper_checks=validation
     cli/paper_checks_long=validation
+    cli/python_package=behaviour
     cli/services_per_scene=behaviour
     cli/stability_detector=behaviour
     cli/sweep_quick=behaviour)

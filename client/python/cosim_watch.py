@@ -1,53 +1,40 @@
 #!/usr/bin/python3
 """Prints a running co-simulation's monitoring frames, one line per frame.
 
-A short example of pulling live data into Python (a notebook, a script):
-subscribe to the orchestrator's PUB endpoint with pyzmq and decode each
-message as a cosim.wire.MonitorFrame with the module protoc generates from
-proto/cosim.proto at build time (build/client/python/cosim_pb2.py).
+A short example of the cosim package's live monitor (cosim.Monitor, in
+client/python/cosim/): subscribe to the orchestrator's PUB endpoint and get
+each frame as a decoded sample, in a notebook or a script.
 
     /usr/bin/python3 client/python/cosim_watch.py [ENDPOINT] [--count N] [--timeout S]
 
 Each line starts with the frame's step; the last frame of a run says how it
-ended. Uses Debian's python3-zmq and python3-protobuf.
+ended. Uses Debian's python3-zmq and python3-protobuf, and the wire module
+that the build generates (build/client/python/cosim_pb2.py) or that
+installing the package put into it.
 """
 import argparse
-import glob
 import os
 import sys
 
-DEFAULT_ENDPOINT = "tcp://127.0.0.1:5570"
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cosim  # noqa: E402 (the package beside this script)
+from cosim.monitor import DEFAULT_ENDPOINT, Monitor, MonitorTimeout  # noqa: E402
 
 
-def import_wire_module(proto_dir):
-    """cosim_pb2 from --proto-dir, $COSIM_PYTHON_PROTO or a build folder."""
-    candidates = [proto_dir, os.environ.get("COSIM_PYTHON_PROTO")]
-    candidates += [os.path.join(REPO, "build", "client", "python")]
-    candidates += sorted(glob.glob(os.path.join(REPO, "build*", "client", "python")))
-    for directory in candidates:
-        if directory and os.path.isfile(os.path.join(directory, "cosim_pb2.py")):
-            sys.path.insert(0, directory)
-            import cosim_pb2  # noqa: E402 (found at run time)
-            return cosim_pb2
-    sys.exit("cosim_watch: cosim_pb2.py not found; build the project (scripts/build) "
-             "or give --proto-dir BUILD/client/python")
-
-
-def describe(frame):
-    parts = [f"{frame.step}", f"of {frame.total_steps}", f"T={frame.T_nondimensional:.4f}",
-             f"t={frame.t:.6g}s", f"{frame.steps_per_second:.0f} steps/s",
-             f"eta={frame.eta_seconds:.1f}s"]
-    if frame.has_fluid:
-        parts.append(f"mass_drift={frame.mass_drift:.2e} Ma={frame.peak_mach:.3f}")
-        if frame.HasField("field"):
-            parts.append(f"field={frame.field.nx}x{frame.field.ny}")
-    if frame.has_grains:
-        parts.append(f"grains={len(frame.grain_x)} KE={frame.grain_kinetic_energy:.3g}J/m")
-    parts += [f"{p.name}={p.value:.6g}" for p in frame.probes]
-    if frame.final:
-        parts.append(f"END {frame.status}" + (f": {frame.reason}" if frame.reason else ""))
+def describe(sample):
+    parts = [f"{sample.step}", f"of {sample.total_steps}", f"T={sample.T:.4f}",
+             f"t={sample.t:.6g}s", f"{sample.steps_per_second:.0f} steps/s",
+             f"eta={sample.eta_seconds:.1f}s"]
+    if sample.mass_drift is not None:
+        parts.append(f"mass_drift={sample.mass_drift:.2e} Ma={sample.peak_mach:.3f}")
+        if sample.field is not None:
+            parts.append(f"field={sample.field['nx']}x{sample.field['ny']}")
+    if sample.grain_kinetic_energy is not None:
+        count = len(sample.grains["x"]) if sample.grains else 0
+        parts.append(f"grains={count} KE={sample.grain_kinetic_energy:.3g}J/m")
+    parts += [f"{name}={value:.6g}" for name, value in sample.probes.items()]
+    if sample.final:
+        parts.append(f"END {sample.status}" + (f": {sample.reason}" if sample.reason else ""))
     return " ".join(parts)
 
 
@@ -62,47 +49,27 @@ def main():
                         help="the run's CURVE public key (Z85, or a file holding it), for runs "
                              "published with orchestrator --monitor-key")
     args = parser.parse_args()
-
-    wire = import_wire_module(args.proto_dir)
-    import zmq
-
-    context = zmq.Context()
-    socket = context.socket(zmq.SUB)
-    socket.setsockopt(zmq.RCVHWM, 4)
-    socket.setsockopt(zmq.LINGER, 0)
-    socket.setsockopt(zmq.SUBSCRIBE, b"")
-    if args.server_key:
-        key = args.server_key
-        if len(key) != 40 and os.path.isfile(key):
-            key = open(key).readline().strip()
-        public, secret = zmq.curve_keypair()  # this viewer's own, fresh each time
-        socket.curve_serverkey = key.encode()
-        socket.curve_publickey = public
-        socket.curve_secretkey = secret
-    socket.connect(args.endpoint)
-    poller = zmq.Poller()
-    poller.register(socket, zmq.POLLIN)
-    frames = 0
     try:
-        while True:
-            timeout_ms = int(args.timeout * 1000) if args.timeout > 0 else None
-            if not poller.poll(timeout_ms):
-                print(f"cosim_watch: no frame for {args.timeout:g} s", file=sys.stderr)
-                return 4
-            frame = wire.MonitorFrame()
-            frame.ParseFromString(socket.recv())
-            print(describe(frame), flush=True)
-            frames += 1
-            if frame.final:
-                return 0 if frame.status == "completed" else 3
-            if args.count and frames >= args.count:
-                return 0
+        monitor = Monitor(args.endpoint, timeout=args.timeout or None, count=args.count or None,
+                          server_key=args.server_key, proto_dir=args.proto_dir)
+    except ImportError as error:
+        sys.exit(f"cosim_watch: {error}")
+    last = None
+    try:
+        with monitor:
+            for sample in monitor:
+                print(describe(sample), flush=True)
+                last = sample
+    except MonitorTimeout as error:
+        print(f"cosim_watch: {error}", file=sys.stderr)
+        return 4
     except KeyboardInterrupt:
         return 0
-    finally:
-        socket.close()
-        context.term()
+    if last is not None and last.final:
+        return 0 if last.status == "completed" else 3
+    return 0
 
 
 if __name__ == "__main__":
+    assert cosim.__version__
     sys.exit(main())
