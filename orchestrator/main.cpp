@@ -4,8 +4,10 @@
 // process (--in-process). scripts/cosim is the user-facing launcher around it
 // (it bootstraps and builds first).
 //
-// Exit codes: 0 done, 2 bad input (nothing written), 3 failure during a run.
+// Exit codes: 0 done, 2 bad input (nothing written), 3 failure during a run,
+// 130 interrupted (SIGINT or SIGTERM; summary.json says "interrupted").
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +22,7 @@
 #include "lockstep.h"
 #include "monitor_publisher.h"
 #include "remote_participant.h"
+#include "results_listing.h"
 #include "run_folder.h"
 #include "scene_loader.h"
 #include "stability_guard.h"
@@ -36,12 +39,16 @@ constexpr const char* kUsage = R"(usage:
                         [--monitor E] [--monitor-remote] [--monitor-key FILE] [--resume DIR]
                         [--allow-unstable]
   orchestrator services SCENE [--set path=value]... [--accuracy 1%|3%|10%]
+  orchestrator run-folder SCENE [--out DIR] [--resume DIR] [--set path=value]...
   orchestrator accuracy-overrides SCENE --accuracy 1%|3%|10% [--set path=value]...
 
 check     validates a scene and prints the derived lattice, DEM and memory figures
           (with --accuracy, first the choice and why).
 run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
 services  prints the services the scene needs, one a line: fluid, grain.
+run-folder
+          prints the folder a run writes into (the launcher writes summary.json
+          there should the orchestrator die without writing it).
 accuracy-overrides
           prints the --set assignments --accuracy chooses, one a line (the launcher
           passes them to the services); the choice and why go to stderr.
@@ -78,7 +85,8 @@ accuracy-overrides
 scripts/cosim starts the services a scene needs and passes their endpoints; a
 service that stops answering (no heartbeat for 1.5 s) ends the run with code 3.
 
-Exit codes: 0 done, 2 bad input (the message names file, line and field), 3 run failure.
+Exit codes: 0 done, 2 bad input (the message names file, line and field), 3 run failure,
+130 interrupted (SIGINT or SIGTERM).
 )";
 
 struct CommandLine {
@@ -160,9 +168,9 @@ CommandLine parse_command_line(int argc, char** argv) {
   }
   if (cl.command.empty()) throw cosim::BadInput("no command given (see --help)");
   if (cl.command != "check" && cl.command != "run" && cl.command != "services" &&
-      cl.command != "accuracy-overrides") {
+      cl.command != "run-folder" && cl.command != "accuracy-overrides") {
     throw cosim::BadInput("unknown command '" + cl.command +
-                          "' (choose check, run, services or accuracy-overrides)");
+                          "' (choose check, run, services, run-folder or accuracy-overrides)");
   }
   if (cl.command == "accuracy-overrides" && cl.accuracy.empty()) {
     throw cosim::BadInput("accuracy-overrides: give --accuracy 1%, 3% or 10%");
@@ -299,6 +307,13 @@ int main(int argc, char** argv) {
     const cosim::LoadedScene loaded = load_with_choice(
         cl.scene, overrides, accuracy, &warnings,
         cl.allow_unstable ? cosim::GuardPolicy::kWarn : cosim::GuardPolicy::kRefuse);
+    if (cl.command == "run-folder") {
+      std::printf("%s\n", (!cl.resume.empty() ? cl.resume
+                           : cl.out.empty()   ? cosim::default_run_folder(loaded.scene.name())
+                                              : cl.out)
+                              .c_str());
+      return cosim::kExitDone;
+    }
     if (cl.command == "services") {
       // For the launcher, which runs the scene next: the warnings come then.
       if (loaded.scene.has_fluid()) std::printf("fluid\n");
@@ -318,9 +333,17 @@ int main(int argc, char** argv) {
             : (cl.out.empty() ? cosim::default_run_folder(loaded.scene.name()) : cl.out);
     options.resume = !cl.resume.empty();
     options.show_progress = !cl.quiet;
-    // A stop signal ends a remote run as a failure, with summary.json written;
-    // in-process, the default action (exit at once) stands.
-    if (!cl.in_process) cosim::transport::install_stop_signal_handlers();
+    // A stop signal ends the run as interrupted (exit 130), with summary.json
+    // and the outputs so far written: remote participants give up waiting,
+    // and the loop checks before every step.
+    cosim::transport::install_stop_signal_handlers();
+    options.stop_signal_name = [] {
+      const int signal_number = cosim::transport::stop_signal();
+      if (signal_number == 0) return std::string();
+      if (signal_number == SIGINT) return std::string("SIGINT (Ctrl-C)");
+      if (signal_number == SIGTERM) return std::string("SIGTERM");
+      return "signal " + std::to_string(signal_number);
+    };
     if (cl.stop_with_parent) cosim::transport::stop_with_parent();
     // Bound before the participants are built (a grain sample can take
     // seconds), so that waiting viewers are connected when step 0 comes.
@@ -340,11 +363,11 @@ int main(int argc, char** argv) {
         cl.in_process ? cosim::make_in_process_participants(loaded, options.output_folder)
                       : make_remote_participants(loaded, cl);
     const int code = cosim::run_scene(loaded, participants, options);
+    const std::string listing = cosim::describe_results(options.output_folder);
     if (code == cosim::kExitDone) {
-      std::printf("results: %s/ (summary.json, probes.csv%s)\n", options.output_folder.c_str(),
-                  loaded.scene.outputs().profiles_size() > 0 ? ", profiles/, snapshots/" : "");
+      std::printf("results: %s\n", listing.c_str());
     } else {
-      std::printf("partial results kept in %s/\n", options.output_folder.c_str());
+      std::printf("partial results kept: %s\n", listing.c_str());
     }
     return code;
   } catch (const cosim::BadInput& e) {

@@ -63,6 +63,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Run folders are read with the repository's Python package (client/python).
+sys.path.insert(0, os.path.join(ROOT, "client", "python"))
+import cosim  # noqa: E402
 LAUNCHER = os.path.join(ROOT, "scripts", "cosim")
 H0 = 0.0412  # m, every collapse scene's fluid.h0
 GRAVITY = 9.81
@@ -194,9 +197,9 @@ def tank_sets(resolution, length_h0, end_T):
 
 
 def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+    """The columns of a run's CSV file as lists of floats ({} without rows)."""
+    table = cosim.read_csv(path)
+    return table.as_lists() if len(table) else {}
 
 
 def sample_header(name):

@@ -30,6 +30,7 @@ import math
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 
 import matplotlib
@@ -38,6 +39,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Run folders are read with the repository's Python package (client/python).
+sys.path.insert(0, os.path.join(ROOT, "client", "python"))
+import cosim  # noqa: E402
 FIGURES = os.path.join(ROOT, "docs", "figures")
 SCENE = os.path.join(ROOT, "scenes", "settling", "settling_grain.pbtxt")
 CSV = os.path.join(FIGURES, "stability_coupled.csv")
@@ -64,9 +68,9 @@ MARKERS = {"stable": "o", "inaccurate": "s", "unstable": "x", "refused": "D"}
 
 
 def read_probes(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return rows
+    """probes.csv as one dict per row."""
+    table = cosim.read_csv(path)
+    return [dict(zip(table.columns, values)) for values in zip(*(table[c] for c in table))]
 
 
 def run_point(build, density, substeps, force):

@@ -45,6 +45,9 @@ import matplotlib.image as mpimg  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Run folders are read with the repository's Python package (client/python).
+sys.path.insert(0, os.path.join(ROOT, "client", "python"))
+import cosim  # noqa: E402
 LAUNCHER = os.path.join(ROOT, "scripts", "cosim")
 ALL_SAMPLES = ["05", "06", "07", "08", "09"]
 # The times the collapse scenes write profiles and snapshots at.
@@ -144,9 +147,9 @@ def run_scene(scene, out, sets, reuse):
 
 
 def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+    """The columns of a run's CSV file as lists of floats ({} without rows)."""
+    table = cosim.read_csv(path)
+    return table.as_lists() if len(table) else {}
 
 
 def read_profile(run, T):

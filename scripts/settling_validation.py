@@ -38,7 +38,6 @@ for the plateau, which the 30 d tank does not reach.
 import argparse
 import concurrent.futures
 import csv
-import json
 import math
 import os
 import subprocess
@@ -46,6 +45,9 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Run folders are read with the repository's Python package (client/python).
+sys.path.insert(0, os.path.join(ROOT, "client", "python"))
+import cosim  # noqa: E402
 SCENE = os.path.join(ROOT, "scenes", "settling", "settling_grain.pbtxt")
 FIGURES = os.path.join(ROOT, "docs", "figures")
 CSV_PATH = os.path.join(FIGURES, "settling_runs.csv")
@@ -181,16 +183,11 @@ def first_crossing(ts, us, level):
 
 
 def read_run(folder):
-    ts, us = [], []
-    with open(os.path.join(folder, "probes.csv")) as f:
-        for row in csv.DictReader(f):
-            ts.append(float(row["t"]))
-            us.append(-float(row["grains_mean_vy"]))
-    summary = {}
-    if os.path.exists(os.path.join(folder, "summary.json")):
-        with open(os.path.join(folder, "summary.json")) as f:
-            summary = json.load(f)
-    return ts, us, summary
+    run = cosim.open_run(folder)
+    probes = run.probes
+    ts = [float(t) for t in probes["t"]]
+    us = [-float(v) for v in probes["grains_mean_vy"]]
+    return ts, us, run.summary or {}
 
 
 def analyse(folder, width, cells, tall=False):

@@ -57,6 +57,9 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Run folders are read with the repository's Python package (client/python).
+sys.path.insert(0, os.path.join(ROOT, "client", "python"))
+import cosim  # noqa: E402
 LAUNCHER = os.path.join(ROOT, "scripts", "cosim")
 FIGURES = os.path.join(ROOT, "docs", "figures")
 COLUMNS = ["case", "method", "resolution", "operator", "precision", "boundary", "engine",
@@ -77,9 +80,9 @@ EXIT_STATUS = {0: "ok", 2: "refused", 3: "unstable"}
 # with: an analytic reference, or the run of the case's reference point.
 
 def read_columns(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
+    """The columns of a run's CSV file as lists of floats ({} without rows)."""
+    table = cosim.read_csv(path)
+    return table.as_lists() if len(table) else {}
 
 
 def standing_wave_period(run, ref):

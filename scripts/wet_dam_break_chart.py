@@ -13,7 +13,6 @@ volume-equivalent step, dashed) are marked, with the test's percentages.
 usage: scripts/wet_dam_break_chart.py [--build DIR] [--long] [--out DIR] [--chart-only]
 """
 import argparse
-import csv
 import os
 import subprocess
 import sys
@@ -24,6 +23,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Run folders are read with the repository's Python package (client/python).
+sys.path.insert(0, os.path.join(ROOT, "client", "python"))
+import cosim  # noqa: E402
 PNG_PATH = os.path.join(ROOT, "docs", "figures", "wet_dam_break_profiles.png")
 H_LEFT, X_DAM = 0.1, 2.0  # metres, as in tests/fluid/test_lbm_wet_dam_break.h
 TIMES = [5, 10, 15]
@@ -31,9 +33,8 @@ OPS = ["TRT", "BGK"]
 
 
 def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+    """The columns of a profile CSV file as lists of floats."""
+    return cosim.read_csv(path).as_lists()
 
 
 def run_test(build, long_variant, out):

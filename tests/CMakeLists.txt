@@ -102,6 +102,7 @@ set(TEST_KINDS
     cli/bad_scenes=behaviour
     cli/beyond_paper_cli=behaviour
     cli/check_scenes=behaviour
+    cli/cosim_command_line=behaviour
     cli/cosim_bit_identical=behaviour
     cli/cosim_handshake=behaviour
     cli/cosim_launcher_signals=behaviour

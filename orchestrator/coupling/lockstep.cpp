@@ -66,19 +66,22 @@ class LockstepRun {
     o.probes = &row_;
     options_.observer->observe(o);
   }
-  std::string progress_text() const {
-    std::string text;
+  // Most telling first: the display drops items from the end to fit 80 columns.
+  std::vector<std::string> progress_items() const {
+    std::vector<std::string> items;
     if (fluid_.present()) {
       const double mass0 = fluid_.diagnostics.initial_mass();
-      text += "mass drift " +
-              fmt("%.1e", mass0 != 0 ? fluid_.diagnostics.total_mass() / mass0 - 1 : 0.0) + " Ma " +
-              fmt("%.3f", fluid_.diagnostics.peak_mach());
+      items.push_back("Ma " + fmt("%.3f", fluid_.diagnostics.peak_mach()));
+      items.push_back("mass " +
+                      fmt("%+.0e", mass0 != 0 ? fluid_.diagnostics.total_mass() / mass0 - 1 : 0.0));
     }
     if (grain_.present()) {
-      text += (text.empty() ? "" : " ") +
-              ("grain KE " + fmt("%.3g J/m", grain_.diagnostics.kinetic_energy()));
+      items.push_back("KE " + fmt("%.2e", grain_.diagnostics.kinetic_energy()) + " J/m");
     }
-    return text;
+    return items;
+  }
+  bool interrupted() const {
+    return options_.stop_signal_name && !options_.stop_signal_name().empty();
   }
   void write_summary(const std::string& status, const std::string& reason, int64_t steps,
                      double wall);
@@ -301,9 +304,10 @@ int LockstepRun::run() {
   int64_t step = first_step;
   try {
     for (; step <= schedule_.total_steps; ++step) {
+      if (interrupted()) throw RunFailure("stop requested");
       do_step(step);
       if (options_.observer != nullptr) observe(step, progress.elapsed_seconds());
-      progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_text());
+      progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_items());
       if (checkpoints_.due(step)) save_checkpoint(step, progress.elapsed_seconds());
     }
     step = schedule_.total_steps;
@@ -327,10 +331,19 @@ int LockstepRun::run() {
     reason = e.what();
     exit_code = kExitRunFailure;
     step = std::max<int64_t>(0, step - 1);
+    // A stop signal makes the transport give up waiting: that failure is
+    // the interruption, and reported as one.
+    if (interrupted()) {
+      status = "interrupted";
+      reason = "interrupted by " + options_.stop_signal_name() + " after step " +
+               std::to_string(step) + " of " + std::to_string(schedule_.total_steps);
+      exit_code = kExitInterrupted;
+    }
   }
   const double wall = resumed_wall_ + progress.elapsed_seconds();
-  progress.finish(exit_code == kExitDone ? "done in " + format_duration(wall)
-                                         : "FAILED: " + reason);
+  progress.finish(exit_code == kExitDone          ? "done in " + format_duration(wall)
+                  : exit_code == kExitInterrupted ? "INTERRUPTED: " + reason
+                                                  : "FAILED: " + reason);
   write_summary(status, reason, step, wall);
   if (options_.observer != nullptr) options_.observer->finished(status, reason);
   if (exit_code != kExitDone) std::fprintf(stderr, "error: %s\n", reason.c_str());

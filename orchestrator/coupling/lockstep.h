@@ -7,6 +7,7 @@
 // scene: this library knows only their interface (participant.h).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,6 +53,9 @@ struct RunOptions {
   // Continue the run in output_folder from its last complete checkpoint
   // (coupling/checkpoint.h) instead of starting afresh.
   bool resume = false;
+  // The name of the signal that asked the run to stop ("SIGINT"), empty while
+  // none did; checked before every step. Null: the run is never interrupted.
+  std::function<std::string()> stop_signal_name;
 };
 
 struct Participants {
@@ -63,8 +67,10 @@ struct Participants {
 inline constexpr int kExitDone = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitRunFailure = 3;
+// Stopped by SIGINT (Ctrl-C) or SIGTERM: 128 + SIGINT, as shells report it.
+inline constexpr int kExitInterrupted = 130;
 
-// Returns kExitDone or kExitRunFailure (the reason on stderr and in
+// Returns kExitDone, kExitRunFailure or kExitInterrupted (the reason on stderr and in
 // summary.json). Throws BadInput for problems found before anything is
 // written, including a refused handshake.
 int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options);

@@ -1,8 +1,11 @@
 #include "progress.h"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 namespace cosim {
 
@@ -19,11 +22,61 @@ std::string format_duration(double seconds) {
   return buffer;
 }
 
+namespace {
+
+// The terminal's columns, else $COLUMNS, else 80; a redraw that wraps
+// scrolls the terminal instead of redrawing in place.
+int terminal_width(bool terminal) {
+  if (terminal) {
+    winsize size{};
+    if (ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0) return size.ws_col;
+  }
+  if (const char* columns = std::getenv("COLUMNS")) {
+    const long value = std::strtol(columns, nullptr, 10);
+    if (value >= 20 && value <= 1000) return static_cast<int>(value);
+  }
+  return 80;
+}
+
+}  // namespace
+
+std::string format_progress_line(const ProgressLine& line, int width) {
+  width = std::max(width, 20);
+  const int64_t total = std::max<int64_t>(line.total_steps, 1);
+  const double fraction =
+      std::clamp(static_cast<double>(line.step) / static_cast<double>(total), 0.0, 1.0);
+  constexpr int kBar = 10;
+  std::string bar(static_cast<size_t>(fraction * kBar), '#');
+  bar.resize(kBar, '.');
+  char core[160];
+  std::snprintf(core, sizeof core, "[%s] %3.0f%% %lld/%lld T=%.3f %.0f/s ETA %s", bar.c_str(),
+                100 * fraction, static_cast<long long>(line.step), static_cast<long long>(total),
+                line.T, line.steps_per_second, format_duration(line.eta_seconds).c_str());
+  std::string text = core;
+  // The label gets what is left of a third of the width; the core, then the
+  // diagnostics that fit, the rest.
+  const size_t label_room = static_cast<size_t>(std::max(0, width / 3 - 1));
+  std::string label = line.label;
+  if (label.size() > label_room) {
+    label = label_room > 3 ? label.substr(0, label_room - 1) + "~" : label.substr(0, label_room);
+  }
+  if (!label.empty() && label.size() + 1 + text.size() <= static_cast<size_t>(width)) {
+    text = label + " " + text;
+  }
+  for (const auto& item : line.diagnostics) {
+    if (text.size() + 1 + item.size() > static_cast<size_t>(width)) break;
+    text += " " + item;
+  }
+  if (text.size() > static_cast<size_t>(width)) text.resize(static_cast<size_t>(width));
+  return text;
+}
+
 ProgressDisplay::ProgressDisplay(std::string label, int64_t total_steps, bool enabled)
     : label_(std::move(label)),
       total_(total_steps > 0 ? total_steps : 1),
       enabled_(enabled),
       terminal_(isatty(STDERR_FILENO) != 0),
+      width_(terminal_width(terminal_)),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
@@ -31,7 +84,7 @@ double ProgressDisplay::elapsed_seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void ProgressDisplay::update(int64_t step, double T, const std::string& diagnostics) {
+void ProgressDisplay::update(int64_t step, double T, const std::vector<std::string>& diagnostics) {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   const double fraction = static_cast<double>(step) / static_cast<double>(total_);
@@ -43,16 +96,19 @@ void ProgressDisplay::update(int64_t step, double T, const std::string& diagnost
   last_draw_ = now;
   last_decile_ = decile;
   const double elapsed = elapsed_seconds();
-  const double rate = elapsed > 0 ? static_cast<double>(step - first_step_) / elapsed : 0;
-  const double eta = rate > 0 ? static_cast<double>(total_ - step) / rate : -1;
-  constexpr int kWidth = 24;
-  const int filled = static_cast<int>(fraction * kWidth);
-  std::string bar(static_cast<size_t>(filled), '#');
-  bar.resize(kWidth, '.');
-  std::fprintf(stderr, "%s%s [%s] %3.0f%% step %lld/%lld T=%.3f %.0f steps/s ETA %s %s%s",
-               terminal_ ? "\r" : "", label_.c_str(), bar.c_str(), 100 * fraction,
-               static_cast<long long>(step), static_cast<long long>(total_), T, rate,
-               format_duration(eta).c_str(), diagnostics.c_str(), terminal_ ? "\033[K" : "\n");
+  ProgressLine line;
+  line.label = label_;
+  line.step = step;
+  line.total_steps = total_;
+  line.T = T;
+  line.steps_per_second = elapsed > 0 ? static_cast<double>(step - first_step_) / elapsed : 0;
+  line.eta_seconds =
+      line.steps_per_second > 0 ? static_cast<double>(total_ - step) / line.steps_per_second : -1;
+  line.diagnostics = diagnostics;
+  // On a terminal one column stays free: a line that fills the last column
+  // leaves some terminals' cursor on the next line.
+  const std::string text = format_progress_line(line, terminal_ ? width_ - 1 : width_);
+  std::fprintf(stderr, "%s%s%s", terminal_ ? "\r" : "", text.c_str(), terminal_ ? "\033[K" : "\n");
   std::fflush(stderr);
 }
 

@@ -22,7 +22,7 @@ struct ParticipantRecord {
 };
 
 struct RunRecord {
-  std::string status;         // "completed" or "failed"
+  std::string status;         // "completed", "failed" or "interrupted"
   std::string failure;        // the reason, when failed
   double reference_time = 1;  // s
   double dt = 0;              // s, the coupling step

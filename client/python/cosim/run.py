@@ -76,6 +76,10 @@ class Table:
     def items(self):
         return ((name, self._data[name]) for name in self.columns)
 
+    def as_lists(self):
+        """name -> list of floats, for code written for csv.DictReader rows."""
+        return {c: [float(v) for v in self._data[c]] for c in self.columns}
+
     def as_array(self):
         """All columns as one 2D float array (rows, columns)."""
         return np.column_stack([self._data[c].astype(float) for c in self.columns])
