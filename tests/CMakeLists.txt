@@ -93,6 +93,7 @@ set(TEST_KINDS
     orchestrator/test_dependency_direction=behaviour
     orchestrator/test_hostile_messages=behaviour
     orchestrator/test_lockstep=behaviour
+    orchestrator/test_progress_line=behaviour
     cosim/test_service_process=behaviour
     monitor/test_monitor_field=behaviour
     monitor/test_monitor_stream=behaviour

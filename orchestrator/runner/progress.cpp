@@ -49,24 +49,31 @@ std::string format_progress_line(const ProgressLine& line, int width) {
   std::string bar(static_cast<size_t>(fraction * kBar), '#');
   bar.resize(kBar, '.');
   char core[160];
-  std::snprintf(core, sizeof core, "[%s] %3.0f%% %lld/%lld T=%.3f %.0f/s ETA %s", bar.c_str(),
+  std::snprintf(core, sizeof core, "[%s] %3.0f%% %lld/%lld T=%.3f ETA %s", bar.c_str(),
                 100 * fraction, static_cast<long long>(line.step), static_cast<long long>(total),
-                line.T, line.steps_per_second, format_duration(line.eta_seconds).c_str());
-  std::string text = core;
-  // The label gets what is left of a third of the width; the core, then the
-  // diagnostics that fit, the rest.
-  const size_t label_room = static_cast<size_t>(std::max(0, width / 3 - 1));
+                line.T, format_duration(line.eta_seconds).c_str());
+  const std::string head = core;
+  // The label keeps up to 12 characters while the diagnostics are fitted,
+  // then takes what they leave, at most a third of the width.
+  const auto fits = [&](size_t used) { return used <= static_cast<size_t>(width); };
+  const size_t label_minimum = std::min<size_t>(line.label.size(), 12);
+  size_t used = head.size() + (label_minimum > 0 ? label_minimum + 1 : 0);
+  std::vector<std::string> items = line.diagnostics;
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.0f steps/s", line.steps_per_second);
+  items.emplace_back(rate);
+  std::string tail;
+  for (const auto& item : items) {
+    if (!fits(used + 1 + item.size())) break;
+    tail += " " + item;
+    used += 1 + item.size();
+  }
+  const int room = std::min(width / 3, width - static_cast<int>(head.size() + tail.size()) - 1);
   std::string label = line.label;
-  if (label.size() > label_room) {
-    label = label_room > 3 ? label.substr(0, label_room - 1) + "~" : label.substr(0, label_room);
+  if (static_cast<int>(label.size()) > room) {
+    label = room >= 4 ? label.substr(0, static_cast<size_t>(room - 1)) + "~" : "";
   }
-  if (!label.empty() && label.size() + 1 + text.size() <= static_cast<size_t>(width)) {
-    text = label + " " + text;
-  }
-  for (const auto& item : line.diagnostics) {
-    if (text.size() + 1 + item.size() > static_cast<size_t>(width)) break;
-    text += " " + item;
-  }
+  std::string text = (label.empty() ? "" : label + " ") + head + tail;
   if (text.size() > static_cast<size_t>(width)) text.resize(static_cast<size_t>(width));
   return text;
 }

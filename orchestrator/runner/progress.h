@@ -18,13 +18,14 @@ struct ProgressLine {
   double T = 0;
   double steps_per_second = 0;
   double eta_seconds = -1;  // < 0: not known yet
-  // Short "name value" items in order of importance: those that do not fit
-  // the width are left out, from the last.
+  // Short "name value" items in order of importance, the rate after them:
+  // those that do not fit the width are left out, from the last.
   std::vector<std::string> diagnostics;
 };
 
-// One line of at most `width` characters (at least the bar, the percentage,
-// the step and the ETA when width >= 60).
+// One line of at most `width` characters: the bar, the percentage, the step,
+// T and the ETA (cut only below about 50 columns), the label shortened to fit,
+// the diagnostics that fit.
 std::string format_progress_line(const ProgressLine& line, int width);
 
 class ProgressDisplay {

@@ -130,8 +130,54 @@ def check_dry(folder):
     check(run.field_frames == [], "dry: no fluid frames")
 
 
+def check_vtk_encodings(wet_folder):
+    """With VTK installed (python3-vtk9): the built-in reader reads what
+    VTK's writer writes in every encoding (appended raw or base64, inline
+    base64, ascii; zlib-compressed or not; 32- or 64-bit headers), and reads
+    the run's frames as VTK's reader does."""
+    try:
+        from vtkmodules.util.numpy_support import numpy_to_vtk
+        from vtkmodules.vtkCommonDataModel import vtkImageData
+        from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+    except ImportError:
+        print("ok   VTK not installed; encodings not cross-checked")
+        return
+    import tempfile
+    image = vtkImageData()
+    image.SetDimensions(8, 6, 1)
+    rng = np.random.default_rng(1)
+    fill, velocity = rng.random(35), rng.random((35, 3))
+    for name, values in (("fill_fraction", fill), ("velocity", velocity)):
+        array = numpy_to_vtk(values, deep=True)
+        array.SetName(name)
+        image.GetCellData().AddArray(array)
+    folder = tempfile.mkdtemp()
+    for mode, compressed, encoded in (("Appended", True, False), ("Appended", True, True),
+                                      ("Appended", False, False), ("Binary", True, True),
+                                      ("Binary", False, True), ("Ascii", False, False)):
+        writer = vtkXMLImageDataWriter()
+        writer.SetInputData(image)
+        path = os.path.join(folder, f"{mode}_{compressed}_{encoded}.vti")
+        writer.SetFileName(path)
+        getattr(writer, f"SetDataModeTo{mode}")()
+        writer.SetEncodeAppendedData(encoded)
+        writer.SetCompressorTypeToZLib() if compressed else writer.SetCompressorTypeToNone()
+        writer.SetHeaderTypeToUInt64() if encoded else writer.SetHeaderTypeToUInt32()
+        writer.Write()
+        data = cosim.read_image_data(path)["cell_data"]
+        check(np.array_equal(data["fill_fraction"].ravel(), fill) and
+              np.array_equal(data["velocity"].reshape(-1, 3), velocity),
+              f"vtk: {mode}, compressed {compressed}, base64 {encoded}")
+    ours = cosim.open_run(wet_folder).field_frames[-1]
+    theirs = cosim.open_run(wet_folder, use_vtk=True).field_frames[-1]
+    for name in ("fill_fraction", "cell_type", "velocity", "pressure"):
+        check(np.array_equal(ours[name], theirs[name]), f"vtk: {name} as VTK reads it")
+    print("ok   VTK encodings cross-checked")
+
+
 check_wet(sys.argv[1])
 check_dry(sys.argv[2])
+check_vtk_encodings(sys.argv[1])
 print(f"cosim from {os.path.dirname(cosim.__file__)}")
 if failures:
     print(f"{len(failures)} check(s) failed")
