@@ -337,7 +337,7 @@ int main(int argc, char** argv) {
     // and the outputs so far written: remote participants give up waiting,
     // and the loop checks before every step.
     cosim::transport::install_stop_signal_handlers();
-    options.stop_signal_name = [] {
+    const cosim::StopSignalName stop_signal_name = [] {
       const int signal_number = cosim::transport::stop_signal();
       if (signal_number == 0) return std::string();
       if (signal_number == SIGINT) return std::string("SIGINT (Ctrl-C)");
@@ -362,7 +362,7 @@ int main(int argc, char** argv) {
     cosim::Participants participants =
         cl.in_process ? cosim::make_in_process_participants(loaded, options.output_folder)
                       : make_remote_participants(loaded, cl);
-    const int code = cosim::run_scene(loaded, participants, options);
+    const int code = cosim::run_scene(loaded, participants, options, stop_signal_name);
     const std::string listing = cosim::describe_results(options.output_folder);
     if (code == cosim::kExitDone) {
       std::printf("results: %s\n", listing.c_str());

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "bad_input.h"
 #include "checkpoint.h"
@@ -32,11 +33,13 @@ std::string fmt(const char* format, double value) {
 
 class LockstepRun {
  public:
-  LockstepRun(const LoadedScene& loaded, Participants& participants, const RunOptions& options)
+  LockstepRun(const LoadedScene& loaded, Participants& participants, const RunOptions& options,
+              StopSignalName stop_signal_name)
       : loaded_(loaded),
         scene_(loaded.scene),
         participants_(participants),
         options_(options),
+        stop_signal_name_(std::move(stop_signal_name)),
         fluid_(participants.fluid.get()),
         grain_(participants.grain.get()) {}
 
@@ -80,9 +83,7 @@ class LockstepRun {
     }
     return items;
   }
-  bool interrupted() const {
-    return options_.stop_signal_name && !options_.stop_signal_name().empty();
-  }
+  bool interrupted() const { return stop_signal_name_ && !stop_signal_name_().empty(); }
   void write_summary(const std::string& status, const std::string& reason, int64_t steps,
                      double wall);
   // Checkpoints (checkpoint.h): save after `step`; resume returns the next step.
@@ -93,6 +94,7 @@ class LockstepRun {
   const scene::Scene& scene_;
   Participants& participants_;
   RunOptions options_;
+  StopSignalName stop_signal_name_;
   // The coupled step's scheme: serial (Gauss-Seidel) or parallel (Jacobi).
   void (*advance_coupled_)(int64_t, coupling::ParticipantChannel&,
                            coupling::ParticipantChannel&) = coupling::advance_serial;
@@ -335,8 +337,8 @@ int LockstepRun::run() {
     // the interruption, and reported as one.
     if (interrupted()) {
       status = "interrupted";
-      reason = "interrupted by " + options_.stop_signal_name() + " after step " +
-               std::to_string(step) + " of " + std::to_string(schedule_.total_steps);
+      reason = "interrupted by " + stop_signal_name_() + " after step " + std::to_string(step) +
+               " of " + std::to_string(schedule_.total_steps);
       exit_code = kExitInterrupted;
     }
   }
@@ -352,8 +354,9 @@ int LockstepRun::run() {
 
 }  // namespace
 
-int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options) {
-  LockstepRun run(loaded, participants, options);
+int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options,
+              const StopSignalName& stop_signal_name) {
+  LockstepRun run(loaded, participants, options, stop_signal_name);
   return run.run();
 }
 

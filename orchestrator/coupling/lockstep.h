@@ -53,10 +53,11 @@ struct RunOptions {
   // Continue the run in output_folder from its last complete checkpoint
   // (coupling/checkpoint.h) instead of starting afresh.
   bool resume = false;
-  // The name of the signal that asked the run to stop ("SIGINT"), empty while
-  // none did; checked before every step. Null: the run is never interrupted.
-  std::function<std::string()> stop_signal_name;
 };
+
+// The name of the signal that asked the run to stop ("SIGINT"), empty while
+// none did; checked before every step. Empty function: never interrupted.
+using StopSignalName = std::function<std::string()>;
 
 struct Participants {
   std::unique_ptr<coupling::Participant> fluid;  // absent in dry scenes
@@ -73,6 +74,7 @@ inline constexpr int kExitInterrupted = 130;
 // Returns kExitDone, kExitRunFailure or kExitInterrupted (the reason on stderr and in
 // summary.json). Throws BadInput for problems found before anything is
 // written, including a refused handshake.
-int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options);
+int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options,
+              const StopSignalName& stop_signal_name = {});
 
 }  // namespace cosim
