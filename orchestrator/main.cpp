@@ -4,8 +4,10 @@
 // process (--in-process). scripts/cosim is the user-facing launcher around it
 // (it bootstraps and builds first).
 //
-// Exit codes: 0 done, 2 bad input (nothing written), 3 failure during a run.
+// Exit codes: 0 done, 2 bad input (nothing written), 3 failure during a run,
+// 130 interrupted (SIGINT or SIGTERM; summary.json says "interrupted").
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -23,6 +25,7 @@
 #include "remote_participant.h"
 #include "request_deadline.h"
 #include "request_gate.h"
+#include "results_listing.h"
 #include "run_folder.h"
 #include "scene_loader.h"
 #include "stability_guard.h"
@@ -50,7 +53,8 @@ check     validates a scene and prints the derived lattice, DEM and memory figur
 run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
 services  prints the services the scene needs, one a line: fluid, grain.
 run-folder
-          prints the folder `run` writes into (the launcher gives it to the services).
+          prints the folder a run writes into (the launcher gives it to the services,
+          and writes summary.json there should the orchestrator die without writing it).
 accuracy-overrides
           prints the --set assignments --accuracy chooses, one a line (the launcher
           passes them to the services); the choice and why go to stderr.
@@ -87,7 +91,8 @@ accuracy-overrides
 scripts/cosim starts the services a scene needs and passes their endpoints; a
 service that stops answering (no heartbeat for 1.5 s) ends the run with code 3.
 
-Exit codes: 0 done, 2 bad input (the message names file, line and field), 3 run failure.
+Exit codes: 0 done, 2 bad input (the message names file, line and field), 3 run failure,
+130 interrupted (SIGINT or SIGTERM).
 )";
 
 struct CommandLine {
@@ -354,9 +359,17 @@ int main(int argc, char** argv) {
     options.resume = !cl.resume.empty();
     options.show_progress = !cl.quiet;
     options.command_line.assign(argv, argv + argc);
-    // A stop signal ends a remote run as a failure, with summary.json written;
-    // in-process, the default action (exit at once) stands.
-    if (!cl.in_process) cosim::transport::install_stop_signal_handlers();
+    // A stop signal ends the run as interrupted (exit 130), with summary.json
+    // and the outputs so far written: remote participants give up waiting,
+    // and the loop checks before every step.
+    cosim::transport::install_stop_signal_handlers();
+    const cosim::StopSignalName stop_signal_name = [] {
+      const int signal_number = cosim::transport::stop_signal();
+      if (signal_number == 0) return std::string();
+      if (signal_number == SIGINT) return std::string("SIGINT (Ctrl-C)");
+      if (signal_number == SIGTERM) return std::string("SIGTERM");
+      return "signal " + std::to_string(signal_number);
+    };
     if (cl.stop_with_parent) cosim::transport::stop_with_parent();
     // Bound before the participants are built (a grain sample can take
     // seconds), so that waiting viewers are connected when step 0 comes.
@@ -382,12 +395,12 @@ int main(int argc, char** argv) {
     cosim::Participants participants =
         cl.in_process ? cosim::make_in_process_participants(loaded, options.output_folder)
                       : make_remote_participants(loaded, cl);
-    const int code = cosim::run_scene(loaded, participants, options);
+    const int code = cosim::run_scene(loaded, participants, options, stop_signal_name);
+    const std::string listing = cosim::describe_results(options.output_folder);
     if (code == cosim::kExitDone) {
-      std::printf("results: %s/ (summary.json, probes.csv%s)\n", options.output_folder.c_str(),
-                  loaded.scene.outputs().profiles_size() > 0 ? ", profiles/, snapshots/" : "");
+      std::printf("results: %s\n", listing.c_str());
     } else {
-      std::printf("partial results kept in %s/\n", options.output_folder.c_str());
+      std::printf("partial results kept: %s\n", listing.c_str());
     }
     return code;
   } catch (const cosim::BadInput& e) {

@@ -96,6 +96,7 @@ set(TEST_KINDS
     orchestrator/test_hostile_messages=behaviour
     orchestrator/test_lockstep=behaviour
     orchestrator/test_run_outputs=behaviour
+    orchestrator/test_progress_line=behaviour
     cosim/test_service_process=behaviour
     cosim/test_untrusted_peers=behaviour
     monitor/test_monitor_field=behaviour
@@ -108,6 +109,7 @@ set(TEST_KINDS
     cli/bad_scenes=behaviour
     cli/beyond_paper_cli=behaviour
     cli/check_scenes=behaviour
+    cli/cosim_command_line=behaviour
     cli/cosim_bit_identical=behaviour
     cli/cosim_handshake=behaviour
     cli/cosim_launcher_signals=behaviour
@@ -120,6 +122,7 @@ set(TEST_KINDS
     cli/paraview_state=behaviour
     cli/paper_checks=validation
     cli/paper_checks_long=validation
+    cli/python_package=behaviour
     cli/services_per_scene=behaviour
     cli/stability_detector=behaviour
     cli/sweep_quick=behaviour)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "bad_input.h"
 #include "checkpoint.h"
@@ -32,11 +33,13 @@ std::string fmt(const char* format, double value) {
 
 class LockstepRun {
  public:
-  LockstepRun(const LoadedScene& loaded, Participants& participants, const RunOptions& options)
+  LockstepRun(const LoadedScene& loaded, Participants& participants, const RunOptions& options,
+              StopSignalName stop_signal_name)
       : loaded_(loaded),
         scene_(loaded.scene),
         participants_(participants),
         options_(options),
+        stop_signal_name_(std::move(stop_signal_name)),
         fluid_(participants.fluid.get()),
         grain_(participants.grain.get()) {}
 
@@ -66,20 +69,21 @@ class LockstepRun {
     o.probes = &row_;
     options_.observer->observe(o);
   }
-  std::string progress_text() const {
-    std::string text;
+  // Most telling first: the display drops items from the end to fit 80 columns.
+  std::vector<std::string> progress_items() const {
+    std::vector<std::string> items;
     if (fluid_.present()) {
       const double mass0 = fluid_.diagnostics.initial_mass();
-      text += "mass drift " +
-              fmt("%.1e", mass0 != 0 ? fluid_.diagnostics.total_mass() / mass0 - 1 : 0.0) + " Ma " +
-              fmt("%.3f", fluid_.diagnostics.peak_mach());
+      items.push_back("Ma " + fmt("%.3f", fluid_.diagnostics.peak_mach()));
+      items.push_back("mass " +
+                      fmt("%+.0e", mass0 != 0 ? fluid_.diagnostics.total_mass() / mass0 - 1 : 0.0));
     }
     if (grain_.present()) {
-      text += (text.empty() ? "" : " ") +
-              ("grain KE " + fmt("%.3g J/m", grain_.diagnostics.kinetic_energy()));
+      items.push_back("KE " + fmt("%.2e", grain_.diagnostics.kinetic_energy()) + " J/m");
     }
-    return text;
+    return items;
   }
+  bool interrupted() const { return stop_signal_name_ && !stop_signal_name_().empty(); }
   void write_summary(const std::string& status, const std::string& reason, int64_t steps,
                      double wall);
   // Checkpoints (checkpoint.h): save after `step`; resume returns the next step.
@@ -90,6 +94,7 @@ class LockstepRun {
   const scene::Scene& scene_;
   Participants& participants_;
   RunOptions options_;
+  StopSignalName stop_signal_name_;
   // The coupled step's scheme: serial (Gauss-Seidel) or parallel (Jacobi).
   void (*advance_coupled_)(int64_t, coupling::ParticipantChannel&,
                            coupling::ParticipantChannel&) = coupling::advance_serial;
@@ -306,9 +311,10 @@ int LockstepRun::run() {
   int64_t step = first_step;
   try {
     for (; step <= schedule_.total_steps; ++step) {
+      if (interrupted()) throw RunFailure("stop requested");
       do_step(step);
       if (options_.observer != nullptr) observe(step, progress.elapsed_seconds());
-      progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_text());
+      progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_items());
       if (checkpoints_.due(step)) save_checkpoint(step, progress.elapsed_seconds());
     }
     step = schedule_.total_steps;
@@ -332,10 +338,19 @@ int LockstepRun::run() {
     reason = e.what();
     exit_code = kExitRunFailure;
     step = std::max<int64_t>(0, step - 1);
+    // A stop signal makes the transport give up waiting: that failure is
+    // the interruption, and reported as one.
+    if (interrupted()) {
+      status = "interrupted";
+      reason = "interrupted by " + stop_signal_name_() + " after step " + std::to_string(step) +
+               " of " + std::to_string(schedule_.total_steps);
+      exit_code = kExitInterrupted;
+    }
   }
   const double wall = resumed_wall_ + progress.elapsed_seconds();
-  progress.finish(exit_code == kExitDone ? "done in " + format_duration(wall)
-                                         : "FAILED: " + reason);
+  progress.finish(exit_code == kExitDone          ? "done in " + format_duration(wall)
+                  : exit_code == kExitInterrupted ? "INTERRUPTED: " + reason
+                                                  : "FAILED: " + reason);
   write_summary(status, reason, step, wall);
   if (options_.observer != nullptr) options_.observer->finished(status, reason);
   if (exit_code != kExitDone) std::fprintf(stderr, "error: %s\n", reason.c_str());
@@ -344,8 +359,9 @@ int LockstepRun::run() {
 
 }  // namespace
 
-int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options) {
-  LockstepRun run(loaded, participants, options);
+int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options,
+              const StopSignalName& stop_signal_name) {
+  LockstepRun run(loaded, participants, options, stop_signal_name);
   return run.run();
 }
 

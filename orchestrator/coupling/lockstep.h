@@ -7,6 +7,7 @@
 // scene: this library knows only their interface (participant.h).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,6 +57,10 @@ struct RunOptions {
   std::vector<std::string> command_line{};
 };
 
+// The name of the signal that asked the run to stop ("SIGINT"), empty while
+// none did; checked before every step. Empty function: never interrupted.
+using StopSignalName = std::function<std::string()>;
+
 struct Participants {
   std::unique_ptr<coupling::Participant> fluid;  // absent in dry scenes
   std::unique_ptr<coupling::Participant> grain;  // absent in grain-free scenes
@@ -65,10 +70,13 @@ struct Participants {
 inline constexpr int kExitDone = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitRunFailure = 3;
+// Stopped by SIGINT (Ctrl-C) or SIGTERM: 128 + SIGINT, as shells report it.
+inline constexpr int kExitInterrupted = 130;
 
-// Returns kExitDone or kExitRunFailure (the reason on stderr and in
+// Returns kExitDone, kExitRunFailure or kExitInterrupted (the reason on stderr and in
 // summary.json). Throws BadInput for problems found before anything is
 // written, including a refused handshake.
-int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options);
+int run_scene(const LoadedScene& loaded, Participants& participants, const RunOptions& options,
+              const StopSignalName& stop_signal_name = {});
 
 }  // namespace cosim
