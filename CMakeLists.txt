@@ -12,6 +12,21 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# The fuzz build (a separate build folder, clang only): the libraries that
+# read outside input, instrumented for libFuzzer with AddressSanitizer and
+# UndefinedBehaviorSanitizer, and the harnesses of tests/fuzz. Nothing else
+# is built there, so it stays small (scripts/fuzz, scripts/test).
+option(COSIM_FUZZ "Build the libFuzzer harnesses (clang; use a separate build folder)" OFF)
+if(COSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "COSIM_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(COSIM_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=fuzzer-no-link ${COSIM_SANITIZERS} -g
+                      -fno-omit-frame-pointer)
+  add_link_options(${COSIM_SANITIZERS})
+endif()
 # GCC 12 at -O3 reports std::string concatenation as overlapping memcpy
 # (GCC bug 105329, a false positive inside libstdc++).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -51,6 +66,10 @@ add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(fluid_service)
 add_subdirectory(grain_service)
+if(COSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(orchestrator)
 add_subdirectory(client)
 add_subdirectory(bench)

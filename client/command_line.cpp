@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "endpoint_form.h"
+
 namespace cosim::client {
 
 CommandLine::CommandLine(std::string program, const char* usage, int argc, char** argv)
@@ -22,6 +24,7 @@ bool CommandLine::next() {
 
 std::string CommandLine::value() {
   if (index_ + 1 >= argc_) fail(word_ + " needs a value");
+  if (argv_[index_ + 1][0] == '\0') fail(word_ + ": the value is empty");
   return argv_[++index_];
 }
 
@@ -39,9 +42,18 @@ void CommandLine::fail(const std::string& message) const {
   std::exit(2);
 }
 
+void require_endpoint_form(const std::string& program, const std::string& endpoint) {
+  const std::string problem = endpoint_form_problem(endpoint, 65535, false);
+  if (!problem.empty()) {
+    std::fprintf(stderr, "%s: ENDPOINT: %s (see --help)\n", program.c_str(), problem.c_str());
+    std::exit(2);
+  }
+}
+
 std::unique_ptr<FrameSubscriber> subscribe_or_exit(const std::string& program,
                                                    const std::string& endpoint,
                                                    const std::string& server_key) {
+  require_endpoint_form(program, endpoint);
   try {
     return std::make_unique<FrameSubscriber>(
         endpoint, server_key.empty() ? std::string() : read_server_key(server_key));

@@ -36,6 +36,10 @@ class CommandLine {
   std::string word_;
 };
 
+// The ENDPOINT argument's form (endpoint_form.h), checked before any socket
+// sees it; a bad one is "<program>: ENDPOINT: <why>", exit code 2.
+void require_endpoint_form(const std::string& program, const std::string& endpoint);
+
 // A subscriber on endpoint, CURVE-encrypted when server_key (the key, or a
 // file holding it) is not empty. A bad key or endpoint is a bad argument:
 // "<program>: <why>", exit code 2.

@@ -82,6 +82,7 @@ Options parse(int argc, char** argv) {
     }
   }
   if (positional < 2) line.fail("give ENDPOINT and OUTDIR");
+  if (options.folder.empty()) line.fail("OUTDIR: the folder name is empty");
   if (options.width < 16 || options.width > 8192) line.fail("--width must be between 16 and 8192");
   return options;
 }

@@ -72,6 +72,9 @@ Options parse(int argc, char** argv) {
       endpoint_given = true;
     }
   }
+  // The subscriber starts on its own thread, where a bad endpoint could
+  // only end the program: it is refused here, by name.
+  cosim::client::require_endpoint_form("cosim_web", options.endpoint);
   return options;
 }
 

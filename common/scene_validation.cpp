@@ -9,6 +9,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "endpoint_form.h"
 #include "grain_file.h"
 #include "input_limits.h"
 #include "units.h"
@@ -557,6 +558,10 @@ void check_outputs(Problems& problems, const scene::Scene& scene) {
   }
   if (scene.monitoring().frame_rate_hz() < 0) {
     problems.add("monitoring.frame_rate_hz", "must be zero or positive");
+  }
+  if (!scene.monitoring().endpoint().empty()) {
+    const std::string problem = endpoint_form_problem(scene.monitoring().endpoint(), 65535, true);
+    if (!problem.empty()) problems.add("monitoring.endpoint", problem);
   }
 }
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bad_input.h"
 #include "box2d_time_step.h"
 #include "dem_time_step.h"
 #include "grain_file.h"
+#include "input_limits.h"
 #include "scene_validation.h"
 #include "sub_step_count.h"
 
@@ -63,6 +65,15 @@ bool has_several_grains(const LoadedScene& loaded) {
   return read_grain_file(resolve_scene_path(loaded, grains.grain_file())).size() > 1;
 }
 
+// More engine steps than limits::kSteps is bad input, not instability: it is
+// refused even with --allow-unstable, before any count is held in an integer.
+void refuse_step_count(const LoadedScene& loaded, double dem_steps, double dem_dt) {
+  if (dem_steps <= limits::kSteps) return;
+  throw BadInput(loaded.locate("run.end") + ": run.end: the run would take " +
+                 fmt("%.3g", dem_steps) + " DEM steps of " + fmt("%.3g s", dem_dt) +
+                 ", more than the " + fmt("%.3g", limits::kSteps) + " this product accepts");
+}
+
 }  // namespace
 
 double dem_critical_time_step(double k_n, double reduced_mass, double alpha) {
@@ -115,6 +126,11 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
     const int fixed_substeps = scene.has_coupling() ? scene.coupling().substeps() : 0;
     if (lbm) {
       const double fluid_dt = d.lattice->dt;
+      // The sub-step count, in floating point before an int holds it.
+      const double substeps = fixed_substeps > 0      ? fixed_substeps
+                              : d.grain_rule_step > 0 ? std::ceil(fluid_dt / d.grain_rule_step)
+                                                      : 1.0;
+      refuse_step_count(loaded, static_cast<double>(d.fluid_steps) * substeps, fluid_dt / substeps);
       d.dem_substeps = grain::substep_count(fluid_dt, d.grain_rule_step, fixed_substeps);
       d.dem_dt = fluid_dt / d.dem_substeps;
       const double dx = d.lattice->dx;
@@ -128,7 +144,11 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
       d.dem_substeps = fixed_substeps > 0 ? fixed_substeps : grain::kDryFrameSubsteps;
       const double frame = d.grain_rule_step * d.dem_substeps;
       d.dem_dt = frame / d.dem_substeps;
-      d.dem_steps = std::max<int64_t>(1, to_steps(d.end_seconds, frame)) * d.dem_substeps;
+      // In floating point before any integer holds it: a long run or a tiny
+      // step would wrap the count to a negative number.
+      const double frames = std::max(1.0, std::round(d.end_seconds / frame));
+      refuse_step_count(loaded, frames * d.dem_substeps, d.dem_dt);
+      d.dem_steps = static_cast<int64_t>(frames) * d.dem_substeps;
     }
   }
   return d;
@@ -220,6 +240,27 @@ GuardReport run_stability_guard(const LoadedScene& loaded) {
       warn("fluid.resolution.mach", fmt("peak Mach %.3g", u.mach) + " exceeds " +
                                         fmt("%.2g", t.mach_warning) +
                                         "; compressibility errors grow as Ma^2.");
+    }
+    // The Smagorinsky constant the maps were made with holds to their finest
+    // lattice only: finer, the run blows up late (the dam break at 120 cells
+    // per h0 at T = 2.1, Mach 0.65), where a larger constant holds.
+    const double cells_per_h0 = scene.fluid().h0() / u.dx;
+    const double smagorinsky_constant = collision.has_smagorinsky_constant()
+                                            ? collision.smagorinsky_constant()
+                                            : t.default_smagorinsky_constant;
+    if (subgrid && cells_per_h0 > t.smagorinsky_mapped_cells_per_h0 * (1 + 1e-12) &&
+        smagorinsky_constant < t.fine_lattice_smagorinsky_constant) {
+      refuse("fluid.collision.smagorinsky_constant",
+             fmt("the Smagorinsky constant %.3g", smagorinsky_constant) +
+                 fmt(" at %.4g cells per h0", cells_per_h0) + " is beyond the stability maps (" +
+                 fmt("stable to %.0f cells per h0", t.smagorinsky_mapped_cells_per_h0) +
+                 "); finer lattices went unstable late in the run. Fix: set "
+                 "fluid.collision.smagorinsky_constant to " +
+                 fmt("%.2g", t.fine_lattice_smagorinsky_constant) +
+                 fmt(", or use fluid.resolution.cells_per_reference <= %.0f",
+                     std::floor(scene.fluid().resolution().cells_per_reference() *
+                                t.smagorinsky_mapped_cells_per_h0 / cells_per_h0 * (1 + 1e-12))) +
+                 " (docs/stability.md).");
     }
     // The time step trusts the expected peak speed. Water above h0 falls
     // faster than 2 sqrt(g h0), and an inlet may be faster than the peak

@@ -36,6 +36,13 @@ struct GuardThresholds {
   double mach_warning = 0.1;
   double mach_error = 0.3;
   double bgk_subgrid_mach_error = 0.25;
+  // The Smagorinsky constant when a scene gives none (proto/scene.proto).
+  double default_smagorinsky_constant = 0.1;
+  // The maps hold the Smagorinsky model at its default constant up to 64
+  // cells per h0; finer, the dam break (120 cells) and spl09 (about 200)
+  // blew up with it, and both ran through with this constant.
+  double smagorinsky_mapped_cells_per_h0 = 64;
+  double fine_lattice_smagorinsky_constant = 0.2;
   // Water deeper than h0 by more than this fraction: the front can outrun
   // the speed the time step was sized for.
   double water_above_h0_warning = 0.05;

@@ -12,10 +12,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "accuracy_choice.h"
 #include "bad_input.h"
+#include "endpoint_form.h"
 #include "in_process_participant.h"
 #include "lockstep.h"
 #include "monitor_publisher.h"
@@ -105,8 +107,11 @@ CommandLine parse_command_line(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    // An empty value is a mistake (an unset shell variable), never "the
+    // default": an empty --out once meant runs/<name>/ in the current folder.
     auto value = [&](const char* flag) {
       if (i + 1 >= args.size()) throw cosim::BadInput(std::string(flag) + " needs a value");
+      if (args[i + 1].empty()) throw cosim::BadInput(std::string(flag) + ": the value is empty");
       return args[++i];
     };
     if (a == "--help" || a == "-h") {
@@ -115,6 +120,7 @@ CommandLine parse_command_line(int argc, char** argv) {
     } else if (a == "--set") {
       cl.overrides.push_back(value("--set"));
     } else if (a.rfind("--set=", 0) == 0) {
+      if (a.size() == 6) throw cosim::BadInput("--set: the value is empty");
       cl.overrides.push_back(a.substr(6));
     } else if (a == "--out") {
       cl.out = value("--out");
@@ -168,6 +174,17 @@ CommandLine parse_command_line(int argc, char** argv) {
     throw cosim::BadInput("accuracy-overrides: give --accuracy 1%, 3% or 10%");
   }
   if (cl.scene.empty()) throw cosim::BadInput(cl.command + ": no scene file given");
+  // A service's heartbeat listens on the port after its own, so a service
+  // port stops one short of the last.
+  for (const auto& [flag, endpoint, max_port] :
+       {std::tuple{"--monitor", cl.monitor_endpoint, 65535},
+        std::tuple{"--fluid-endpoint", cl.fluid_endpoint, 65534},
+        std::tuple{"--grain-endpoint", cl.grain_endpoint, 65534}}) {
+    if (endpoint.empty()) continue;
+    const std::string problem =
+        cosim::endpoint_form_problem(endpoint, max_port, std::string(flag) == "--monitor");
+    if (!problem.empty()) throw cosim::BadInput(std::string(flag) + ": " + problem);
+  }
   if (!cl.resume.empty() && !cl.out.empty() &&
       std::filesystem::path(cl.resume).lexically_normal() !=
           std::filesystem::path(cl.out).lexically_normal()) {

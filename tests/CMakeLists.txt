@@ -110,6 +110,7 @@ set(TEST_KINDS
     cli/make_samples_further=behaviour
     cli/monitor_clients=behaviour
     cli/monitor_web=behaviour
+    cli/option_values=behaviour
     cli/paper_checks=validation
     cli/paper_checks_long=validation
     cli/services_per_scene=behaviour

@@ -53,6 +53,7 @@ ServiceCommandLine parse(int argc, char** argv) {
     const std::string& a = args[i];
     auto value = [&](const char* flag) {
       if (i + 1 >= args.size()) throw BadInput(std::string(flag) + " needs a value");
+      if (args[i + 1].empty()) throw BadInput(std::string(flag) + ": the value is empty");
       return args[++i];
     };
     if (a == "--help" || a == "-h") {
@@ -63,6 +64,7 @@ ServiceCommandLine parse(int argc, char** argv) {
     } else if (a == "--set") {
       cl.overrides.push_back(value("--set"));
     } else if (a.rfind("--set=", 0) == 0) {
+      if (a.size() == 6) throw BadInput("--set: the value is empty");
       cl.overrides.push_back(a.substr(6));
     } else if (a == "--grain-engine") {
       cl.overrides.push_back("grains.engine=" + value("--grain-engine"));
@@ -78,7 +80,11 @@ ServiceCommandLine parse(int argc, char** argv) {
   }
   if (cl.scene.empty()) throw BadInput("no scene given (--scene FILE)");
   if (cl.endpoint.empty()) throw BadInput("no endpoint given (--endpoint ENDPOINT)");
-  check_endpoint(cl.endpoint);
+  try {
+    check_endpoint(cl.endpoint);
+  } catch (const BadInput& e) {
+    throw BadInput(std::string("--endpoint: ") + e.what());
+  }
   return cl;
 }
 

@@ -1,5 +1,6 @@
 #include "lbm_health_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -10,7 +11,27 @@
 
 namespace cosim::fluid {
 
-void check_lbm_health(const LbmEngine& engine, const LatticeUnits& units) {
+std::string instability_fix(const scene::Scene& scene, const LatticeUnits& units) {
+  const auto& collision = scene.fluid().collision();
+  if (collision.op() == scene::TRT && collision.smagorinsky()) {
+    const double constant = collision.has_smagorinsky_constant()
+                                ? collision.smagorinsky_constant()
+                                : kGuardThresholds.default_smagorinsky_constant;
+    const double raised =
+        std::max(kGuardThresholds.fine_lattice_smagorinsky_constant, std::min(2 * constant, 1.0));
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "Fix: raise fluid.collision.smagorinsky_constant from %.3g to %.3g (it damps "
+                  "the oscillation where it grows), or lower fluid.resolution.mach from %.3g to "
+                  "%.3g (see docs/stability.md)",
+                  constant, constant < raised ? raised : constant, units.mach, units.mach / 2);
+    return text;
+  }
+  return "Fix: lower fluid.resolution.mach, raise the viscosity, or use TRT with "
+         "fluid.collision.smagorinsky (see docs/stability.md)";
+}
+
+void check_lbm_health(const LbmEngine& engine, const LatticeUnits& units, const std::string& fix) {
   const double max_mach = kGuardThresholds.runtime_max_mach;
   const int64_t step = engine.step_count();
   const bool tripped = !(engine.peak_speed() * std::sqrt(3.0) <= max_mach) || !engine.finite();
@@ -35,9 +56,7 @@ void check_lbm_health(const LbmEngine& engine, const LatticeUnits& units) {
   } else {
     what = issue.quantity + " is not finite (" + format_fact(issue.value) + ")";
   }
-  throw RunFailure(std::string(where) + cell + what +
-                   ". Fix: lower fluid.resolution.mach, raise the viscosity, or use TRT with "
-                   "fluid.collision.smagorinsky (see docs/stability.md)");
+  throw RunFailure(std::string(where) + cell + what + ". " + fix);
 }
 
 }  // namespace cosim::fluid

@@ -19,6 +19,7 @@ class LbmFluidModel final : public FluidModel {
  public:
   LbmFluidModel(const scene::Scene& scene, const LatticeUnits& units)
       : units_(units),
+        instability_fix_(instability_fix(scene, units)),
         engine_(
             make_lbm_engine(lbm_config_from_scene(scene, units), lbm_precision_from_scene(scene))) {
     engine_->initialise(initial_fill_from_scene(scene, units), {});
@@ -31,7 +32,7 @@ class LbmFluidModel final : public FluidModel {
     if (grains_.count() > 0) grains_.collect_loads(*engine_, units_);
     progress_.wall_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    check_lbm_health(*engine_, units_);
+    check_lbm_health(*engine_, units_, instability_fix_);
   }
 
   void set_grain_coupling(const GrainCoupling& coupling) override { grains_.configure(coupling); }
@@ -94,6 +95,7 @@ class LbmFluidModel final : public FluidModel {
 
  private:
   LatticeUnits units_;
+  std::string instability_fix_;  // the advice a RunFailure ends with
   std::unique_ptr<LbmEngine> engine_;
   LbmModelProgress progress_;
   FluidGrainCoupling grains_;

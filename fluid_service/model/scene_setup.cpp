@@ -73,8 +73,9 @@ LbmConfig lbm_config_from_scene(const scene::Scene& scene, const LatticeUnits& u
   c.trt_magic = collision.has_trt_magic() ? collision.trt_magic() : 0.25;
   c.trt_max_tau_minus = collision.has_trt_max_tau_minus() ? collision.trt_max_tau_minus() : 0.0;
   c.smagorinsky = collision.smagorinsky();
-  c.smagorinsky_constant =
-      collision.has_smagorinsky_constant() ? collision.smagorinsky_constant() : 0.1;
+  c.smagorinsky_constant = collision.has_smagorinsky_constant()
+                               ? collision.smagorinsky_constant()
+                               : kGuardThresholds.default_smagorinsky_constant;
   c.gravity = units.g_lattice;
   if (scene.coupling().boundary() == scene::INTERPOLATED_BOUNCE_BACK)
     c.grain_boundary = GrainBoundaryScheme::kInterpolatedBounceBack;

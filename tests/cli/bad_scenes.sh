@@ -58,6 +58,11 @@ expect_refusal set_not_finite "must be a finite number" \
   "$root/scripts/cosim" check "$good" --set fluid.density=nan
 expect_refusal set_string_not_utf8 "name: is not valid UTF-8" \
   "$root/scripts/cosim" check "$good" --set "name=$(printf 'bad\377')"
+# The dam break at 120 cells per h0 with the default Smagorinsky constant
+# passed check, then went unstable at T = 2.1 (Mach 0.65).
+expect_refusal set_fine_lattice_needs_smagorinsky_constant \
+  "Fix: set fluid.collision.smagorinsky_constant to 0.2" \
+  "$root/scripts/cosim" check "$good" --set fluid.resolution.cells_per_reference=120
 expect_refusal unknown_option "unknown option --fast" \
   "$root/scripts/cosim" run "$good" --fast
 

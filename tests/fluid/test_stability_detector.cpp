@@ -4,7 +4,8 @@
 // quantity. The unstable run is the dry dam break of scenes/dam_break.pbtxt
 // at a point the stability map shows unstable (plain BGK, tau - 1/2 = 1e-3,
 // Mach 0.6, 16 cells per h0); the guard would refuse it, but the engine and
-// the fluid model do not consult the guard.
+// the fluid model do not consult the guard. The advice that ends the
+// message names what the scene can still change.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,12 +24,14 @@ namespace cosim::fluid {
 namespace {
 
 // tau from the viscosity: nu = (tau - 1/2)/3 dx^2/dt.
-scene::Scene unstable_scene(double margin, double mach, const std::string& op) {
+scene::Scene unstable_scene(double margin, double mach, const std::string& op,
+                            bool smagorinsky = false) {
   scene::Scene scene =
-      cosim::parse_scene(std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt",
-                         {"fluid.resolution.cells_per_reference=16",
-                          "fluid.resolution.mach=" + std::to_string(mach),
-                          "fluid.collision.op=" + op, "fluid.collision.smagorinsky=false"})
+      cosim::parse_scene(
+          std::string(COSIM_SOURCE_DIR) + "/scenes/dam_break.pbtxt",
+          {"fluid.resolution.cells_per_reference=16",
+           "fluid.resolution.mach=" + std::to_string(mach), "fluid.collision.op=" + op,
+           std::string("fluid.collision.smagorinsky=") + (smagorinsky ? "true" : "false")})
           .scene;
   const LatticeUnits units = derive_lattice_units(scene);
   const double nu = scene.fluid().kinematic_viscosity();
@@ -93,6 +96,33 @@ TEST(StabilityDetector, StopsAnUnstableRunWithin100StepsAndNamesStepCellQuantity
   // goes to a negative density within a few tens of steps.
   expect_stopped_within_100_steps(unstable_scene(1e-3, 0.6, "BGK"));
   expect_stopped_within_100_steps(unstable_scene(1e-4, 1.0, "BGK"));
+}
+
+std::string failure_of(const scene::Scene& scene, int64_t max_steps) {
+  auto model = make_fluid_model(scene, derive_lattice_units(scene));
+  try {
+    while (model->step_count() < max_steps) model->step();
+  } catch (const RunFailure& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StabilityDetector, AdviceNamesTheLeversTheSceneHasLeft) {
+  // TRT + Smagorinsky at Mach 0.6 and tau - 1/2 = 1e-3, a point the map
+  // shows unstable: the scene already has the subgrid model, so the advice
+  // is its constant and the Mach number, with the values to try.
+  const std::string subgrid = failure_of(unstable_scene(1e-3, 0.6, "TRT", true), 5000);
+  ASSERT_FALSE(subgrid.empty()) << "the map point no longer blows up";
+  EXPECT_NE(subgrid.find("Fix: raise fluid.collision.smagorinsky_constant from 0.1 to 0.2"),
+            std::string::npos)
+      << subgrid;
+  EXPECT_NE(subgrid.find("lower fluid.resolution.mach from 0.6 to 0.3"), std::string::npos)
+      << subgrid;
+  // Plain BGK is told to switch the subgrid model on.
+  const std::string bgk = failure_of(unstable_scene(1e-3, 0.6, "BGK"), 5000);
+  ASSERT_FALSE(bgk.empty());
+  EXPECT_NE(bgk.find("use TRT with fluid.collision.smagorinsky"), std::string::npos) << bgk;
 }
 
 TEST(StabilityDetector, FirstUnhealthyCellReportsTheOffendingCell) {

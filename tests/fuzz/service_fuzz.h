@@ -1,0 +1,107 @@
+// The request handlers of a service core on raw request bytes, in process:
+// each input is a fresh core that has answered a good Hello, then up to 16
+// requests as they would arrive off the wire. What a request could do to
+// the machine rather than to the core (paths it names) is pinned to the
+// scratch folder first; everything else reaches the handler as sent.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cosim.pb.h"
+#include "fuzz_support.h"
+#include "handshake.h"
+#include "scene_loader.h"
+#include "service_core.h"
+
+namespace cosim::fuzz {
+
+inline constexpr size_t kRequestsPerInput = 16;
+
+// Requests name files (run folder, checkpoint, restore, output labels):
+// they go to the scratch folder. A Restore reads the bytes of its path
+// field as the checkpoint file, so that the reader sees fuzzed contents.
+inline void pin_paths(wire::Request& request) {
+  const auto folder = scratch_folder();
+  switch (request.body_case()) {
+    case wire::Request::kHello:
+      request.mutable_hello()->clear_run_folder();
+      break;
+    case wire::Request::kCheckpoint:
+      request.mutable_checkpoint()->set_path((folder / "state.ckpt").string());
+      break;
+    case wire::Request::kRestore: {
+      const auto path = folder / "restore.ckpt";
+      write_file(path, request.restore().path());
+      request.mutable_restore()->set_path(path.string());
+      break;
+    }
+    case wire::Request::kStep: {
+      auto* outputs = request.mutable_step()->mutable_outputs();
+      if (!outputs->profile_label().empty()) outputs->set_profile_label("fuzz");
+      if (!outputs->snapshot_label().empty()) outputs->set_snapshot_label("fuzz");
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+inline wire::Request hello_for(const LoadedScene& loaded, const std::string& engine) {
+  wire::Request hello;
+  hello.mutable_hello()->set_protocol_version(wire::PROTOCOL_CURRENT);
+  hello.mutable_hello()->set_scene_digest(scene_digest(loaded.scene));
+  hello.mutable_hello()->set_engine(engine);
+  return hello;
+}
+
+using CoreMaker = std::function<std::unique_ptr<ServiceCore>(const std::string& folder)>;
+
+inline int run_requests(const CoreMaker& make_core, const wire::Request& hello, const uint8_t* data,
+                        size_t size) {
+  const std::string folder = (scratch_folder() / "run").string();
+  std::unique_ptr<ServiceCore> core = make_core(folder);
+  wire::Reply reply;
+  core->handle(hello, reply);
+  if (!reply.has_hello()) {
+    std::fprintf(stderr, "fuzz: the harness's own Hello was refused: %s\n",
+                 reply.error().message().c_str());
+    std::abort();
+  }
+  wire::Request request;
+  for (const auto bytes : split_messages(data, size, kRequestsPerInput)) {
+    if (!request.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) continue;
+    pin_paths(request);
+    core->handle(request, reply);
+  }
+  return 0;
+}
+
+// Writes `seeds` (each a list of requests) into the seed folder, if asked.
+inline void write_seeds_if_asked(const std::vector<std::vector<wire::Request>>& seeds) {
+  const char* dir = seed_folder();
+  if (dir == nullptr) return;
+  std::filesystem::create_directories(dir);
+  int k = 0;
+  for (const auto& seed : seeds) {
+    std::vector<std::string> messages;
+    for (const auto& request : seed) messages.push_back(request.SerializeAsString());
+    write_file(std::filesystem::path(dir) / ("seed_" + std::to_string(k++)),
+               join_messages(messages));
+  }
+  std::exit(0);
+}
+
+inline wire::Request step(int64_t k) {
+  wire::Request request;
+  request.mutable_step()->set_step(k);
+  return request;
+}
+
+}  // namespace cosim::fuzz
