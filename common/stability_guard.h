@@ -39,7 +39,7 @@ struct GuardThresholds {
   // The Smagorinsky constant when a scene gives none (proto/scene.proto).
   double default_smagorinsky_constant = 0.1;
   // The maps hold the Smagorinsky model at its default constant up to 64
-  // cells per h0; finer, the dam break (120 cells) and spl09 (about 200)
+  // cells per h0; finer, the dam break (120 cells) and spl09 (330)
   // blew up with it, and both ran through with this constant.
   double smagorinsky_mapped_cells_per_h0 = 64;
   double fine_lattice_smagorinsky_constant = 0.2;

@@ -1,5 +1,6 @@
 #include "fluid_service_core.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -103,6 +104,18 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
                          std::to_string(request.step()) +
                          " is not finite or has no positive radius: the grains went unstable "
                          "or the message is corrupt");
+      }
+      // A grain a domain away from the tank, or larger than it, is no state
+      // the walls allow; its cell indexes would not fit an int.
+      const double length = scene_.domain().length(), height = scene_.domain().height();
+      if (!(body.x >= -length && body.x <= 2 * length && body.y >= -height &&
+            body.y <= 2 * height && body.radius <= std::max(length, height))) {
+        throw RunFailure("the state of grain " + std::to_string(map.id(k)) + " at step " +
+                         std::to_string(request.step()) + " (x = " + std::to_string(body.x) +
+                         " m, y = " + std::to_string(body.y) +
+                         " m, r = " + std::to_string(body.radius) +
+                         " m) lies a domain away from the tank: the grains went unstable or the "
+                         "message is corrupt");
       }
       bodies_[static_cast<size_t>(k)] = body;
     }

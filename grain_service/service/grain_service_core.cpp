@@ -147,10 +147,21 @@ void GrainServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
     setup_.engine->advance(dt_, substeps_);
     step_ = request.step();
     setup_.engine->read_states(states_);
+    // A grain a domain away from the tank went through a wall: the walls
+    // hold every state the loads of a stable fluid can give, and the outputs
+    // (deposit bins, the fluid's cells) index by position.
+    const double length = scene_.domain().length(), height = scene_.domain().height();
     for (size_t i = 0; i < states_.size(); ++i) {
       if (!std::isfinite(states_.x[i]) || !std::isfinite(states_.y[i])) {
         throw RunFailure("grain " + std::to_string(states_.id[i]) + " became non-finite at step " +
                          std::to_string(step_));
+      }
+      if (!(states_.x[i] >= -length && states_.x[i] <= 2 * length && states_.y[i] >= -height &&
+            states_.y[i] <= 2 * height)) {
+        throw RunFailure("grain " + std::to_string(states_.id[i]) + " left the tank at step " +
+                         std::to_string(step_) + " (x = " + std::to_string(states_.x[i]) +
+                         " m, y = " + std::to_string(states_.y[i]) +
+                         " m): the grains went unstable or the loads are corrupt");
       }
     }
   }
@@ -246,6 +257,9 @@ void GrainServiceCore::write_outputs(const wire::OutputRequest& outputs, wire::S
 }
 
 void GrainServiceCore::finish(wire::FinishReply& reply) {
+  // The states of a failed step are no deposit: its positions may lie
+  // anywhere, and the analysis indexes bins by them.
+  if (failed_) throw RunFailure("the grain engine failed earlier: nothing to finish");
   const fs::path folder(folder_);
   const double tolerance = kTouchToleranceRadii * setup_.mean_radius;
   auto fact = [&](const std::string& key, const std::string& value) {

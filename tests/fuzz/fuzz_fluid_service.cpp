@@ -1,5 +1,5 @@
 // FluidServiceCore's handlers on raw request bytes (service_fuzz.h), for a
-// coarse coupled scene: one disc settling in a small tank.
+// small coupled scene: three discs in a 24 x 24 cell tank.
 #include <memory>
 
 #include "fluid_service_core.h"
@@ -9,8 +9,7 @@ namespace {
 
 const cosim::LoadedScene& fuzz_scene() {
   static const cosim::LoadedScene loaded =
-      cosim::load_scene(COSIM_SOURCE_DIR "/scenes/settling/settling_grain.pbtxt",
-                        {"fluid.resolution.cells_per_reference=4", "run.end.seconds=0.01"});
+      cosim::load_scene(COSIM_SOURCE_DIR "/tests/fuzz/fuzz_coupled.pbtxt", {});
   return loaded;
 }
 
@@ -18,18 +17,20 @@ const cosim::LoadedScene& fuzz_scene() {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   using cosim::wire::Request;
-  const auto& loaded = fuzz_scene();
   // Step 0 with the grain, steps with outputs, a checkpoint and a restore.
   Request bodies = cosim::fuzz::step(0);
   auto* map = bodies.mutable_step()->mutable_bodies();
-  map->add_id(1);
-  map->add_x(loaded.scene.domain().length() / 2);
-  map->add_y(loaded.scene.domain().height() / 2);
-  map->add_angle(0);
-  map->add_vx(0);
-  map->add_vy(-0.01);
-  map->add_omega(0);
-  map->add_radius(0.001);
+  const double x[] = {0.002, 0.0031, 0.0025}, y[] = {0.0005, 0.0005, 0.003};
+  for (int k = 0; k < 3; ++k) {
+    map->add_id(k);
+    map->add_x(x[k]);
+    map->add_y(y[k]);
+    map->add_angle(0);
+    map->add_vx(0);
+    map->add_vy(k == 2 ? -0.01 : 0.0);
+    map->add_omega(0);
+    map->add_radius(0.0005);
+  }
   Request moved = bodies;
   moved.mutable_step()->set_step(1);
   auto* outputs = moved.mutable_step()->mutable_outputs();
@@ -46,7 +47,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   heartbeat.mutable_heartbeat()->set_sequence(3);
   cosim::fuzz::write_seeds_if_asked({{bodies, moved, checkpoint, finish},
                                      {restore, cosim::fuzz::step(0), cosim::fuzz::step(1)},
-                                     {heartbeat, cosim::fuzz::hello_for(loaded, "lbm")}});
+                                     {heartbeat, cosim::fuzz::hello_for(fuzz_scene(), "lbm")}});
   return 0;
 }
 

@@ -1,5 +1,5 @@
 // GrainServiceCore's handlers on raw request bytes (service_fuzz.h), for a
-// small dry column of discs behind a gate, with the custom DEM.
+// dry box of three discs behind a gate, with the custom DEM.
 #include <memory>
 
 #include "grain_service_core.h"
@@ -9,9 +9,7 @@ namespace {
 
 const cosim::LoadedScene& fuzz_scene() {
   static const cosim::LoadedScene loaded =
-      cosim::load_scene(COSIM_SOURCE_DIR "/scenes/dry_collapse.pbtxt",
-                        {"run.end.seconds=0.02", "grains.sample.column_height=0.005",
-                         "grains.sample.column_width=0.005", "grains.gate_x=0.005"});
+      cosim::load_scene(COSIM_SOURCE_DIR "/tests/fuzz/fuzz_dry.pbtxt", {});
   return loaded;
 }
 
@@ -21,7 +19,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   using cosim::wire::Request;
   Request loaded_step = cosim::fuzz::step(1);
   auto* loads = loaded_step.mutable_step()->mutable_loads();
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 3; ++k) {
     loads->add_id(k);
     loads->add_fx(0.001 * k);
     loads->add_fy(-0.002);

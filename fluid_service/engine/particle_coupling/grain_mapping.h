@@ -10,6 +10,7 @@
 // momentum (Aidun et al. 1998).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -47,10 +48,17 @@ void map_grains(Lattice<Real>& lattice, GrainCoupling& coupling, double& ledger,
     if (!(d.radius > 0) || !std::isfinite(d.x) || !std::isfinite(d.y))
       throw std::invalid_argument("grain " + std::to_string(g) +
                                   " has no finite position or radius");
-    const int x0 = static_cast<int>(std::floor(d.x - d.radius));
-    const int x1 = static_cast<int>(std::ceil(d.x + d.radius));
-    const int y0 = static_cast<int>(std::floor(d.y - d.radius));
-    const int y1 = static_cast<int>(std::ceil(d.y + d.radius));
+    // The disc's box, clipped to one lattice on either side before it is
+    // held in an int: a disc far outside or larger than the lattice (a
+    // corrupt state) then costs at most nine lattices of work, and a disc
+    // inside keeps its box.
+    auto clip = [](double cell, int n) {
+      return static_cast<int>(std::clamp(cell, -static_cast<double>(n), 2.0 * n - 1));
+    };
+    const int x0 = clip(std::floor(d.x - d.radius), nx);
+    const int x1 = clip(std::ceil(d.x + d.radius), nx);
+    const int y0 = clip(std::floor(d.y - d.radius), ny);
+    const int y1 = clip(std::ceil(d.y + d.radius), ny);
     const double r2 = d.radius * d.radius;
     for (int y = y0; y <= y1; ++y) {
       int yy = y;

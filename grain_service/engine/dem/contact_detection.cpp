@@ -1,6 +1,9 @@
 #include "contact_detection.h"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "contact_list.h"
 
@@ -17,6 +20,21 @@ void find_disc_pairs(const std::vector<double>& x, const std::vector<double>& y,
     xmax = std::max(xmax, x[i]);
     ymin = std::min(ymin, y[i]);
     ymax = std::max(ymax, y[i]);
+  }
+  // A non-finite or overflowing position (the grains went unstable, or a
+  // load from the wire was absurd) would become a cell index by an undefined
+  // conversion: stop with the disc named instead.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
+      throw std::runtime_error("the DEM's disc " + std::to_string(i) +
+                               " has no finite position (x = " + std::to_string(x[i]) +
+                               ", y = " + std::to_string(y[i]) + "): the grains went unstable");
+    }
+  }
+  if (!std::isfinite(xmax - xmin) || !std::isfinite(ymax - ymin)) {
+    throw std::runtime_error(
+        "the DEM's discs spread beyond any finite extent: the grains went "
+        "unstable");
   }
   double cell = 2.0 * max_radius + skin;
   // A few far-flung discs must not blow the grid up: cap the cell count.
