@@ -120,6 +120,7 @@ set(TEST_KINDS
     cli/monitor_web=behaviour
     cli/paraview_files=behaviour
     cli/paraview_state=behaviour
+    cli/option_values=behaviour
     cli/paper_checks=validation
     cli/paper_checks_long=validation
     cli/python_package=behaviour
