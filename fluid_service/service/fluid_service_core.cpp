@@ -1,5 +1,6 @@
 #include "fluid_service_core.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -25,6 +26,7 @@ FluidServiceCore::FluidServiceCore(const LoadedScene& loaded, std::string run_fo
 
 void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) {
   reply.Clear();
+  stepping_ = 0;
   try {
     switch (request.body_case()) {
       case wire::Request::kHello: {
@@ -72,19 +74,28 @@ void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
     reply.Clear();
     reply.mutable_error()->set_message(std::string("fluid service: ") + e.what());
     reply.mutable_error()->set_fatal(true);
+    // A request may cover several steps: say which one failed.
+    if (stepping_ > 0) reply.mutable_error()->set_step(stepping_);
   }
 }
 
 void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& reply) {
   if (failed_) throw RunFailure("the fluid model failed earlier");
-  if (request.step() != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
-    throw RunFailure("step " + std::to_string(request.step()) + " requested after step " +
+  const int64_t count = std::max<int64_t>(1, request.steps());
+  const int64_t first = request.step() - count + 1;
+  if (first != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
+    throw RunFailure("step " + std::to_string(first) + " requested after step " +
                      std::to_string(step_));
   }
   const auto start = std::chrono::steady_clock::now();
   stepped_ = true;
   const auto& map = request.bodies();
   const bool coupled = map.id_size() > 0;
+  // Grains move every step: their states cannot wait for the end of a batch.
+  if (count > 1 && (coupled || scene_.has_grains())) {
+    throw RunFailure("a request for " + std::to_string(count) +
+                     " steps in a scene with grains, which exchange every step");
+  }
   if (coupled) {
     const int n = map.id_size();
     if (map.x_size() != n || map.y_size() != n || map.vx_size() != n || map.vy_size() != n ||
@@ -109,10 +120,13 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
     // Step 0 places the grains; later steps move them before the fluid steps.
     model_->set_bodies(bodies_);
   }
-  if (request.step() > 0) {
+  // Each step as if it had its own request: the engine cannot tell.
+  for (int64_t next = first; next <= request.step() && request.step() > 0; ++next) {
+    stepping_ = next;
     model_->step();
-    step_ = request.step();
+    step_ = next;
   }
+  stepping_ = 0;
   if (coupled) {
     model_->body_loads(loads_);
     auto* forces = reply.mutable_forces();

@@ -1,4 +1,5 @@
-// The fluid service's logic: drives a FluidModel one step per request,
+// The fluid service's logic: drives a FluidModel one step per request (or,
+// in grain-free scenes, as many as the request asks for),
 // writes the fluid's own outputs (profiles, snapshots, ParaView fields) into
 // the run folder, and returns probes, diagnostics and (coupled scenes) forces.
 #pragma once
@@ -38,10 +39,11 @@ class FluidServiceCore : public ServiceCore {
   std::unique_ptr<fluid::FluidModel> model_;
   std::unique_ptr<io::PvdSeries> series_;
   std::vector<fluid::ProbeColumn> columns_;
-  fluid::MonitorSample sample_;  // reused between monitoring frames
+  fluid::MonitorSample sample_;           // reused between monitoring frames
   std::vector<fluid::SolidBody> bodies_;  // reused every coupled step
   std::vector<fluid::BodyLoad> loads_;
   int64_t step_ = 0;
+  int64_t stepping_ = 0;  // the step the engine is computing, 0 between steps
   bool failed_ = false;
   bool stepped_ = false;  // a step was asked for: too late to restore
 };

@@ -34,6 +34,13 @@ struct CheckpointSchedule {
   bool due(int64_t step) const {
     return every > 0 && step > 0 && step < total_steps && step % every == 0;
   }
+  // The first step at or after `step` (> 0) with a checkpoint due, or
+  // total_steps if none is.
+  int64_t next_due(int64_t step) const {
+    if (every <= 0) return total_steps;
+    const int64_t next = (step + every - 1) / every * every;
+    return next < total_steps ? next : total_steps;
+  }
 };
 
 // From run.checkpoint_interval, rounded to whole steps of dt, at least one.

@@ -1,5 +1,6 @@
 #include "lockstep.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -24,6 +25,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The longest a grain-free run goes without a message: progress, a stop
+// signal and a monitoring client still see the run several times a second.
+constexpr double kBatchSeconds = 0.25;
+
 std::string fmt(const char* format, double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, format, value);
@@ -44,7 +49,13 @@ class LockstepRun {
 
  private:
   void handshake(coupling::Participant& participant, const std::string& engine);
-  void do_step(int64_t step);
+  // Advances steps first..last (more than one only in grain-free scenes) and
+  // asks for the outputs of `last`.
+  void do_steps(int64_t first, int64_t last);
+  // The last step of the request that starts at `step`.
+  int64_t batch_end(int64_t step) const;
+  // After a request of `steps` steps took `seconds`: how many the next may take.
+  void size_batches(int64_t steps, double seconds);
   wire::OutputRequest outputs_due(int64_t step) const;
   void observe(int64_t step, double wall) {
     StepObservation o;
@@ -101,6 +112,12 @@ class LockstepRun {
   std::vector<wire::ProbeValue> row_;
   std::vector<std::pair<std::string, std::string>> fluid_facts_, grain_facts_;
   CheckpointSchedule checkpoints_;
+  // Grain-free scenes exchange messages only when something needs them:
+  // outputs, checkpoints, the end, and progress and monitoring frames at
+  // least every batch_seconds_ of wall time.
+  bool batched_ = false;
+  int64_t batch_steps_ = 1;
+  double batch_seconds_ = kBatchSeconds;
   double resumed_wall_ = 0;  // wall time of the run before its checkpoint
 };
 
@@ -150,12 +167,31 @@ wire::OutputRequest LockstepRun::outputs_due(int64_t step) const {
   return outputs;
 }
 
-void LockstepRun::do_step(int64_t step) {
+int64_t LockstepRun::batch_end(int64_t step) const {
+  if (!batched_ || step == 0) return step;
+  int64_t last = std::min(schedule_.total_steps, step + batch_steps_ - 1);
+  last = std::min(last, schedule_.next_output_step(step));
+  return std::min(last, checkpoints_.next_due(step));
+}
+
+void LockstepRun::size_batches(int64_t steps, double seconds) {
+  if (!batched_ || steps <= 0) return;
+  // Grow at most twofold per request: a first step that is slower than the
+  // rest (caches, page faults) cannot set a long first batch.
+  const int64_t most = 2 * batch_steps_;
+  const double per_step = seconds / static_cast<double>(steps);
+  const double fit = per_step > 0 ? batch_seconds_ / per_step : static_cast<double>(most);
+  batch_steps_ = std::clamp<int64_t>(static_cast<int64_t>(std::min(fit, 1e12)), 1, most);
+}
+
+void LockstepRun::do_steps(int64_t first, int64_t last) {
+  const int64_t step = last;
   const wire::OutputRequest outputs = outputs_due(step);
   for (auto* channel : {&fluid_, &grain_}) {
     if (!channel->present()) continue;
     auto* request = channel->request.mutable_step();
     request->set_step(step);
+    request->set_steps(last > first ? last - first + 1 : 0);
     *request->mutable_outputs() = outputs;
   }
   if (fluid_.present() && grain_.present()) {
@@ -283,6 +319,10 @@ int LockstepRun::run() {
   if (participants_.grain) handshake(*participants_.grain, scene_.grains().engine());
   schedule_ = make_output_schedule(scene_, dt_);
   checkpoints_ = make_checkpoint_schedule(scene_, dt_, schedule_.total_steps);
+  batched_ = fluid_.present() && !grain_.present() && options_.batch_grain_free;
+  if (options_.observer != nullptr && options_.observer->frame_period_seconds() > 0) {
+    batch_seconds_ = std::min(batch_seconds_, 0.5 * options_.observer->frame_period_seconds());
+  }
 
   if (!resume) prepare_run_folder(options_.output_folder);
   const fs::path folder(options_.output_folder);
@@ -300,11 +340,16 @@ int LockstepRun::run() {
   int exit_code = kExitDone;
   int64_t step = first_step;
   try {
-    for (; step <= schedule_.total_steps; ++step) {
-      do_step(step);
+    while (step <= schedule_.total_steps) {
+      const int64_t last = batch_end(step);
+      const double started = progress.elapsed_seconds();
+      do_steps(step, last);
+      size_batches(last - step + 1, progress.elapsed_seconds() - started);
+      step = last;
       if (options_.observer != nullptr) observe(step, progress.elapsed_seconds());
       progress.update(step, static_cast<double>(step) * dt_ / reference_time_, progress_text());
       if (checkpoints_.due(step)) save_checkpoint(step, progress.elapsed_seconds());
+      ++step;
     }
     step = schedule_.total_steps;
     wire::Request finish;
@@ -326,6 +371,8 @@ int LockstepRun::run() {
     status = "failed";
     reason = e.what();
     exit_code = kExitRunFailure;
+    // A request for several steps fails at the step its service names.
+    if (fluid_.failed_step > 0) step = fluid_.failed_step;
     step = std::max<int64_t>(0, step - 1);
   }
   const double wall = resumed_wall_ + progress.elapsed_seconds();

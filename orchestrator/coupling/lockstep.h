@@ -41,6 +41,10 @@ class RunObserver {
   // Asked before each step: a non-zero stride makes the fluid return its
   // fill-fraction and cell-type fields down-sampled by it, for that step.
   virtual int monitor_field_stride(int64_t /*step*/) { return 0; }
+  // How often the observer wants to see the run (0: no preference). A
+  // grain-free run, which otherwise goes up to a quarter second without a
+  // message, then reports at least twice per period.
+  virtual double frame_period_seconds() const { return 0; }
   virtual void observe(const StepObservation& observation) = 0;
   virtual void finished(const std::string& status, const std::string& reason) = 0;
 };
@@ -52,6 +56,9 @@ struct RunOptions {
   // Continue the run in output_folder from its last complete checkpoint
   // (coupling/checkpoint.h) instead of starting afresh.
   bool resume = false;
+  // Grain-free scenes: let one request advance the fluid over the steps
+  // without outputs (false: one request per step, the same results).
+  bool batch_grain_free = true;
 };
 
 struct Participants {

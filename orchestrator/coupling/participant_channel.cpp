@@ -13,8 +13,11 @@ void ParticipantChannel::complete(int64_t step, bool send_first) {
   participant_->receive(reply);
   const auto t1 = std::chrono::steady_clock::now();
   if (reply.has_error()) {
+    // A request for several steps may fail before its last.
+    if (reply.error().step() > 0) failed_step = reply.error().step();
     throw RunFailure("the " + participant_->name() + " service failed at step " +
-                     std::to_string(step) + ": " + reply.error().message());
+                     std::to_string(reply.error().step() > 0 ? reply.error().step() : step) + ": " +
+                     reply.error().message());
   }
   if (!reply.has_step() || reply.step().step() != step) {
     throw RunFailure("the " + participant_->name() + " service answered step " +

@@ -33,6 +33,7 @@ class ParticipantChannel {
   wire::Reply reply;
   wire::Diagnostics diagnostics;  // latest reported, may be older than the step
   ParticipantClock clock;
+  int64_t failed_step = 0;  // the step a failed reply named, 0 if none did
 
  private:
   // Throws RunFailure when the reply is an error or answers another step.

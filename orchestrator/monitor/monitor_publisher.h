@@ -75,6 +75,9 @@ class MonitorPublisher final : public RunObserver {
   MonitorPublisher& operator=(const MonitorPublisher&) = delete;
 
   int monitor_field_stride(int64_t step) override;
+  double frame_period_seconds() const override {
+    return std::chrono::duration<double>(period_).count();
+  }
   void observe(const StepObservation& observation) override;
   void finished(const std::string& status, const std::string& reason) override;
 

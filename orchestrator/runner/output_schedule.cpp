@@ -41,4 +41,22 @@ OutputSchedule make_output_schedule(const scene::Scene& scene, double dt) {
   return s;
 }
 
+namespace {
+
+// The first multiple of `every` at or after `step` (every > 0, step >= 0).
+int64_t next_multiple(int64_t step, int64_t every) {
+  return (step + every - 1) / every * every;
+}
+
+}  // namespace
+
+int64_t OutputSchedule::next_output_step(int64_t step) const {
+  int64_t next = std::min(total_steps, next_multiple(step, probe_every));
+  if (field_every > 0) next = std::min(next, next_multiple(step, field_every));
+  for (const auto* labels : {&profiles, &snapshots}) {
+    if (auto it = labels->lower_bound(step); it != labels->end()) next = std::min(next, it->first);
+  }
+  return next;
+}
+
 }  // namespace cosim

@@ -22,6 +22,9 @@ struct OutputSchedule {
   bool field_due(int64_t step) const {
     return field_every > 0 && (step % field_every == 0 || step == total_steps);
   }
+  // The first step at or after `step` with any output due (total_steps at
+  // the latest), for `step` in 0..total_steps.
+  int64_t next_output_step(int64_t step) const;
 };
 
 // Default probe interval: about this many rows over a run.

@@ -1,11 +1,13 @@
 // The lockstep orchestrator, in-process: outputs on integer steps, the
-// failure path (exit 3, outputs kept valid), and handshake refusals (exit 2
-// before anything is written).
+// failure path (exit 3, outputs kept valid), handshake refusals (exit 2
+// before anything is written), and grain-free runs that send a request only
+// when something is due, with the same outputs as one request per step.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "bad_input.h"
@@ -171,6 +173,123 @@ TEST(Lockstep, ADryGrainSceneRunsThroughTheGrainService) {
   EXPECT_EQ(rows[0], "step,t,T,grains_front,grains_kinetic_energy,grains_mean_vx,grains_mean_vy");
   EXPECT_TRUE(fs::exists(folder / "final_state.csv"));
   EXPECT_NE(read(folder / "summary.json").find("\"runout_m\""), std::string::npos);
+}
+
+// Counts the step requests that reach the fluid core, and the steps they cover.
+class CountingCore : public cosim::ServiceCore {
+ public:
+  explicit CountingCore(std::unique_ptr<cosim::ServiceCore> inner) : inner_(std::move(inner)) {}
+  void handle(const cosim::wire::Request& request, cosim::wire::Reply& reply) override {
+    if (request.has_step()) ++requests;
+    inner_->handle(request, reply);
+  }
+  int requests = 0;
+
+ private:
+  std::unique_ptr<cosim::ServiceCore> inner_;
+};
+
+// Every file under `folder`, by relative path, with its bytes; summary.json
+// and the checkpoints, which hold wall times, by name only.
+std::map<std::string, std::string> outputs_of(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = fs::relative(entry.path(), folder).string();
+    if (name == "summary.json" || name.rfind("checkpoints", 0) == 0) {
+      files[name] = "";
+      continue;
+    }
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    files[name] = bytes.str();
+  }
+  return files;
+}
+
+TEST(Lockstep, AGrainFreeRunSendsARequestOnlyWhenSomethingIsDue) {
+  // Probes every 0.1 T, a profile, a snapshot, fields and checkpoints off the
+  // probe grid: every output and checkpoint must still land on its step.
+  auto loaded =
+      short_dam_break({"outputs.field_interval.T=0.25", "run.checkpoint_interval.T=0.17"});
+  loaded.scene.mutable_outputs()->add_profiles()->set_t(0.33);
+  loaded.scene.mutable_outputs()->add_snapshots()->set_t(0.33);
+  std::map<std::string, std::string> reference;
+  int64_t total_steps = 0;
+  for (const bool batched : {false, true}) {
+    const fs::path folder = fresh_folder(batched ? "batched" : "per_step");
+    cosim::RunOptions options{folder.string(), false};
+    options.batch_grain_free = batched;
+    auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
+    auto counting = std::make_unique<CountingCore>(
+        std::make_unique<cosim::FluidServiceCore>(loaded, options.output_folder));
+    CountingCore* counter = counting.get();
+    participants.fluid =
+        std::make_unique<cosim::coupling::InProcessParticipant>("fluid", std::move(counting));
+    ASSERT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitDone);
+    const auto rows = lines(read(folder / "probes.csv"));
+    ASSERT_GT(rows.size(), 2u);
+    if (!batched) {
+      total_steps = std::stol(rows.back());
+      EXPECT_EQ(counter->requests, total_steps + 1);  // steps 0..N
+      reference = outputs_of(folder);
+      continue;
+    }
+    // Step 0, then a request per output or checkpoint, plus the few of the
+    // ramp that finds how many steps fit in the wall-time budget.
+    EXPECT_LT(counter->requests, total_steps / 4) << total_steps << " steps";
+    const auto files = outputs_of(folder);
+    ASSERT_EQ(files.size(), reference.size());
+    for (const auto& [name, bytes] : reference) {
+      ASSERT_TRUE(files.count(name)) << name;
+      EXPECT_TRUE(files.at(name) == bytes) << name << " differs";
+    }
+  }
+}
+
+TEST(Lockstep, AFailureInsideARequestForSeveralStepsNamesTheFailingStep) {
+  // The runtime detector's scene (tests/cli/stability_detector.sh) with
+  // probes far apart: the fluid fails inside a request for many steps.
+  const auto loaded = cosim::load_scene(
+      kDamBreak,
+      {"fluid.h0=0.0143", "fluid.resolution.mach=0.25", "fluid.resolution.cells_per_reference=10",
+       "outputs.field_interval.T=100", "domain.length=0.2", "outputs.probe_interval.T=1"});
+  const fs::path folder = fresh_folder("unstable");
+  cosim::RunOptions options{folder.string(), false};
+  auto participants = cosim::make_in_process_participants(loaded, options.output_folder);
+  ASSERT_EQ(cosim::run_scene(loaded, participants, options), cosim::kExitRunFailure);
+  const std::string summary = read(folder / "summary.json");
+  const std::string marker = "the fluid became unstable at step ";
+  const size_t at = summary.find(marker);
+  ASSERT_NE(at, std::string::npos) << summary;
+  const long step = std::stol(summary.substr(at + marker.size()));
+  EXPECT_NE(summary.find("service failed at step " + std::to_string(step) + ":"), std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("\"steps\": " + std::to_string(step - 1) + ","), std::string::npos)
+      << summary;
+}
+
+TEST(Lockstep, TheFluidCoreAdvancesSeveralStepsPerRequestAndRefusesAGap) {
+  const auto loaded = short_dam_break();
+  cosim::FluidServiceCore core(loaded, fresh_folder("core").string());
+  cosim::wire::Request request;
+  cosim::wire::Reply reply;
+  request.mutable_step()->set_step(0);
+  core.handle(request, reply);
+  ASSERT_TRUE(reply.has_step());
+  request.mutable_step()->set_step(10);
+  request.mutable_step()->set_steps(10);
+  core.handle(request, reply);
+  ASSERT_TRUE(reply.has_step()) << reply.DebugString();
+  EXPECT_EQ(reply.step().step(), 10);
+  // A request whose first step is not the next one is refused, naming it.
+  request.mutable_step()->set_step(30);
+  request.mutable_step()->set_steps(10);
+  core.handle(request, reply);
+  ASSERT_TRUE(reply.has_error());
+  EXPECT_NE(reply.error().message().find("step 21 requested after step 10"), std::string::npos)
+      << reply.error().message();
 }
 
 }  // namespace
