@@ -40,7 +40,15 @@ run_once() { # build, mode, out
   [ "$mode" = in_process ] || mode_args=(--transport "$mode")
   COSIM_APP="$build/orchestrator/orchestrator" COSIM_BUILD_DIR="$build" "$launcher" run \
     "$root/scenes/dam_break.pbtxt" --set "run.end.T=$T" "${mode_args[@]}" --quiet --out "$out" \
-    >"$out.log" 2>&1
+    >"$out.log" 2>&1 || true
+  local status
+  status="$(/usr/bin/python3 -c 'import json,sys; d = json.load(open(sys.argv[1])); print(d["status"], d.get("failure", ""))' "$out/summary.json")"
+  # A failed run's time means nothing: say why, on stderr, and fail.
+  if [ "${status%% *}" != completed ]; then
+    echo "bench_grain_free_ipc: $build $mode: $status" >&2
+    tail -3 "$out.log" >&2
+    exit 3
+  fi
   json_number "$out/summary.json" wall_time_s
 }
 

@@ -1,5 +1,8 @@
 #include "grain_coupling.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -39,13 +42,21 @@ void FluidGrainCoupling::collect_loads(const LbmEngine& engine, const LatticeUni
       units.rho_reference * units.dx * units.dx * units.dx / (units.dt * units.dt);
   const double torque_scale = force_scale * units.dx;
   const double kappa = coupling_.hydraulic_radius_factor;
+  if (coupling_.buoyancy_correction && kappa < 1) {
+    column_surface_.assign(static_cast<size_t>(std::max(units.nx, 1)),
+                           std::numeric_limits<double>::quiet_NaN());
+  }
   for (size_t k = 0; k < bodies_.size(); ++k) {
     BodyLoad raw{lattice[k].fx * force_scale, lattice[k].fy * force_scale,
                  lattice[k].torque * torque_scale};
     if (coupling_.buoyancy_correction && kappa < 1) {
       const SolidBody& b = bodies_[k];
       const int column = static_cast<int>(std::floor(b.x / units.dx));
-      const double surface = units.metres(engine.surface_height(column));
+      double surface = std::numeric_limits<double>::quiet_NaN();
+      const bool cached = column >= 0 && column < static_cast<int>(column_surface_.size());
+      if (cached) surface = column_surface_[static_cast<size_t>(column)];
+      if (std::isnan(surface)) surface = units.metres(engine.surface_height(column));
+      if (cached) column_surface_[static_cast<size_t>(column)] = surface;
       raw.fy += missing_buoyancy(units.rho_reference, units.gravity, kappa, b.y, b.radius, surface);
     }
     if (coupling_.average_two_steps && engine.step_count() > 1) {

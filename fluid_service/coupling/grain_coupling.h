@@ -96,6 +96,9 @@ class FluidGrainCoupling {
   std::vector<SolidBody> bodies_;
   std::vector<GrainDisc> discs_;
   std::vector<BodyLoad> loads_, previous_raw_;
+  // Surface heights of this step's columns (NaN: not yet scanned): grains
+  // share columns, and each scan walks a whole column of the lattice.
+  std::vector<double> column_surface_;
 };
 
 }  // namespace cosim::fluid
