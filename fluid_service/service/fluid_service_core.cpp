@@ -27,6 +27,7 @@ FluidServiceCore::FluidServiceCore(const LoadedScene& loaded, std::string run_fo
 
 void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) {
   reply.Clear();
+  stepping_ = 0;
   try {
     switch (request.body_case()) {
       case wire::Request::kHello: {
@@ -77,13 +78,17 @@ void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
     reply.Clear();
     reply.mutable_error()->set_message(std::string("fluid service: ") + e.what());
     reply.mutable_error()->set_fatal(true);
+    // A request may cover several steps: say which one failed.
+    if (stepping_ > 0) reply.mutable_error()->set_step(stepping_);
   }
 }
 
 void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& reply) {
   if (failed_) throw RunFailure("the fluid model failed earlier");
-  if (request.step() != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
-    throw RequestRejected("step " + std::to_string(request.step()) + " requested after step " +
+  const int64_t count = std::max<int64_t>(1, request.steps());
+  const int64_t first = request.step() - count + 1;
+  if (first != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
+    throw RequestRejected("step " + std::to_string(first) + " requested after step " +
                           std::to_string(step_));
   }
   check_output_label(request.outputs().profile_label(), "outputs.profile_label");
@@ -91,6 +96,11 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
   const auto start = std::chrono::steady_clock::now();
   const auto& map = request.bodies();
   const bool coupled = map.id_size() > 0;
+  // Grains move every step: their states cannot wait for the end of a batch.
+  if (count > 1 && (coupled || scene_.has_grains())) {
+    throw RequestRejected("a request for " + std::to_string(count) +
+                          " steps in a scene with grains, which exchange every step");
+  }
   if (coupled) {
     const int n = map.id_size();
     if (map.x_size() != n || map.y_size() != n || map.vx_size() != n || map.vy_size() != n ||
@@ -129,10 +139,13 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
     model_->set_bodies(bodies_);
   }
   stepped_ = true;
-  if (request.step() > 0) {
+  // Each step as if it had its own request: the engine cannot tell.
+  for (int64_t next = first; next <= request.step() && request.step() > 0; ++next) {
+    stepping_ = next;
     model_->step();
-    step_ = request.step();
+    step_ = next;
   }
+  stepping_ = 0;
   if (coupled) {
     model_->body_loads(loads_);
     auto* forces = reply.mutable_forces();
