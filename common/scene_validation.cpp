@@ -11,6 +11,7 @@
 
 #include "grain_file.h"
 #include "input_limits.h"
+#include "lammps_damping.h"
 #include "units.h"
 
 namespace cosim {
@@ -374,8 +375,9 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
   const auto& scene = loaded.scene;
   const auto& grains = scene.grains();
   const auto& domain = scene.domain();
-  if (grains.engine() != "dem" && grains.engine() != "box2d") {
-    problems.add("grains.engine", "unknown engine '" + grains.engine() + "' (choose dem or box2d)");
+  if (grains.engine() != "dem" && grains.engine() != "box2d" && grains.engine() != "lammps") {
+    problems.add("grains.engine",
+                 "unknown engine '" + grains.engine() + "' (choose dem, box2d or lammps)");
   }
   problems.require_positive("grains.material.density", grains.material().density(), "kg/m^3");
   const auto& contact = grains.contact();
@@ -383,8 +385,19 @@ void check_grains(Problems& problems, const LoadedScene& loaded) {
   if (!(contact.alpha() >= 0 && contact.alpha() < 1)) {
     problems.add("grains.contact.alpha",
                  "damping ratio must lie in [0, 1), got " + Problems::format(contact.alpha()));
+  } else if (grains.engine() == "lammps" && !grain::lammps::alpha_mappable(contact.alpha())) {
+    problems.add("grains.contact.alpha",
+                 "the lammps engine maps a damping ratio of 0 or in [" +
+                     Problems::format(grain::lammps::min_mappable_alpha()) + ", " +
+                     Problems::format(grain::lammps::max_mappable_alpha()) +
+                     "] (tsuji damping), got " + Problems::format(contact.alpha()));
   }
   problems.require_non_negative("grains.contact.beta", contact.beta());
+  if (grains.engine() == "lammps" && contact.beta() > 0 && contact.alpha() == 0) {
+    problems.add("grains.contact.beta",
+                 "the lammps engine scales the tangential dashpot with the normal one, so beta > 0 "
+                 "needs alpha > 0");
+  }
   problems.require_non_negative("grains.contact.mu", contact.mu());
   problems.require_non_negative("grains.contact.k_t", contact.k_t());
   problems.require_non_negative("grains.contact.mu_wall", contact.mu_wall());

@@ -30,7 +30,7 @@ namespace {
 
 constexpr const char* kUsage = R"(usage:
   orchestrator check    SCENE [--set path=value]... [--accuracy 1%|3%|10%]
-  orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d]
+  orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d|lammps]
                         [--accuracy 1%|3%|10%]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
                         [--monitor E] [--monitor-remote] [--monitor-key FILE] [--resume DIR]

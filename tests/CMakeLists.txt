@@ -60,6 +60,8 @@ set(TEST_KINDS
     grain/test_dem_contact:DemBinaryCollision.*=validation
     grain/test_grain_scene=behaviour
     grain/test_incline_friction=validation
+    grain/test_lammps_collapse_long=validation
+    grain/test_lammps_engine=validation
     grain/test_repose=validation
     grain/test_rolling=validation
     grain/test_rolling_resistance=validation

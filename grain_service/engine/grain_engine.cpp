@@ -5,6 +5,7 @@
 
 #include "box2d_engine.h"
 #include "dem_engine.h"
+#include "lammps_engine.h"
 
 namespace cosim::grain {
 
@@ -39,8 +40,9 @@ std::unique_ptr<GrainEngine> make_grain_engine(const std::string& name,
                                                const GrainEngineConfig& config) {
   if (name == "dem") return std::make_unique<DemEngine>(config);
   if (name == "box2d") return std::make_unique<Box2dEngine>(config);
+  if (name == "lammps") return std::make_unique<LammpsEngine>(config);
   throw std::invalid_argument("unknown grain engine \"" + name +
-                              "\"; valid choices are \"dem\" and \"box2d\"");
+                              "\"; valid choices are \"dem\", \"box2d\" and \"lammps\"");
 }
 
 }  // namespace cosim::grain

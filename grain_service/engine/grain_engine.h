@@ -1,5 +1,5 @@
-// One interface for the grain engines: the custom DEM ("dem") and the Box2D
-// 2.4 adapter ("box2d"), chosen by name (LAMMPS-style).
+// One interface for the grain engines: the custom DEM ("dem"), the Box2D
+// 2.4 adapter ("box2d") and the LAMMPS adapter ("lammps"), chosen by name.
 //
 // Everything is SI and two-dimensional: a disc is a cylinder of unit length
 // out of plane, so masses are kg/m, forces N/m and torques N (N m per m).
@@ -125,7 +125,7 @@ class GrainEngine {
   virtual double critical_time_step() const = 0;
 };
 
-// "dem" or "box2d"; anything else throws std::invalid_argument naming both.
+// "dem", "box2d" or "lammps"; anything else throws std::invalid_argument naming them.
 std::unique_ptr<GrainEngine> make_grain_engine(const std::string& name,
                                                const GrainEngineConfig& config);
 
