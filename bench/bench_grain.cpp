@@ -1,4 +1,6 @@
-// Grain engine cost on a dry column collapse, custom DEM against Box2D.
+// Grain engine cost on a dry column collapse: the custom DEM, Box2D and
+// LAMMPS. Started by mpirun on N ranks, only LAMMPS runs (on N ranks; the
+// other two are serial), and its lines say lammps_ranks=N.
 //
 // A dense polydisperse column (tiles of the compacted spl09 sample, d from 0.8
 // to 1.2 mm, 2500 kg/m^3, mu = 0.5) stands against the left wall and is
@@ -21,6 +23,7 @@
 
 #include "dem_engine.h"
 #include "grain_engine.h"
+#include "lammps_ranks.h"
 #include "sample_generation.h"
 
 namespace {
@@ -73,7 +76,8 @@ struct Timing {
   double contacts = 0;
 };
 
-Timing run(const std::string& name, const Column& column, double warm_time, int timed_steps) {
+Timing run(const std::string& name, const Column& column, double warm_time, int timed_steps,
+           int max_warm_steps) {
   GrainEngineConfig config;
   config.contact = {.k_n = kStiffness, .alpha = kAlpha, .beta = 1.0, .mu = 0.5};
   config.box2d_reference_radius = 0.5e-3;
@@ -88,7 +92,7 @@ Timing run(const std::string& name, const Column& column, double warm_time, int 
   engine->add_wall({4.0, 0, 4.0, 2 * height});
 
   Timing timing;
-  if (name == "dem") {
+  if (name == "dem" || name == "lammps") {
     // 50 steps per contact of two mean grains (d = 1 mm).
     const double mean_mass = kDensity * std::numbers::pi * 0.25e-6;
     const double omega = std::sqrt(kStiffness / (0.5 * mean_mass));
@@ -97,7 +101,7 @@ Timing run(const std::string& name, const Column& column, double warm_time, int 
   } else {
     timing.step = 0.1 * 0.5e-3 / std::sqrt(2 * 9.81 * height);
   }
-  const int warm_steps = static_cast<int>(warm_time / timing.step);
+  const int warm_steps = std::min(max_warm_steps, static_cast<int>(warm_time / timing.step));
   engine->advance(warm_steps * timing.step, warm_steps);
   // Five timed chunks; the fastest stands for the engine (the machine is
   // shared, and other jobs only ever slow a chunk down), the mean is printed
@@ -126,6 +130,8 @@ Timing run(const std::string& name, const Column& column, double warm_time, int 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (cosim::grain::lammps::start_ranks() != 0) return cosim::grain::lammps::follow_rank0();
+  const int ranks = cosim::grain::lammps::world_size();
   // The sample sits at ../scenes/samples/spl09.csv from this source file.
   std::string sample = std::string(__FILE__);
   sample = sample.substr(0, sample.rfind('/')) + "/../scenes/samples/spl09.csv";
@@ -136,13 +142,27 @@ int main(int argc, char** argv) {
   struct Case {
     int count, columns;
     double warm_time;
-    int dem_steps, box2d_steps;
+    int dem_steps, box2d_steps, lammps_steps, max_warm_steps;
   };
-  const Case cases[] = {{400, 10, 0.03, 20000, 2000}, {10000, 50, 0.03, 2000, 100}};
+  // 100,000 grains: a short warm-up (the column barely starts to move), as
+  // LAMMPS takes about 2 us per grain-step.
+  const Case cases[] = {{400, 10, 0.03, 20000, 2000, 2000, 1 << 30},
+                        {10000, 50, 0.03, 2000, 100, 200, 1 << 30},
+                        {100000, 200, 0.03, 100, 20, 25, 200}};
   for (const Case& c : cases) {
     const Column column = make_column(sample, c.count, c.columns / 10);
-    const Timing dem = run("dem", column, c.warm_time, c.dem_steps);
-    const Timing box2d = run("box2d", column, c.warm_time, c.box2d_steps);
+    const Timing lammps = run("lammps", column, c.warm_time, c.lammps_steps, c.max_warm_steps);
+    const double lammps_us = lammps.seconds / (lammps.steps * double(c.count)) * 1e6;
+    const std::string n = std::to_string(c.count);
+    std::printf(
+        "n=%s lammps_ranks=%d lammps_step_s=%.4g lammps_us_per_grain_step=%.4f "
+        "lammps_us_per_grain_step_mean=%.4f\n",
+        n.c_str(), ranks, lammps.step, lammps_us,
+        lammps.mean_seconds / (lammps.steps * double(c.count)) * 1e6);
+    std::fflush(stdout);
+    if (ranks > 1) continue;
+    const Timing dem = run("dem", column, c.warm_time, c.dem_steps, c.max_warm_steps);
+    const Timing box2d = run("box2d", column, c.warm_time, c.box2d_steps, c.max_warm_steps);
     std::printf("n=%d column_width_m=%.4f column_height_m=%.4f warm_time_s=%g\n", c.count,
                 c.columns * 1e-3, column.height, c.warm_time);
     const double dem_us = dem.seconds / (dem.steps * double(c.count)) * 1e6;
@@ -150,7 +170,7 @@ int main(int argc, char** argv) {
     // Cost of one simulated millisecond, per grain.
     const double dem_us_per_ms = dem_us * 1e-3 / dem.step;
     const double box2d_us_per_ms = box2d_us * 1e-3 / box2d.step;
-    const std::string n = std::to_string(c.count);
+    std::printf("n=%s ratio_lammps_over_dem_per_step=%.4f\n", n.c_str(), lammps_us / dem_us);
     std::printf(
         "n=%s dem_step_s=%.4g dem_us_per_grain_step=%.4f dem_ns_per_contact_step=%.2f "
         "dem_contacts_per_grain=%.3f dem_max_overlap_over_d=%.4f dem_target_us=0.04\n",

@@ -39,7 +39,7 @@ file(GLOB GRAIN_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools
 foreach(source ${GRAIN_TOOL_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(grain_${name} ${source})
-  target_link_libraries(grain_${name} PRIVATE cosim_grain cosim_common)
+  target_link_libraries(grain_${name} PRIVATE cosim_grain_scene cosim_common)
 endforeach()
 
 # The grain service's logic (no transport): one request in, one reply out.

@@ -60,6 +60,7 @@ set(TEST_KINDS
     grain/test_dem_contact:DemBinaryCollision.*=validation
     grain/test_grain_scene=behaviour
     grain/test_incline_friction=validation
+    grain/test_lammps_collapse=validation
     grain/test_lammps_collapse_long=validation
     grain/test_lammps_engine=validation
     grain/test_repose=validation

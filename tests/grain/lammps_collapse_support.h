@@ -27,7 +27,7 @@ struct Collapse {
   BodyStates final_states;
 };
 
-inline std::string spl07_dry_scene(const std::string& engine) {
+inline std::string spl07_dry_scene(const std::string& engine, double dt_fraction) {
   return R"(
 name: "spl07_dry"
 domain { length: 0.3296 height: 0.0618 gravity: 9.81 }
@@ -39,7 +39,8 @@ grains {
   grain_file: ")" +
          std::string(COSIM_SOURCE_DIR) +
          R"(/scenes/samples/spl07.csv"
-  dem { max_dt_fraction: 0.1 }
+  dem { max_dt_fraction: )" +
+         std::to_string(dt_fraction) + R"( }
   gate_x: 0.010
   gate_release_T: 0
 }
@@ -47,8 +48,10 @@ run { end { seconds: 1 } }
 )";
 }
 
-inline Collapse run_collapse(const std::string& engine_name, double end_seconds) {
-  const LoadedScene loaded = parse_scene_text(spl07_dry_scene(engine_name), "spl07_dry.pbtxt");
+inline Collapse run_collapse(const std::string& engine_name, double end_seconds,
+                             double dt_fraction = 0.1) {
+  const LoadedScene loaded =
+      parse_scene_text(spl07_dry_scene(engine_name, dt_fraction), "spl07_dry.pbtxt");
   GrainSetup setup = build_grain_setup(loaded.scene, loaded.directory);
   release_gate(setup);
   GrainEngine& engine = *setup.engine;
