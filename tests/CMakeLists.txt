@@ -110,6 +110,7 @@ set(TEST_KINDS
     cli/cosim_launcher_signals=behaviour
     cli/cosim_lost_service=behaviour
     cli/cosim_resume=behaviour
+    cli/lammps_ranks_long=validation
     cli/make_samples_further=behaviour
     cli/monitor_clients=behaviour
     cli/monitor_web=behaviour

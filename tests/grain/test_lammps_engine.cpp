@@ -4,8 +4,10 @@
 // errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -231,6 +233,58 @@ TEST(LammpsEngine, ExternalLoadAcceleratesThePerUnitLengthMass) {
   EXPECT_NEAR(s.vy[1] / (2 * kGravity * 1e-3), 1.0, 1e-12);
   // Torque over the disc inertia m r^2/2.
   EXPECT_NEAR(s.omega[0] / (1e-9 / (0.5 * m0 * kRadius * kRadius) * 1e-3), 1.0, 1e-12);
+}
+
+// Checkpoints: the state bytes keep positions, velocities, spins, angles,
+// loads and walls, not LAMMPS's contact history (tangential springs). A
+// small pile (40 discs, k_t > 0, settling onto a floor between two walls)
+// saved at 4000 steps and resumed in a fresh engine for 2000 more departs
+// from the uninterrupted run: measured mean 4.0e-7 and largest 1.2e-6
+// diameters (the springs restart from zero and reload within a few steps).
+// Checked: below 1e-3 diameters on average, and a restore of the same bytes
+// twice gives the same run (the restore itself is exact).
+TEST(LammpsEngine, ResumedRunDepartsLittle) {
+  GrainEngineConfig config;
+  config.contact = {
+      .k_n = kStiffness, .alpha = 0.3, .beta = 5.0, .mu = 0.4, .k_t = 0.5 * kStiffness};
+  auto build = [&]() {
+    auto engine = std::make_unique<LammpsEngine>(config);
+    for (int k = 0; k < 40; ++k) {
+      engine->add_disc({.radius = kRadius * (0.9 + 0.005 * (k % 7)),
+                        .density = kDensity,
+                        .x = 1.25e-3 * (k % 5) + 1.0e-3,
+                        .y = 1.25e-3 * (k / 5) + 0.6e-3});
+    }
+    engine->add_wall({0, 0, 0.0075, 0});
+    engine->add_wall({0, 0, 0, 0.05});
+    engine->add_wall({0.0075, 0, 0.0075, 0.05});
+    return engine;
+  };
+  const double h = 0.05 * build()->critical_time_step();
+  auto reference = build();
+  reference->advance(4000 * h, 4000);
+  const std::string checkpoint = reference->save_state();
+  reference->advance(2000 * h, 2000);
+  auto resume = [&]() {
+    auto restored = build();
+    restored->restore_state(checkpoint);
+    restored->advance(2000 * h, 2000);
+    return restored->states();
+  };
+  const BodyStates a = reference->states();
+  const BodyStates b = resume();
+  const BodyStates c = resume();
+  ASSERT_EQ(a.size(), b.size());
+  double mean = 0, worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double shift = std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i]) / (2 * kRadius);
+    mean += shift / static_cast<double>(a.size());
+    worst = std::max(worst, shift);
+    EXPECT_EQ(b.x[i], c.x[i]);
+    EXPECT_EQ(b.y[i], c.y[i]);
+  }
+  std::printf("lammps resumed run: mean shift %.3e d, largest %.3e d\n", mean, worst);
+  EXPECT_LT(mean, 1e-3);
 }
 
 }  // namespace
