@@ -61,6 +61,9 @@ set(TEST_KINDS
     grain/test_dem_contact:DemBinaryCollision.*=validation
     grain/test_grain_scene=behaviour
     grain/test_incline_friction=validation
+    grain/test_lammps_collapse=validation
+    grain/test_lammps_collapse_long=validation
+    grain/test_lammps_engine=validation
     grain/test_repose=validation
     grain/test_rolling=validation
     grain/test_rolling_resistance=validation
@@ -115,6 +118,7 @@ set(TEST_KINDS
     cli/cosim_launcher_signals=behaviour
     cli/cosim_lost_service=behaviour
     cli/cosim_resume=behaviour
+    cli/lammps_ranks_long=validation
     cli/make_samples_further=behaviour
     cli/monitor_clients=behaviour
     cli/monitor_web=behaviour
