@@ -78,9 +78,9 @@ DerivedParameters derive_parameters(const LoadedScene& loaded) {
     d.lattice = derive_lattice_units(scene);
     d.fluid_steps = to_steps(d.end_seconds, d.lattice->dt);
     const double real_bytes = scene.fluid().precision() == scene::FLOAT ? 4.0 : 8.0;
-    // Two copies of 9 distributions, plus mass, fill, density and velocity in
-    // double, plus one byte of cell type.
-    const double bytes_per_cell = 2 * 9 * real_bytes + 5 * 8.0 + 1;
+    // One copy of 9 distributions (streamed in place), plus mass, fill,
+    // density and velocity in double, plus one byte of cell type.
+    const double bytes_per_cell = 9 * real_bytes + 5 * 8.0 + 1;
     d.memory_bytes = bytes_per_cell * d.lattice->nx * d.lattice->ny;
   }
   if (scene.has_grains()) {

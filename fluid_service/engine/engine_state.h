@@ -45,8 +45,7 @@ struct EngineState {
 template <typename State, typename Visit>
 void visit_engine_state(State& state, Visit&& visit) {
   auto& lattice = state.lattice;
-  visit(lattice.f[0]);
-  visit(lattice.f[1]);
+  visit(lattice.f);
   visit(lattice.fill[0]);
   visit(lattice.fill[1]);
   visit(lattice.mass);
@@ -69,7 +68,9 @@ void visit_engine_state(State& state, Visit&& visit) {
   visit(state.grains.wall_mass);
 }
 
-inline constexpr uint32_t kLbmCheckpointMagic = 0x314d424c;  // "LBM1"
+// "LBM2": one copy of the distributions, streamed in place (an "LBM1"
+// state held two buffers).
+inline constexpr uint32_t kLbmCheckpointMagic = 0x324d424c;
 
 template <typename Real>
 std::string save_engine_state(const EngineState<Real>& state) {
@@ -92,11 +93,11 @@ void restore_engine_state(EngineState<Real>& state, const std::string& bytes) {
   if (in.get<int32_t>() != lattice.nx || in.get<int32_t>() != lattice.ny)
     in.fail("another lattice size's");
   // Fixed-size arrays must come back with the sizes the config gave them.
-  const size_t f_size = lattice.f[0].size(), fill_size = lattice.fill[0].size(),
+  const size_t f_size = lattice.f.size(), fill_size = lattice.fill[0].size(),
                tiles = lattice.tile_liquid.size();
   visit_engine_state(state, [&in](auto& member) { in.get(member); });
   if (!in.done()) in.fail("trailing bytes in the");
-  if (lattice.f[0].size() != f_size || lattice.f[1].size() != f_size ||
+  if (lattice.f.size() != f_size ||
       lattice.fill[0].size() != fill_size || lattice.fill[1].size() != fill_size ||
       lattice.mass.size() != fill_size || lattice.node.size() != fill_size ||
       state.conversion_marks.size() != fill_size || lattice.owner.size() != fill_size ||

@@ -1,13 +1,13 @@
 // The free-surface engine as a composition of its rooms. One step:
-// (1) copy periodic ghosts (lattice/edges.h); (2) the fused pull
-// stream-collide over the tiles holding liquid (stream_collide.h), which for
+// (1) copy periodic ghosts (lattice/edges.h); (2) the fused stream-collide,
+// in place, over the tiles holding liquid (stream_collide.h), which for
 // interface cells also exchanges mass (free_surface/mass_exchange.h),
 // rebuilds the distributions arriving from gas (free_surface/atmosphere.h),
 // closes grain links (particle_coupling/) and lists the cells to convert;
 // (3) conversions, serially in tile order (free_surface/cell_conversion.h,
 // deterministic), with the excess or missing mass placed along the surface
-// normal or in the ledger (free_surface/excess_mass.h); (4) swap the two
-// buffers. Grains are mapped onto the lattice between steps
+// normal or in the ledger (free_surface/excess_mass.h); (4) flip the state's
+// parity (lattice/lattice.h: where each distribution lives). Grains are mapped onto the lattice between steps
 // (particle_coupling/grain_mapping.h).
 //
 // Choices beyond Koerner et al. (2005) and Thuerey (2007), each explained

@@ -1,10 +1,14 @@
-// The fused pull-stream-collide sweep of one step, over the tiles holding
-// liquid. Bulk fluid goes through the branch-free kernel
+// The fused stream-collide sweep of one step, in place, over the tiles
+// holding liquid. Bulk fluid goes through the branch-free kernel
 // (lattice/bulk_kernel.h); every other liquid cell through update_cell,
 // which closes each incoming link by the kind of the node it comes from
 // (liquid, gas: atmospheric reconstruction, grain: moving bounce-back and
 // momentum exchange, inlet, outlet, walls), exchanges the mass of interface
-// cells and lists the cells to convert.
+// cells and lists the cells to convert. update_cell reads what its
+// neighbours sent it and what it sent them (mass exchange, velocity,
+// interpolated links): values whose places a neighbour's update overwrites.
+// So the sweep runs every update_cell first, keeping its results aside,
+// and then the bulk runs and the kept results in place.
 #pragma once
 
 #include <algorithm>
@@ -39,6 +43,11 @@ struct TileOutput {
   std::vector<GrainLinkLoad> grain_links;
   std::vector<int64_t> to_fluid;
   std::vector<int64_t> to_gas;
+  // The general kernel's results, written in place once every cell has read
+  // the old state (its neighbours' old values are places the bulk kernel
+  // overwrites): the cells, and nine distributions each.
+  std::vector<size_t> general_cells;
+  std::vector<double> general_f;
 };
 
 // Per-step scratch of the sweep: the tiles holding liquid (in index order),
@@ -73,7 +82,7 @@ class StreamCollideSweep {
         parameters_(parameters),
         active_(active) {}
 
-  // Streams and collides buffer cur into the other one over the active tiles.
+  // Streams and collides state cur into 1 - cur over the active tiles.
   template <CollisionKind Op, bool Smag>
   void run();
 
@@ -123,6 +132,9 @@ void StreamCollideSweep<Real>::update_cell(size_t c, TileOutput& out) {
     const int o = kOpposite[i];
     const double f_out = lat.load_shifted(b, o, c);  // what this cell sends back along the link
     size_t source = c - lat.offset[i];
+    // Where the source's values are addressed from: a periodic ghost's own
+    // places mirror its partner's, but not those it pushes into other ghosts.
+    size_t source_home = source;
     int direction = i;
     uint8_t source_kind = lat.kind(source);
     if (source_kind == kNodeWallFreeSlipY || source_kind == kNodeWallFreeSlipX) {
@@ -135,6 +147,11 @@ void StreamCollideSweep<Real>::update_cell(size_t c, TileOutput& out) {
         direction = kMirrorX[i];
       }
       source_kind = lat.kind(source);
+      source_home = source;
+      if (Lattice<Real>::pushed(direction)) {
+        const int64_t home = lat.resolve(source);
+        if (home >= 0) source_home = static_cast<size_t>(home);
+      }
       // Beside an open boundary the mirrored particle comes from it.
       if (!(source_kind == kNodeFluid || source_kind == kNodeInterface || source_kind == kNodeGas ||
             source_kind == kNodeInlet || source_kind == kNodeOutlet))
@@ -143,7 +160,7 @@ void StreamCollideSweep<Real>::update_cell(size_t c, TileOutput& out) {
     switch (source_kind) {
       case kNodeFluid:
       case kNodeInterface: {
-        const double f_in = lat.load_shifted(b, direction, source);
+        const double f_in = lat.load_shifted(b, direction, source_home);
         f[i] = f_in;
         if (interface)
           exchange_with_liquid(exchanged, source_kind == kNodeFluid, eps_self, lat.fill[b][source],
@@ -185,7 +202,8 @@ void StreamCollideSweep<Real>::update_cell(size_t c, TileOutput& out) {
   }
 
   const CellMoments m = collide<Op, Smag>(f, parameters_.relaxation);
-  for (int q = 0; q < kQ; ++q) lat.store_shifted(nb, q, c, f[q]);
+  out.general_cells.push_back(c);
+  out.general_f.insert(out.general_f.end(), f, f + kQ);
   out.inflow += inflow;
   ++out.updates;
   const double speed2 = m.ux * m.ux + m.uy * m.uy;
@@ -217,8 +235,8 @@ void StreamCollideSweep<Real>::run() {
   // run the length of the row, as the hardware prefetchers like (one call
   // per 128-cell tile segment is markedly slower;
   // docs/fluid-kernel-speed.md). Cells between active tiles are gas and are
-  // skipped. Every cell still reports to its own tile, in the same order as
-  // before, so the sums do not depend on threads.
+  // skipped. Every cell reports to its own tile, the general cells in row
+  // order, so the sums do not depend on threads.
   Lattice<Real>& lat = lattice_;
   const std::vector<size_t>& tiles = active_.tiles;
   std::vector<TileOutput>& tile_out = active_.out;
@@ -241,51 +259,76 @@ void StreamCollideSweep<Real>::run() {
     out.updates = 0;
     out.to_fluid.clear();
     out.to_gas.clear();
+    out.general_cells.clear();
+    out.general_f.clear();
   }
   const int64_t band_count = static_cast<int64_t>(bands.size());
   const bool parallel =
       static_cast<int64_t>(tiles.size()) * kTileX * kTileY >= parameters_.parallel_min_cells;
+  // The rows of band b: calls visit(y, row_begin, first cell, row_end).
+  auto for_rows = [&](int64_t b, auto&& visit) {
+    const auto [first, last] = bands[static_cast<size_t>(b)];
+    const int ty = static_cast<int>(tiles[first] / tiles_x);
+    const int x_begin = static_cast<int>(tiles[first] % tiles_x) * kTileX;
+    const int x_end = std::min(nx, (static_cast<int>(tiles[last - 1] % tiles_x) + 1) * kTileX);
+    const int y0 = ty * kTileY, y1 = std::min(ny, y0 + kTileY);
+    for (int y = y0; y < y1; ++y)
+      visit(tiles[first] / tiles_x * tiles_x, lat.index(0, y), lat.index(x_begin, y),
+            lat.index(x_end - 1, y) + 1);
+  };
+  const int nb = 1 - lat.cur;
 #pragma omp parallel num_threads(parameters_.threads) if (parallel)
   {
     // The bands pull from the ghosts: the loop's closing barrier comes first.
     sync_periodic_ghosts(lat, edges_, lat.cur);
+    // First every cell of the general kernel, which reads its neighbours'
+    // old values, into its tile's list.
 #pragma omp for schedule(dynamic, 1)
     for (int64_t b = 0; b < band_count; ++b) {
-      const auto [first, last] = bands[static_cast<size_t>(b)];
-      const size_t row_tile = tiles[first] / tiles_x * tiles_x;
-      const int ty = static_cast<int>(tiles[first] / tiles_x);
-      const int x_begin = static_cast<int>(tiles[first] % tiles_x) * kTileX;
-      const int x_end = std::min(nx, (static_cast<int>(tiles[last - 1] % tiles_x) + 1) * kTileX);
-      const int y0 = ty * kTileY, y1 = std::min(ny, y0 + kTileY);
-      for (int y = y0; y < y1; ++y) {
-        const size_t row_begin = lat.index(0, y);
-        const size_t row_end = lat.index(x_end - 1, y) + 1;
-        size_t c = lat.index(x_begin, y);
+      for_rows(b, [&](size_t row_tile, size_t row_begin, size_t c, size_t row_end) {
         while (c < row_end) {
           const uint8_t node = lat.node[c];
           if (node == kBulkFluid) {
-            const size_t run_begin = c;
             c = end_of_bulk(lat, c, row_end);
-            const double speed2 = bulk_run<Op, Smag>(lat, parameters_.relaxation, run_begin, c);
-            // The run's updates go to each tile it crosses; its peak to the
-            // first (only the maximum over all tiles is used).
-            const size_t x0 = run_begin - row_begin, x1 = c - row_begin;
-            TileOutput& head = tile_out[row_tile + x0 / kTileX];
-            if (!(speed2 <= head.peak_speed2)) head.peak_speed2 = speed2;
-            for (size_t x = x0; x < x1;) {
-              const size_t tile_end = std::min(x1, (x / kTileX + 1) * kTileX);
-              tile_out[row_tile + x / kTileX].updates += static_cast<int64_t>(tile_end - x);
-              x = tile_end;
-            }
             continue;
           }
-          if (is_liquid(node)) {
-            const size_t x = c - row_begin;
-            update_cell<Op, Smag>(c, tile_out[row_tile + x / kTileX]);
-          }
+          if (is_liquid(node))
+            update_cell<Op, Smag>(c, tile_out[row_tile + (c - row_begin) / kTileX]);
           ++c;
         }
+      });
+    }
+    // Then the bulk runs, and the general cells' results written in place.
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t b = 0; b < band_count; ++b) {
+      const auto [first, last] = bands[static_cast<size_t>(b)];
+      for (size_t t = first; t < last; ++t) {
+        const TileOutput& out = tile_out[tiles[t]];
+        for (size_t k = 0; k < out.general_cells.size(); ++k)
+          for (int q = 0; q < d2q9::kQ; ++q)
+            lat.store_shifted(nb, q, out.general_cells[k], out.general_f[k * d2q9::kQ + q]);
       }
+      for_rows(b, [&](size_t row_tile, size_t row_begin, size_t c, size_t row_end) {
+        while (c < row_end) {
+          if (lat.node[c] != kBulkFluid) {
+            ++c;
+            continue;
+          }
+          const size_t run_begin = c;
+          c = end_of_bulk(lat, c, row_end);
+          const double speed2 = bulk_run<Op, Smag>(lat, parameters_.relaxation, run_begin, c);
+          // The run's updates go to each tile it crosses; its peak to the
+          // first (only the maximum over all tiles is used).
+          const size_t x0 = run_begin - row_begin, x1 = c - row_begin;
+          TileOutput& head = tile_out[row_tile + x0 / kTileX];
+          if (!(speed2 <= head.peak_speed2)) head.peak_speed2 = speed2;
+          for (size_t x = x0; x < x1;) {
+            const size_t tile_end = std::min(x1, (x / kTileX + 1) * kTileX);
+            tile_out[row_tile + x / kTileX].updates += static_cast<int64_t>(tile_end - x);
+            x = tile_end;
+          }
+        }
+      });
     }
   }
 }

@@ -141,7 +141,9 @@ PY
 
 # Checkpoint files hold, besides the state, the wall-clock time of the run so
 # far (the orchestrator's clocks, the LBM model's compute time) and a checksum
-# that covers it: those are zeroed in a copy, the rest must match byte for byte.
+# that covers it: those are zeroed in a copy, the LBM distributions are
+# compared as the values of the liquid cells (lbm_state), the rest must match
+# byte for byte.
 python_wire="$work/python_wire"
 mkdir -p "$python_wire"
 protoc --python_out="$python_wire" -I "$root/proto" "$root/proto/cosim.proto" \
@@ -167,8 +169,44 @@ def canonical(path):
         blob = bytearray(m.engine_state)
         (n,) = struct.unpack_from("<Q", blob, 0)
         blob[8 + n:16 + n] = bytes(8)  # the model's compute seconds
-        m.engine_state = bytes(blob)
+        m.engine_state = bytes(blob[:8]) + lbm_state(bytes(blob[8:8 + n])) + bytes(blob[8 + n:])
     return m.SerializeToString(deterministic=True)
+# The LBM engine's state with its distributions decoded: a state of two
+# buffers ("LBM1") and one streamed in place ("LBM2") hold the same physics
+# in different places. Kept: the current state's nine distributions of the
+# fluid and interface cells (no other cell's are ever read) and every other
+# field byte for byte.
+def lbm_state(engine):
+    import numpy as np
+    magic, real, nx, ny = struct.unpack_from("<IIii", engine, 0)
+    dtype = np.float64 if real == 8 else np.float32
+    at = 16
+    def vector(itemsize, dt):
+        nonlocal at
+        (count,) = struct.unpack_from("<Q", engine, at)
+        v = np.frombuffer(engine, dtype=dt, count=count, offset=at + 8)
+        at += 8 + count * itemsize
+        return v
+    buffers = [vector(real, dtype) for _ in range(2 if magic == 0x314D424C else 1)]
+    rest = at
+    vector(8, np.float64), vector(8, np.float64), vector(8, np.float64)  # fill[0], fill[1], mass
+    node = vector(1, np.uint8)
+    vector(1, np.uint8), vector(4, np.int32)  # conversion marks, tile counts
+    (cur,) = struct.unpack_from("<i", engine, at)
+    width = nx + 2
+    plane = buffers[0].size // 9
+    cells = np.nonzero(np.isin(node & 0x0F, (1, 2)))[0]
+    cx, cy = (0, 1, 0, -1, 0, 1, -1, -1, 1), (0, 0, 1, 0, -1, 1, 1, -1, -1)
+    opposite = (0, 3, 4, 1, 2, 7, 8, 5, 6)
+    planes = []
+    for q in range(9):
+        if len(buffers) == 2:
+            planes.append(buffers[cur][q * plane + cells])
+        else:
+            shift = cx[q] + cy[q] * width if q in (1, 2, 5, 6) else 0
+            s = q if cur == 0 else opposite[q]
+            planes.append(buffers[0][s * plane + cells + shift])
+    return struct.pack("<Iii", real, nx, ny) + np.stack(planes).tobytes() + engine[rest:]
 sys.exit(0 if canonical(sys.argv[1]) == canonical(sys.argv[2]) else 1)
 PY
 }

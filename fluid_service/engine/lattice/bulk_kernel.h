@@ -1,6 +1,5 @@
-// The branch-free fused pull-stream-collide kernel for bulk fluid: runs of
-// fluid cells whose eight neighbours are all fluid, from buffer cur to the
-// other one. Every other liquid cell goes through the general kernel
+// The branch-free fused stream-collide kernel for bulk fluid: runs of fluid
+// cells whose eight neighbours are all fluid, streamed in place. Every other liquid cell goes through the general kernel
 // (stream_collide.h), which closes each link by the kind of its source.
 #pragma once
 
@@ -33,32 +32,54 @@ size_t end_of_bulk(const Lattice<Real>& lattice, size_t c, size_t end) {
   return c;
 }
 
-// Streams and collides the bulk cells [begin, end); returns the largest
-// squared speed of the run.
+// Streams and collides the bulk cells [begin, end) in place, from state cur
+// to 1 - cur (Lattice::location); returns the largest squared speed of the
+// run. The arithmetic is in the storage precision (collision.h). Each cell's nine new values go where the nine it read came from: the
+// value leaving along q where the one arriving along opposite(q) was.
 template <CollisionKind Op, bool Smag, typename Real>
 double bulk_run(Lattice<Real>& lattice, const RelaxationParameters& relaxation, size_t begin,
                 size_t end) {
   using d2q9::kQ;
-  const Real* __restrict src = lattice.f[lattice.cur].data();
-  Real* __restrict dst = lattice.f[1 - lattice.cur].data();
+  using L = Lattice<Real>;
+  Real* const base = lattice.f.data();
+  const int b = lattice.cur;
   const size_t n = lattice.plane;
-  const int64_t w = static_cast<int64_t>(lattice.width);
+  Real* const p0 = base + static_cast<size_t>(L::slot(b, 0)) * n;
+  Real* const p1 = base + static_cast<size_t>(L::slot(b, 1)) * n;
+  Real* const p2 = base + static_cast<size_t>(L::slot(b, 2)) * n;
+  Real* const p3 = base + static_cast<size_t>(L::slot(b, 3)) * n;
+  Real* const p4 = base + static_cast<size_t>(L::slot(b, 4)) * n;
+  Real* const p5 = base + static_cast<size_t>(L::slot(b, 5)) * n;
+  Real* const p6 = base + static_cast<size_t>(L::slot(b, 6)) * n;
+  Real* const p7 = base + static_cast<size_t>(L::slot(b, 7)) * n;
+  Real* const p8 = base + static_cast<size_t>(L::slot(b, 8)) * n;
+  const size_t w = lattice.width;
   const RelaxationParameters p = relaxation;
   double peak2 = 0;
+  // Every place a cell reads and writes belongs to that cell alone in the
+  // step, so the iterations are independent although the planes overlap.
 #pragma omp simd reduction(max : peak2)
   for (size_t c = begin; c < end; ++c) {
-    double f[kQ];
-    f[0] = static_cast<double>(src[c]);
-    f[1] = static_cast<double>(src[1 * n + c - 1]);
-    f[2] = static_cast<double>(src[2 * n + c - w]);
-    f[3] = static_cast<double>(src[3 * n + c + 1]);
-    f[4] = static_cast<double>(src[4 * n + c + w]);
-    f[5] = static_cast<double>(src[5 * n + c - w - 1]);
-    f[6] = static_cast<double>(src[6 * n + c - w + 1]);
-    f[7] = static_cast<double>(src[7 * n + c + w + 1]);
-    f[8] = static_cast<double>(src[8 * n + c + w - 1]);
-    const CellMoments m = collide<Op, Smag>(f, p);
-    for (int q = 0; q < kQ; ++q) dst[q * n + c] = static_cast<Real>(f[q]);
+    Real f[kQ];
+    f[0] = p0[c];
+    f[1] = p1[c];
+    f[2] = p2[c];
+    f[3] = p3[c + 1];
+    f[4] = p4[c + w];
+    f[5] = p5[c];
+    f[6] = p6[c];
+    f[7] = p7[c + w + 1];
+    f[8] = p8[c + w - 1];
+    const CellMoments m = collide<Op, Smag, Real>(f, p);
+    p0[c] = f[0];
+    p3[c + 1] = f[1];
+    p4[c + w] = f[2];
+    p1[c] = f[3];
+    p2[c] = f[4];
+    p7[c + w + 1] = f[5];
+    p8[c + w - 1] = f[6];
+    p5[c] = f[7];
+    p6[c] = f[8];
     // NaN compares false and would be dropped by the max: a NaN speed
     // becomes +inf, which the finite check then reports.
     const double speed2 = m.ux * m.ux + m.uy * m.uy;

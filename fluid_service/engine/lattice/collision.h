@@ -1,4 +1,4 @@
-// Collision operators with Guo forcing, for one cell, in double.
+// Collision operators with Guo forcing, for one cell.
 //
 // BGK: f_i <- f_i - (f_i - feq_i)/tau + (1 - 1/(2 tau)) S_i.
 // TRT (Ginzburg): the even and odd parts relax with omega+ = 1/tau and
@@ -39,7 +39,9 @@ struct CellMoments {
 // Working on deviations keeps every rounding error proportional to the
 // deviation, not to w_i: total mass then drifts by round-off of the
 // deviations only (about 1e-4 of what unshifted arithmetic gives).
-// Returns the density and the Guo velocity.
+// Returns the density and the Guo velocity. T is the arithmetic's type: the
+// bulk kernel computes in its storage precision (float then halves the
+// vector work as well as the bytes), every other caller in double.
 //
 // Both operators work on the four pairs (i, opposite i): the even part of
 // the equilibrium and of the source needs one c.u per pair, and the odd part
@@ -48,80 +50,81 @@ struct CellMoments {
 // the pair form with omega- = omega+.
 // Always inlined: called out of line, the bulk kernel's loop cannot be
 // vectorised, and GCC judges the Smagorinsky variant too large to inline.
-template <CollisionKind Op, bool Smagorinsky>
-[[gnu::always_inline]] inline CellMoments collide(double (&f)[d2q9::kQ],
+template <CollisionKind Op, bool Smagorinsky, typename T = double>
+[[gnu::always_inline]] inline CellMoments collide(T (&f)[d2q9::kQ],
                                                   const RelaxationParameters& p) {
   using namespace d2q9;
-  const double delta_rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
-  const double rho = 1.0 + delta_rho;
-  const double jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
-  const double jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
-  const double force_x = rho * p.ax;
-  const double force_y = rho * p.ay;
-  const double inv_rho = 1.0 / rho;
-  const double ux = (jx + 0.5 * force_x) * inv_rho;
-  const double uy = (jy + 0.5 * force_y) * inv_rho;
-  const double uu15 = 1.5 * (ux * ux + uy * uy);
-  const double uf = ux * force_x + uy * force_y;
+  const T delta_rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
+  const T rho = T(1) + delta_rho;
+  const T jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8];
+  const T jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8];
+  const T force_x = rho * T(p.ax);
+  const T force_y = rho * T(p.ay);
+  const T inv_rho = T(1) / rho;
+  const T ux = (jx + T(0.5) * force_x) * inv_rho;
+  const T uy = (jy + T(0.5) * force_y) * inv_rho;
+  const T uu15 = T(1.5) * (ux * ux + uy * uy);
+  const T uf = ux * force_x + uy * force_y;
 
   // Pairs (1,3), (2,4), (5,7), (6,8), with c = (1,0), (0,1), (1,1), (-1,1).
   // Written out pair by pair in scalars: as a loop over index tables, the
   // single-cell (interface) collision was vectorised across the four pairs
   // with gathers and scatters and ran four times slower.
-  const double cu2 = ux + uy, cu3 = uy - ux;
-  const double cf2 = force_x + force_y, cf3 = force_y - force_x;
-  constexpr double kW1 = 1.0 / 9, kW2 = 1.0 / 36;
-  const double even0 = 0.5 * (f[1] + f[3]) - kW1 * (delta_rho + rho * (4.5 * ux * ux - uu15));
-  const double even1 = 0.5 * (f[2] + f[4]) - kW1 * (delta_rho + rho * (4.5 * uy * uy - uu15));
-  const double even2 = 0.5 * (f[5] + f[7]) - kW2 * (delta_rho + rho * (4.5 * cu2 * cu2 - uu15));
-  const double even3 = 0.5 * (f[6] + f[8]) - kW2 * (delta_rho + rho * (4.5 * cu3 * cu3 - uu15));
-  const double odd0 = 0.5 * (f[1] - f[3]) - 3.0 * kW1 * rho * ux;
-  const double odd1 = 0.5 * (f[2] - f[4]) - 3.0 * kW1 * rho * uy;
-  const double odd2 = 0.5 * (f[5] - f[7]) - 3.0 * kW2 * rho * cu2;
-  const double odd3 = 0.5 * (f[6] - f[8]) - 3.0 * kW2 * rho * cu3;
-  const double s_even0 = kW1 * (9.0 * ux * force_x - 3.0 * uf);
-  const double s_even1 = kW1 * (9.0 * uy * force_y - 3.0 * uf);
-  const double s_even2 = kW2 * (9.0 * cu2 * cf2 - 3.0 * uf);
-  const double s_even3 = kW2 * (9.0 * cu3 * cf3 - 3.0 * uf);
-  const double s_odd0 = 3.0 * kW1 * force_x;
-  const double s_odd1 = 3.0 * kW1 * force_y;
-  const double s_odd2 = 3.0 * kW2 * cf2;
-  const double s_odd3 = 3.0 * kW2 * cf3;
-  const double rest_neq = f[0] - kWeight[0] * (delta_rho - rho * uu15);
-  const double rest_source = -3.0 * kWeight[0] * uf;
+  const T cu2 = ux + uy, cu3 = uy - ux;
+  const T cf2 = force_x + force_y, cf3 = force_y - force_x;
+  constexpr T kW1 = T(1.0 / 9), kW2 = T(1.0 / 36), kW0 = T(kWeight[0]);
+  constexpr T k3W1 = T(3.0 * (1.0 / 9)), k3W2 = T(3.0 * (1.0 / 36)), k3W0 = T(3.0 * kWeight[0]);
+  const T half = T(0.5), k45 = T(4.5), k9 = T(9), k3 = T(3);
+  const T even0 = half * (f[1] + f[3]) - kW1 * (delta_rho + rho * (k45 * ux * ux - uu15));
+  const T even1 = half * (f[2] + f[4]) - kW1 * (delta_rho + rho * (k45 * uy * uy - uu15));
+  const T even2 = half * (f[5] + f[7]) - kW2 * (delta_rho + rho * (k45 * cu2 * cu2 - uu15));
+  const T even3 = half * (f[6] + f[8]) - kW2 * (delta_rho + rho * (k45 * cu3 * cu3 - uu15));
+  const T odd0 = half * (f[1] - f[3]) - k3W1 * rho * ux;
+  const T odd1 = half * (f[2] - f[4]) - k3W1 * rho * uy;
+  const T odd2 = half * (f[5] - f[7]) - k3W2 * rho * cu2;
+  const T odd3 = half * (f[6] - f[8]) - k3W2 * rho * cu3;
+  const T s_even0 = kW1 * (k9 * ux * force_x - k3 * uf);
+  const T s_even1 = kW1 * (k9 * uy * force_y - k3 * uf);
+  const T s_even2 = kW2 * (k9 * cu2 * cf2 - k3 * uf);
+  const T s_even3 = kW2 * (k9 * cu3 * cf3 - k3 * uf);
+  const T s_odd0 = k3W1 * force_x;
+  const T s_odd1 = k3W1 * force_y;
+  const T s_odd2 = k3W2 * cf2;
+  const T s_odd3 = k3W2 * cf3;
+  const T rest_neq = f[0] - kW0 * (delta_rho - rho * uu15);
+  const T rest_source = -k3W0 * uf;
 
-  double tau = p.tau;
+  T tau = T(p.tau);
   if constexpr (Smagorinsky) {
     // Pi = sum c c (f - feq): only the even parts carry it, twice per pair.
-    const double pxx = 2.0 * (even0 + even2 + even3);
-    const double pyy = 2.0 * (even1 + even2 + even3);
-    const double pxy = 2.0 * (even2 - even3);
-    const double pi_norm = std::sqrt(pxx * pxx + pyy * pyy + 2.0 * pxy * pxy);
-    tau =
-        0.5 *
-        (tau + std::sqrt(tau * tau + 18.0 * std::sqrt(2.0) * p.smagorinsky_c2 * pi_norm * inv_rho));
+    const T pxx = T(2) * (even0 + even2 + even3);
+    const T pyy = T(2) * (even1 + even2 + even3);
+    const T pxy = T(2) * (even2 - even3);
+    const T pi_norm = std::sqrt(pxx * pxx + pyy * pyy + T(2) * pxy * pxy);
+    tau = half * (tau + std::sqrt(tau * tau + T(18.0 * std::sqrt(2.0)) * T(p.smagorinsky_c2) *
+                                                 pi_norm * inv_rho));
   }
 
-  const double omega_plus = 1.0 / tau;
-  double omega_minus = omega_plus;
+  const T omega_plus = T(1) / tau;
+  T omega_minus = omega_plus;
   if constexpr (Op == CollisionKind::kTrt) {
-    double tau_minus = 0.5 + p.trt_magic / (tau - 0.5);
+    T tau_minus = half + T(p.trt_magic) / (tau - half);
     // Without Smagorinsky tau is fixed and the engine folds the bound into
     // trt_magic, so this hot loop stays as it was.
-    if constexpr (Smagorinsky) tau_minus = std::min(tau_minus, p.trt_max_tau_minus);
-    omega_minus = 1.0 / tau_minus;
+    if constexpr (Smagorinsky) tau_minus = std::min(tau_minus, T(p.trt_max_tau_minus));
+    omega_minus = T(1) / tau_minus;
   }
-  const double source_plus = 1.0 - 0.5 * omega_plus;
-  const double source_minus = 1.0 - 0.5 * omega_minus;
+  const T source_plus = T(1) - half * omega_plus;
+  const T source_minus = T(1) - half * omega_minus;
   f[0] += -omega_plus * rest_neq + source_plus * rest_source;
-  const double de0 = -omega_plus * even0 + source_plus * s_even0;
-  const double de1 = -omega_plus * even1 + source_plus * s_even1;
-  const double de2 = -omega_plus * even2 + source_plus * s_even2;
-  const double de3 = -omega_plus * even3 + source_plus * s_even3;
-  const double do0 = -omega_minus * odd0 + source_minus * s_odd0;
-  const double do1 = -omega_minus * odd1 + source_minus * s_odd1;
-  const double do2 = -omega_minus * odd2 + source_minus * s_odd2;
-  const double do3 = -omega_minus * odd3 + source_minus * s_odd3;
+  const T de0 = -omega_plus * even0 + source_plus * s_even0;
+  const T de1 = -omega_plus * even1 + source_plus * s_even1;
+  const T de2 = -omega_plus * even2 + source_plus * s_even2;
+  const T de3 = -omega_plus * even3 + source_plus * s_even3;
+  const T do0 = -omega_minus * odd0 + source_minus * s_odd0;
+  const T do1 = -omega_minus * odd1 + source_minus * s_odd1;
+  const T do2 = -omega_minus * odd2 + source_minus * s_odd2;
+  const T do3 = -omega_minus * odd3 + source_minus * s_odd3;
   f[1] += de0 + do0;
   f[3] += de0 - do0;
   f[2] += de1 + do1;
@@ -130,7 +133,7 @@ template <CollisionKind Op, bool Smagorinsky>
   f[7] += de2 - do2;
   f[6] += de3 + do3;
   f[8] += de3 - do3;
-  return {rho, ux, uy};
+  return {static_cast<double>(rho), static_cast<double>(ux), static_cast<double>(uy)};
 }
 
 }  // namespace cosim::fluid

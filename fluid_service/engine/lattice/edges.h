@@ -14,8 +14,15 @@
 
 namespace cosim::fluid {
 
+// A pushed direction q through which a real node writes into a periodic ghost.
+struct GhostReturn {
+  size_t ghost, partner;
+  int q;
+};
+
 struct LatticeEdges {
   std::vector<std::pair<size_t, size_t>> periodic_ghosts;  // (ghost, real partner)
+  std::vector<GhostReturn> ghost_returns;
   std::vector<double> inlet_velocity;                      // per row
 };
 
@@ -82,25 +89,45 @@ LatticeEdges setup_edges(Lattice<Real>& lattice, const LbmConfig& config) {
       lattice.node[g] = kind;
     }
   }
+  for (const auto& [g, partner] : edges.periodic_ghosts) {
+    for (int q = 1; q < d2q9::kQ; ++q) {
+      if (!Lattice<Real>::pushed(q)) continue;
+      const size_t from = static_cast<size_t>(static_cast<int64_t>(g) - lattice.offset[q]);
+      if (from >= lattice.cells) continue;
+      const int x = lattice.cell_x(from), y = lattice.cell_y(from);
+      if (x >= 0 && x < nx && y >= 0 && y < ny) edges.ghost_returns.push_back({g, partner, q});
+    }
+  }
   return edges;
 }
 
-// Copies each periodic ghost's partner (kind, owner, fill, distributions of
-// buffer b). Shared out among the team when called from a parallel region
-// (serial, the copy of a 1024^2 lattice's ghosts costs a few percent of its
-// step, with the other thread waiting); each ghost copies from a real cell only.
+// At the start of a sweep from state b: first the values real nodes pushed
+// into periodic ghosts (in the last sweep or between steps) go to their
+// homes in the partners, whose own updates never write those places; then
+// each ghost copies its partner (kind, owner, fill of state b, every
+// distribution plane). Shared out among the team when called from a
+// parallel region (serial, the copy of a 1024^2 lattice's ghosts costs a few
+// percent of its step, with the other thread waiting).
 template <typename Real>
 void sync_periodic_ghosts(Lattice<Real>& lattice, const LatticeEdges& edges, int b) {
-  const int64_t count = static_cast<int64_t>(edges.periodic_ghosts.size());
   const size_t plane = lattice.plane;
+  const int64_t returns = static_cast<int64_t>(edges.ghost_returns.size());
+#pragma omp for schedule(static)
+  for (int64_t i = 0; i < returns; ++i) {
+    const GhostReturn& r = edges.ghost_returns[static_cast<size_t>(i)];
+    const size_t s = static_cast<size_t>(Lattice<Real>::slot(b, r.q)) * plane;
+    lattice.f[s + r.partner] = lattice.f[s + r.ghost];
+  }
+  const int64_t count = static_cast<int64_t>(edges.periodic_ghosts.size());
 #pragma omp for schedule(static)
   for (int64_t i = 0; i < count; ++i) {
     const auto [ghost, partner] = edges.periodic_ghosts[static_cast<size_t>(i)];
     lattice.node[ghost] = lattice.node[partner];
     lattice.owner[ghost] = lattice.owner[partner];
     lattice.fill[b][ghost] = lattice.fill[b][partner];
-    for (int q = 0; q < d2q9::kQ; ++q)
-      lattice.f[b][q * plane + ghost] = lattice.f[b][q * plane + partner];
+    for (int s = 0; s < d2q9::kQ; ++s)
+      lattice.f[static_cast<size_t>(s) * plane + ghost] =
+          lattice.f[static_cast<size_t>(s) * plane + partner];
   }
 }
 

@@ -1,11 +1,11 @@
 // The lattice: storage and addressing of the free-surface D2Q9 engine.
 //
 // A layer of ghost nodes surrounds the nx x ny real cells; node index
-// c = (y + 1) * width + (x + 1). The distributions are structure-of-arrays
-// planes, nine per buffer and two buffers (pull streaming reads one and
-// writes the other); each node also has its fill fraction (per buffer), its
-// mass, its node byte (kind and neighbourhood flags, node_flags.h) and the
-// grain that owns it. Tiles of kTileX x kTileY cells count their liquid
+// c = (y + 1) * width + (x + 1). The distributions are nine
+// structure-of-arrays planes, one copy streamed in place (the esoteric pull
+// of FluidX3D, see location()); each node also has its fill fraction (per
+// state parity), its mass, its node byte (kind and neighbourhood flags,
+// node_flags.h) and the grain that owns it. Tiles of kTileX x kTileY cells count their liquid
 // cells so that the step skips tiles of pure gas.
 //
 // Every room of the engine works on these arrays through the helpers here;
@@ -47,8 +47,12 @@ struct Lattice {
     tiles_x = (nx + kTileX - 1) / kTileX;
     tiles_y = (ny + kTileY - 1) / kTileY;
     for (int i = 0; i < kQ; ++i) offset[i] = kCx[i] + kCy[i] * static_cast<int64_t>(width);
+    for (int b = 0; b < 2; ++b)
+      for (int q = 0; q < kQ; ++q)
+        place[b * kQ + q] =
+            slot(b, q) * static_cast<int64_t>(plane) + (pushed(q) ? offset[q] : int64_t{0});
 
-    for (auto& buffer : f) buffer.assign(kQ * plane, Real(0));
+    f.assign(kQ * plane, Real(0));
     for (auto& buffer : fill) buffer.assign(cells, 0.0);
     mass.assign(cells, 0.0);
     node.assign(cells, kNodeGas);
@@ -66,14 +70,33 @@ struct Lattice {
   int64_t resolve(size_t c) const;
   uint8_t kind(size_t c) const { return node[c] & kKindMask; }
 
-  // Distribution q of node c in buffer b, as stored: the deviation f - w
+  // In-place streaming (esoteric pull). State b's post-collision
+  // distribution q of node c lives at location(b, q, c): the rest one in
+  // the node's own plane 0; those of the four directions pointing up or
+  // right ("pushed": +x, +y, (1,1), (-1,1)) at the neighbour c + c_q, the
+  // other four at c itself; in plane q for b = 0 and in plane opposite(q)
+  // for b = 1. A step from state b reads, for every updated node, the nine
+  // values arriving at it, and writes its nine new ones (state 1 - b) to the
+  // same nine places: each place belongs to one node in a step, so nodes can
+  // be updated in any order and on any thread, and every cache line the
+  // step writes it has just read (no write-allocate, no second copy). The
+  // bulk kernel touches only the node and its neighbours up and to the right.
+  // Behind a periodic edge a pushed value lands in a ghost and stays there
+  // until the next sweep hands it to the partner (sync_periodic_ghosts).
+  static constexpr bool pushed(int q) { return q == 1 || q == 2 || q == 5 || q == 6; }
+  static constexpr int slot(int b, int q) { return b == 0 ? q : d2q9::kOpposite[q]; }
+  size_t location(int b, int q, size_t c) const {
+    return static_cast<size_t>(static_cast<int64_t>(c) + place[b * d2q9::kQ + q]);
+  }
+
+  // Distribution q of node c in state b, as stored: the deviation f - w
   // from the rest state (better resolved in float, and all arithmetic stays
   // on deviations so that round-off scales with them).
   double load_shifted(int b, int q, size_t c) const {
-    return static_cast<double>(f[b][q * plane + c]);
+    return static_cast<double>(f[location(b, q, c)]);
   }
   void store_shifted(int b, int q, size_t c, double value) {
-    f[b][q * plane + c] = static_cast<Real>(value);
+    f[location(b, q, c)] = static_cast<Real>(value);
   }
 
   // Density and physical velocity of node c in buffer b.
@@ -95,10 +118,11 @@ struct Lattice {
   int tiles_x = 0, tiles_y = 0;
   bool periodic_x, periodic_y;
   std::array<int64_t, d2q9::kQ> offset{};
+  std::array<int64_t, 2 * d2q9::kQ> place{};  // location(b, q, c) - c
   // Body acceleration (Guo forcing): the stored momentum includes half of it.
   double accel_x = 0, accel_y = 0;
 
-  std::vector<Real> f[2];
+  std::vector<Real> f;  // nine planes of `plane` values, streamed in place
   std::vector<double> fill[2];
   std::vector<double> mass;
   std::vector<uint8_t> node;
@@ -106,7 +130,7 @@ struct Lattice {
   std::vector<int32_t> owner;
   std::vector<int> tile_liquid;
   std::vector<size_t> changed;  // cells whose kind changed since the last flag refresh
-  int cur = 0;                  // buffer holding the current state
+  int cur = 0;                  // parity of the current state (location, fill)
 };
 
 template <typename Real>
