@@ -7,11 +7,14 @@
 // then every case, and each fraction is the median over rounds of the
 // round's kernel rate over the same round's roofline.
 //
-// Bytes-per-cell model of the fused pull stream-collide (two lattices):
-// every update reads 9 distributions and writes 9, plus one node byte, so
-// 18 * sizeof(storage) + 1 bytes. The STREAM-style copy counts its bytes the
-// same way (one read and one write per element, write-allocate not counted),
-// so the ratio of the two is the fraction of the roofline reached.
+// Bytes-per-cell model of the fused stream-collide, streamed in place: every
+// update reads 9 distributions and writes 9 to the same places, plus one
+// node byte, so 18 * sizeof(storage) + 1 bytes. Writing lines it has just
+// read, the kernel moves no write-allocate bytes (the two-lattice pull moved
+// about 216 per cell for the same 145 counted). The STREAM-style copy counts
+// its bytes the same way (one read and one write per element,
+// write-allocate not counted), so the ratio of the two is the fraction of
+// the roofline reached.
 #include <google/protobuf/text_format.h>
 #include <omp.h>
 
@@ -256,6 +259,10 @@ int main(int argc, char** argv) {
     std::printf("%s_roofline_fraction_max=%.3f\n", c.name,
                 *std::max_element(c.fractions.begin(), c.fractions.end()));
   }
+  std::vector<double> float_over_double;
+  for (size_t r = 0; r < cases[0].mlups.size(); ++r)
+    float_over_double.push_back(cases[2].mlups[r] / cases[0].mlups[r]);
+  std::printf("float_over_double_trt_2t=%.3f\n", median(float_over_double));
   std::printf("pull_stream_double_2t_roofline_fraction=%.3f\n", median(pull_fractions));
   std::printf("periodic1024_trt_double_2t_over_pull_stream=%.3f\n", median(kernel_over_pull));
   for (Case& c : cases) c.engine.reset();
@@ -271,5 +278,17 @@ int main(int argc, char** argv) {
   std::printf("dam_break_seconds=%.3f\n", dam.seconds);
   std::printf("dam_break_mlups=%.2f\n", dam.mlups);
   std::printf("dam_break_roofline_fraction=%.3f\n", dam.mlups / dam_roofline);
+
+  // The same dam break on a lattice large enough for both threads (the one
+  // above runs on one, below the kernel's parallel threshold), per active
+  // cell against the periodic lattice's rate on as many threads.
+  const KernelRun dam_2t = dam_break("TRT", quick ? 160 : 240, max_threads, quick ? 0.05 : 0.25,
+                                     description, lattice_cells);
+  std::printf("dam_break_2t_lattice_cells=%lld\n", static_cast<long long>(lattice_cells));
+  std::printf("dam_break_2t_active_updates=%lld\n", static_cast<long long>(dam_2t.updates));
+  std::printf("dam_break_2t_seconds=%.3f\n", dam_2t.seconds);
+  std::printf("dam_break_2t_mlups=%.2f\n", dam_2t.mlups);
+  std::printf("dam_break_2t_over_periodic_trt_double_2t=%.3f\n",
+              dam_2t.mlups / median(cases[0].mlups));
   return EXIT_SUCCESS;
 }

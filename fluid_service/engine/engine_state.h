@@ -97,11 +97,11 @@ void restore_engine_state(EngineState<Real>& state, const std::string& bytes) {
                tiles = lattice.tile_liquid.size();
   visit_engine_state(state, [&in](auto& member) { in.get(member); });
   if (!in.done()) in.fail("trailing bytes in the");
-  if (lattice.f.size() != f_size ||
-      lattice.fill[0].size() != fill_size || lattice.fill[1].size() != fill_size ||
-      lattice.mass.size() != fill_size || lattice.node.size() != fill_size ||
-      state.conversion_marks.size() != fill_size || lattice.owner.size() != fill_size ||
-      lattice.tile_liquid.size() != tiles || (lattice.cur != 0 && lattice.cur != 1)) {
+  if (lattice.f.size() != f_size || lattice.fill[0].size() != fill_size ||
+      lattice.fill[1].size() != fill_size || lattice.mass.size() != fill_size ||
+      lattice.node.size() != fill_size || state.conversion_marks.size() != fill_size ||
+      lattice.owner.size() != fill_size || lattice.tile_liquid.size() != tiles ||
+      (lattice.cur != 0 && lattice.cur != 1)) {
     in.fail("inconsistent");
   }
 }

@@ -7,8 +7,8 @@
 // (3) conversions, serially in tile order (free_surface/cell_conversion.h,
 // deterministic), with the excess or missing mass placed along the surface
 // normal or in the ledger (free_surface/excess_mass.h); (4) flip the state's
-// parity (lattice/lattice.h: where each distribution lives). Grains are mapped onto the lattice between steps
-// (particle_coupling/grain_mapping.h).
+// parity (lattice/lattice.h: where each distribution lives). Grains are mapped onto the lattice
+// between steps (particle_coupling/grain_mapping.h).
 //
 // Choices beyond Koerner et al. (2005) and Thuerey (2007), each explained
 // where it is made: the atmospheric density is corrected hydrostatically to

@@ -1,6 +1,6 @@
 // The branch-free fused stream-collide kernel for bulk fluid: runs of fluid
-// cells whose eight neighbours are all fluid, streamed in place. Every other liquid cell goes through the general kernel
-// (stream_collide.h), which closes each link by the kind of its source.
+// cells whose eight neighbours are all fluid, streamed in place. Every other liquid cell goes
+// through the general kernel (stream_collide.h), which closes each link by the kind of its source.
 #pragma once
 
 #include <algorithm>
@@ -34,8 +34,9 @@ size_t end_of_bulk(const Lattice<Real>& lattice, size_t c, size_t end) {
 
 // Streams and collides the bulk cells [begin, end) in place, from state cur
 // to 1 - cur (Lattice::location); returns the largest squared speed of the
-// run. The arithmetic is in the storage precision (collision.h). Each cell's nine new values go where the nine it read came from: the
-// value leaving along q where the one arriving along opposite(q) was.
+// run. The arithmetic is in the storage precision (collision.h). Each cell's nine new values go
+// where the nine it read came from: the value leaving along q where the one arriving along
+// opposite(q) was.
 template <CollisionKind Op, bool Smag, typename Real>
 double bulk_run(Lattice<Real>& lattice, const RelaxationParameters& relaxation, size_t begin,
                 size_t end) {

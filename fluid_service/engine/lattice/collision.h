@@ -51,8 +51,7 @@ struct CellMoments {
 // Always inlined: called out of line, the bulk kernel's loop cannot be
 // vectorised, and GCC judges the Smagorinsky variant too large to inline.
 template <CollisionKind Op, bool Smagorinsky, typename T = double>
-[[gnu::always_inline]] inline CellMoments collide(T (&f)[d2q9::kQ],
-                                                  const RelaxationParameters& p) {
+[[gnu::always_inline]] inline CellMoments collide(T (&f)[d2q9::kQ], const RelaxationParameters& p) {
   using namespace d2q9;
   const T delta_rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
   const T rho = T(1) + delta_rho;
@@ -102,7 +101,7 @@ template <CollisionKind Op, bool Smagorinsky, typename T = double>
     const T pxy = T(2) * (even2 - even3);
     const T pi_norm = std::sqrt(pxx * pxx + pyy * pyy + T(2) * pxy * pxy);
     tau = half * (tau + std::sqrt(tau * tau + T(18.0 * std::sqrt(2.0)) * T(p.smagorinsky_c2) *
-                                                 pi_norm * inv_rho));
+                                                  pi_norm * inv_rho));
   }
 
   const T omega_plus = T(1) / tau;

@@ -23,7 +23,7 @@ struct GhostReturn {
 struct LatticeEdges {
   std::vector<std::pair<size_t, size_t>> periodic_ghosts;  // (ghost, real partner)
   std::vector<GhostReturn> ghost_returns;
-  std::vector<double> inlet_velocity;                      // per row
+  std::vector<double> inlet_velocity;  // per row
 };
 
 // Marks the ghost layer with the boundary kinds of the config and lists the
