@@ -34,6 +34,7 @@ set(TEST_KINDS
     fluid/test_lbm_dam_break=validation
     fluid/test_lbm_dam_break:LbmDamBreak.ResultsDoNotDependOnThreadCount=behaviour
     fluid/test_lbm_gas_skipped=behaviour
+    fluid/test_lbm_in_place=behaviour
     fluid/test_lbm_model=behaviour
     fluid/test_lbm_rest=validation
     fluid/test_lbm_standing_wave=validation
