@@ -169,7 +169,7 @@ def canonical(path):
         blob = bytearray(m.engine_state)
         (n,) = struct.unpack_from("<Q", blob, 0)
         blob[8 + n:16 + n] = bytes(8)  # the model's compute seconds
-        m.engine_state = bytes(blob[:8]) + lbm_state(bytes(blob[8:8 + n])) + bytes(blob[8 + n:])
+        m.engine_state = lbm_state(bytes(blob[8:8 + n])) + bytes(blob[8 + n:])
     return m.SerializeToString(deterministic=True)
 # The LBM engine's state with its distributions decoded: a state of two
 # buffers ("LBM1") and one streamed in place ("LBM2") hold the same physics
