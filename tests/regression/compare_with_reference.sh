@@ -240,12 +240,13 @@ for c in "${cases[@]}"; do
   if [ "$ok" -eq 1 ]; then
     a="$work/${name}_reference"
     b="$work/${name}_current"
-    files=$(cd "$a" && find . -type f | wc -l)
+    files=$(cd "$a" && find . -type f ! -name '*.png' | wc -l)
+    pictures=$(cd "$a" && find . -type f -name '*.png' | wc -l)
     if ! compare_folders "$a" "$b" >"$work/$name.diff" 2>&1; then
       echo "FAIL $name: outputs differ: $(head -8 "$work/$name.diff" | tr '\n' ' ')"
       ok=0
     else
-      echo "ok   $name: $files files byte-identical ($((SECONDS - start)) s)"
+      echo "ok   $name: $files files byte-identical, $pictures snapshot PNGs by name ($((SECONDS - start)) s)"
     fi
   fi
   [ "$ok" -eq 1 ] || failures=$((failures + 1))
