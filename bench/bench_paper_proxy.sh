@@ -45,7 +45,7 @@ for i in $(seq 1 "$pairs"); do
   for name in spl05 spl06 spl07 spl08 spl09; do
     scene="$root/scenes/collapse/$name.pbtxt"
     # Alternate which build runs first.
-    if [ $(((i + ${name#spl}) % 2)) -eq 0 ]; then
+    if [ $(((i + 10#${name#spl}) % 2)) -eq 0 ]; then
       wa="$(wall_of "$a" "$scene" "$work/a")"
       wb="$(wall_of "$b" "$scene" "$work/b")"
     else
