@@ -158,7 +158,10 @@ TEST(MonitorStream, TheFinalFrameOfAFailedRunGivesTheReason) {
   ASSERT_TRUE(last.final());
   EXPECT_EQ(last.status(), "failed");
   EXPECT_NE(last.reason().find("failed at step 40"), std::string::npos) << last.reason();
-  EXPECT_EQ(last.step(), 39);
+  // The last step the orchestrator saw: a grain-free run sees the end of
+  // each request, which may cover several steps.
+  EXPECT_GT(last.step(), 0);
+  EXPECT_LE(last.step(), 39);
   EXPECT_LT(last.step(), last.total_steps());
 }
 
