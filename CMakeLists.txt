@@ -23,8 +23,10 @@ if(COSIM_FUZZ)
     message(FATAL_ERROR "COSIM_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
   set(COSIM_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  # -Wno-pass-failed: clang reports the fluid kernel's vectorization hint as
+  # not honoured once the sanitizers instrument the loop.
   add_compile_options(-fsanitize=fuzzer-no-link ${COSIM_SANITIZERS} -g
-                      -fno-omit-frame-pointer)
+                      -fno-omit-frame-pointer -Wno-pass-failed)
   add_link_options(${COSIM_SANITIZERS})
 endif()
 # GCC 12 at -O3 reports std::string concatenation as overlapping memcpy
