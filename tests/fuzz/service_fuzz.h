@@ -1,8 +1,8 @@
 // The request handlers of a service core on raw request bytes, in process:
 // each input is a fresh core that has answered a good Hello, then up to 16
 // requests as they would arrive off the wire. What a request could do to
-// the machine rather than to the core (paths it names) is pinned to the
-// scratch folder first; everything else reaches the handler as sent.
+// the machine rather than to the core (output labels) is pinned first;
+// everything else reaches the handler as sent.
 #pragma once
 
 #include <cstddef>
@@ -24,33 +24,14 @@ namespace cosim::fuzz {
 
 inline constexpr size_t kRequestsPerInput = 16;
 
-// Requests name files (run folder, checkpoint, restore, output labels):
-// they go to the scratch folder. A Restore reads the bytes of its path
-// field as the checkpoint file, so that the reader sees fuzzed contents.
-inline void pin_paths(wire::Request& request) {
-  const auto folder = scratch_folder();
-  switch (request.body_case()) {
-    case wire::Request::kHello:
-      request.mutable_hello()->clear_run_folder();
-      break;
-    case wire::Request::kCheckpoint:
-      request.mutable_checkpoint()->set_path((folder / "state.ckpt").string());
-      break;
-    case wire::Request::kRestore: {
-      const auto path = folder / "restore.ckpt";
-      write_file(path, request.restore().path());
-      request.mutable_restore()->set_path(path.string());
-      break;
-    }
-    case wire::Request::kStep: {
-      auto* outputs = request.mutable_step()->mutable_outputs();
-      if (!outputs->profile_label().empty()) outputs->set_profile_label("fuzz");
-      if (!outputs->snapshot_label().empty()) outputs->set_snapshot_label("fuzz");
-      break;
-    }
-    default:
-      break;
-  }
+// Requests name no files: checkpoints and restores go to the core's own run
+// folder (the scratch folder). Output labels become file names there; they
+// are pinned so that an input cannot fill the scratch folder with files.
+inline void pin_labels(wire::Request& request) {
+  if (request.body_case() != wire::Request::kStep) return;
+  auto* outputs = request.mutable_step()->mutable_outputs();
+  if (!outputs->profile_label().empty()) outputs->set_profile_label("fuzz");
+  if (!outputs->snapshot_label().empty()) outputs->set_snapshot_label("fuzz");
 }
 
 inline wire::Request hello_for(const LoadedScene& loaded, const std::string& engine) {
@@ -77,7 +58,7 @@ inline int run_requests(const CoreMaker& make_core, const wire::Request& hello, 
   wire::Request request;
   for (const auto bytes : split_messages(data, size, kRequestsPerInput)) {
     if (!request.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) continue;
-    pin_paths(request);
+    pin_labels(request);
     core->handle(request, reply);
   }
   return 0;
