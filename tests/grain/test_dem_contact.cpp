@@ -211,13 +211,15 @@ TEST(GrainEngineFactory, UnknownNameNamesTheChoices) {
   GrainEngineConfig config;
   EXPECT_EQ(make_grain_engine("dem", config)->name(), "dem");
   EXPECT_EQ(make_grain_engine("box2d", config)->name(), "box2d");
+  EXPECT_EQ(make_grain_engine("lammps", config)->name(), "lammps");
   try {
-    make_grain_engine("lammps", config);
+    make_grain_engine("liggghts", config);
     FAIL();
   } catch (const std::invalid_argument& error) {
     const std::string message = error.what();
     EXPECT_NE(message.find("\"dem\""), std::string::npos);
     EXPECT_NE(message.find("\"box2d\""), std::string::npos);
+    EXPECT_NE(message.find("\"lammps\""), std::string::npos);
   }
 }
 
