@@ -84,7 +84,7 @@ TEST(GrainScene, Box2dSetupHasNoCriticalStep) {
 }
 
 TEST(GrainScene, UnknownEngineIsRefused) {
-  const LoadedScene loaded = parse_scene_text(scene_text("lammps"), "test.pbtxt");
+  const LoadedScene loaded = parse_scene_text(scene_text("liggghts"), "test.pbtxt");
   EXPECT_THROW(build_grain_setup(loaded.scene, loaded.directory), std::invalid_argument);
 }
 
