@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "bad_input.h"
+#include "byte_units.h"
 #include "checkpoint.h"
 #include "grain_file.h"
 #include "scene_validation.h"
@@ -144,18 +145,6 @@ double free_bytes_at(const std::string& folder) {
   const fs::space_info space = fs::space(at, ec);
   if (ec) return -1;
   return static_cast<double>(space.available);
-}
-
-std::string format_bytes(double bytes) {
-  char text[32];
-  if (bytes >= 1e9) {
-    std::snprintf(text, sizeof text, "%.2f GB", bytes / 1e9);
-  } else if (bytes >= 1e6) {
-    std::snprintf(text, sizeof text, "%.0f MB", bytes / 1e6);
-  } else {
-    std::snprintf(text, sizeof text, "%.0f kB", std::ceil(bytes / 1e3));
-  }
-  return text;
 }
 
 std::string describe_disk(const DiskEstimate& e, const std::string& folder, double free_bytes) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "byte_units.h"
 #include "scene_loader.h"
 
 namespace cosim {
@@ -38,9 +39,6 @@ DiskEstimate estimate_disk(const LoadedScene& loaded);
 // Bytes free where folder is (or would be created: its nearest existing
 // parent); negative when that cannot be told.
 double free_bytes_at(const std::string& folder);
-
-// "1.2 GB", "35 MB", "410 kB".
-std::string format_bytes(double bytes);
 
 // The lines `cosim check` prints: one per kind of output and the total.
 std::string describe_disk(const DiskEstimate& estimate, const std::string& folder,

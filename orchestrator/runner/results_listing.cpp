@@ -11,18 +11,6 @@ namespace fs = std::filesystem;
 
 namespace cosim {
 
-std::string format_bytes(double bytes) {
-  const char* units[] = {"B", "kB", "MB", "GB", "TB"};
-  int unit = 0;
-  while (bytes >= 1000 && unit < 4) {
-    bytes /= 1000;
-    ++unit;
-  }
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, unit == 0 ? "%.0f %s" : "%.1f %s", bytes, units[unit]);
-  return buffer;
-}
-
 std::string describe_results(const std::string& folder) {
   std::error_code ec;
   std::vector<std::string> files;

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "byte_units.h"
+
 namespace cosim {
 
 // E.g. "runs/dam_break/ (4.2 MB): summary.json, probes.csv, scene.pbtxt,
@@ -12,7 +14,5 @@ namespace cosim {
 // folders, each in name order; hidden files (the run marker) left out. An
 // unreadable folder gives just its name.
 std::string describe_results(const std::string& folder);
-
-std::string format_bytes(double bytes);
 
 }  // namespace cosim

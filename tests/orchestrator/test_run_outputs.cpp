@@ -72,7 +72,7 @@ TEST(DiskEstimate, DefaultSceneCountsItsFramesCheckpointsAndSnapshots) {
   EXPECT_NE(text.find("fields:"), std::string::npos) << text;
   EXPECT_NE(text.find("(17 fluid frames"), std::string::npos) << text;
   EXPECT_NE(text.find("checkpoints:"), std::string::npos) << text;
-  EXPECT_NE(text.find("; 1000.00 GB free"), std::string::npos) << text;
+  EXPECT_NE(text.find("; 1.0 TB free"), std::string::npos) << text;
 }
 
 TEST(DiskEstimate, FewerFramesAndNoCheckpointsNeedLess) {
@@ -103,9 +103,9 @@ TEST(DiskEstimate, RefusesWithTheFixWhenTheFolderHasNoRoom) {
     EXPECT_NE(message.find("outputs.field_interval"), std::string::npos) << message;
   }
   EXPECT_GT(cosim::free_bytes_at("/nonexistent/deep/folder"), 0);  // the root's space
-  EXPECT_EQ(cosim::format_bytes(1.5e9), "1.50 GB");
-  EXPECT_EQ(cosim::format_bytes(35e6), "35 MB");
-  EXPECT_EQ(cosim::format_bytes(410e3), "410 kB");
+  EXPECT_EQ(cosim::format_bytes(1.5e9), "1.5 GB");
+  EXPECT_EQ(cosim::format_bytes(35e6), "35.0 MB");
+  EXPECT_EQ(cosim::format_bytes(410e3), "410.0 kB");
 }
 
 }  // namespace
