@@ -15,8 +15,11 @@ namespace {
 std::atomic<int> received_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
+// The first stop signal is the cause: the launcher's own SIGTERM to its
+// children after a Ctrl-C must not rename it.
 extern "C" void on_stop_signal(int signal_number) {
-  received_signal.store(signal_number);
+  int none = 0;
+  received_signal.compare_exchange_strong(none, signal_number);
 }
 
 }  // namespace
@@ -43,7 +46,10 @@ void stop_with_parent() {
   prctl(PR_SET_PDEATHSIG, SIGTERM);
   // The parent may have gone before the request was made: then init (or a
   // subreaper) has adopted this process already.
-  if (getppid() == 1) received_signal.store(SIGTERM);
+  if (getppid() == 1) {
+    int none = 0;
+    received_signal.compare_exchange_strong(none, SIGTERM);
+  }
 #endif
 }
 

@@ -359,8 +359,11 @@ class Run:
         frames = []
         for value in sorted(set(keys.tolist())):
             rows = keys == value
-            columns = [(c, table[c][rows]) for c in table.columns]
-            part = Table(columns, table.units, path=path)
+            # One name for the radius whatever the source: "r", as in
+            # final_state.csv and the .vtp frames' reading above.
+            columns = [("r" if c == "radius" else c, table[c][rows]) for c in table.columns]
+            units = {("r" if c == "radius" else c): u for c, u in table.units.items()}
+            part = Table(columns, units, path=path)
             t = float(part["t"][0]) if "t" in part else math.nan
             T = float(part["T"][0]) if "T" in part else t / self.reference_time
             step = int(part["step"][0]) if "step" in part else None

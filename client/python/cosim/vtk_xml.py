@@ -109,6 +109,8 @@ class _Decoder:
         return self._decode_blocks(header + base64.b64decode(text[header_chars:]))
 
     def array(self, element):
+        if element.get("type") == "String":
+            return self._strings(element)
         dtype = _TYPES.get(element.get("type"))
         if dtype is None:
             raise VtkFormatError(f"array {element.get('Name')}: type {element.get('type')}")
@@ -129,6 +131,28 @@ class _Decoder:
             raise VtkFormatError(f"array {element.get('Name')}: format {form}")
         values = values.astype(dtype.newbyteorder("="), copy=False)
         return values.reshape(-1, components) if components > 1 else values
+
+
+    def _strings(self, element):
+        """A String array: its strings, each closed by a 0 byte (in ASCII,
+        each byte written as a number)."""
+        form = element.get("format", "ascii")
+        if form == "ascii":
+            raw = bytes(int(v) for v in (element.text or "").split())
+        elif form == "binary":
+            raw = self._base64_blocks((element.text or "").encode())
+        elif form == "appended":
+            offset = int(element.get("offset", "0"))
+            if self.appended_base64:
+                raw = self._base64_blocks(self.appended[offset:])
+            else:
+                raw = self._decode_blocks(self.appended[offset:])
+        else:
+            raise VtkFormatError(f"array {element.get('Name')}: format {form}")
+        pieces = bytes(raw).split(b"\0")
+        if pieces and pieces[-1] == b"":
+            pieces.pop()
+        return [p.decode("utf-8", "replace") for p in pieces]
 
 
 def _parse(path):
@@ -167,7 +191,7 @@ def _field_data(root, decoder, path):
                     element.get("NumberOfTuples") is not None and values.dtype.kind in "iu":
                 out[name] = bytes(values.astype("u1")).decode("utf-8", "replace").rstrip("\0")
             elif element is not None and element.get("type") == "String":
-                out[name] = (element.text or "").strip()
+                out[name] = values[0] if len(values) == 1 else values
             else:
                 out[name] = values
     return out
