@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     const double seconds = std::atof(argv[2]);
     const double interval = 0.01;
     const int substeps = setup.substeps_for(interval);
-    for (double t = 0; t < seconds - 1e-12; t += interval) setup.engine->advance(interval, substeps);
+    for (double t = 0; t < seconds - 1e-12; t += interval)
+      setup.engine->advance(interval, substeps);
     const grain::BodyStates s = setup.engine->states();
     FILE* out = std::fopen(argv[3], "w");
     if (out == nullptr) {
