@@ -131,7 +131,7 @@ def check_dry(folder):
 
 
 def check_vtk_encodings(wet_folder):
-    """With VTK installed (python3-vtk9): the built-in reader reads what
+    """With VTK installed (python3-paraview or python3-vtk9): the built-in reader reads what
     VTK's writer writes in every encoding (appended raw or base64, inline
     base64, ascii; zlib-compressed or not; 32- or 64-bit headers), and reads
     the run's frames as VTK's reader does."""

@@ -452,7 +452,7 @@ def _read_image_data_vtk(path):
 
 def open_run(folder, use_vtk=False):
     """The run in `folder` (a Run). use_vtk=True reads the fields with VTK
-    (Debian's python3-vtk9) instead of the built-in reader."""
+    (Debian's python3-paraview or python3-vtk9) instead of the built-in reader."""
     run = Run(folder)
     if use_vtk:
         run._field_reader = _read_image_data_vtk

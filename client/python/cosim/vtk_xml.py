@@ -5,7 +5,7 @@ arrays inline (ascii or base64 binary) or in the appended block (raw or
 base64), uncompressed or zlib-compressed (vtkZLibDataCompressor), with 32- or
 64-bit headers, little- or big-endian. Enough to get a run's fields and grain
 frames into numpy without VTK; `cosim.open_run` uses VTK's own reader
-instead when asked (python3-vtk9).
+instead when asked (python3-paraview or python3-vtk9).
 """
 import base64
 import os
