@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A run's ParaView files open in VTK (its Python modules, from Debian's
 # python3-paraview: an independent reader of the format): the .vti frames
-# hold the fluid's cell arrays and the fill fraction at the points, the .vtp frames the grains; every frame's
-# FieldData gives its time (TIME, T), step, scene and the unit of every
+# hold the fluid's cell arrays and the fill fraction at the points, the
+# .vtp frames the grains; every frame's FieldData gives its time (TIME, T), step, scene and the unit of every
 # array; the .pvd series list each frame with the time the frame carries;
 # the frames are zlib-compressed; grains.csv holds the same grain states as
 # the .vtp frames, and every CSV starts with its units line.
