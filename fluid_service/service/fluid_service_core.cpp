@@ -23,6 +23,8 @@ FluidServiceCore::FluidServiceCore(const LoadedScene& loaded, std::string run_fo
       model_(fluid::make_fluid_model(loaded.scene, fluid::fluid_units_from_scene(loaded.scene))) {
   if (loaded.scene.has_grains())
     model_->set_grain_coupling(fluid::grain_coupling_from_scene(loaded));
+  // The orchestrator's step count (output_schedule), from the same scene and dt.
+  last_step_ = std::max<int64_t>(1, to_steps(to_seconds(scene_.run().end(), scene_), model_->dt()));
 }
 
 void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) {
@@ -87,6 +89,12 @@ void FluidServiceCore::step(const wire::StepRequest& request, wire::StepReply& r
   if (failed_) throw RunFailure("the fluid model failed earlier");
   const int64_t count = std::max<int64_t>(1, request.steps());
   const int64_t first = request.step() - count + 1;
+  // One request steps the engine locally: a step past the run's end would
+  // keep it busy without bound.
+  if (request.step() > last_step_) {
+    throw RequestRejected("step " + std::to_string(request.step()) +
+                          " requested past the run's last step " + std::to_string(last_step_));
+  }
   if (first != step_ + 1 && !(request.step() == 0 && step_ == 0)) {
     throw RequestRejected("step " + std::to_string(first) + " requested after step " +
                           std::to_string(step_));

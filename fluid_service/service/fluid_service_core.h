@@ -45,6 +45,7 @@ class FluidServiceCore : public ServiceCore {
   fluid::MonitorSample sample_;           // reused between monitoring frames
   std::vector<fluid::SolidBody> bodies_;  // reused every coupled step
   std::vector<fluid::BodyLoad> loads_;
+  int64_t last_step_ = 1;  // the run's end: no request may reach past it
   int64_t step_ = 0;
   int64_t stepping_ = 0;  // the step the engine is computing, 0 between steps
   bool failed_ = false;

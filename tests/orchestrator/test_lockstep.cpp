@@ -300,6 +300,18 @@ TEST(Lockstep, TheFluidCoreAdvancesSeveralStepsPerRequestAndRefusesAGap) {
   ASSERT_TRUE(reply.has_error());
   EXPECT_NE(reply.error().message().find("step 21 requested after step 10"), std::string::npos)
       << reply.error().message();
+  // Nor may one reach past the run's end (it would step without bound).
+  request.mutable_step()->set_step(int64_t{1} << 62);
+  request.mutable_step()->set_steps((int64_t{1} << 62) - 10);
+  core.handle(request, reply);
+  ASSERT_TRUE(reply.has_error());
+  EXPECT_NE(reply.error().message().find("past the run's last step"), std::string::npos)
+      << reply.error().message();
+  // The service keeps serving the good peer.
+  request.mutable_step()->set_step(11);
+  request.mutable_step()->set_steps(1);
+  core.handle(request, reply);
+  EXPECT_TRUE(reply.has_step()) << reply.DebugString();
 }
 
 }  // namespace
