@@ -9,6 +9,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "io/png_axes.h"
+
 namespace cosim::client {
 
 FrameSubscriber::FrameSubscriber(const std::string& endpoint, const std::string& server_public_key)
@@ -254,6 +256,21 @@ io::RgbImage render_frame(const wire::MonitorFrame& frame, int width) {
     for (int x = 0; x < width; x += 12) image.draw_line(x, y, x + 6, y, 1.0, kRuler);
   }
   return image;
+}
+
+io::RgbImage render_frame_with_axes(const wire::MonitorFrame& frame, int width) {
+  const io::RgbImage picture = render_frame(frame, width);
+  const double length = frame.domain_length() > 0 ? frame.domain_length() : 1.0;
+  const double metres_per_px = length / picture.width();
+  const double reference_time =
+      frame.t_nondimensional() > 0 ? frame.t() / frame.t_nondimensional() : 0.0;
+  const io::PictureAxes axes{
+      length, metres_per_px * picture.height(), io::time_caption(frame.t(), reference_time), {}};
+  const io::RgbImage framed = io::frame_picture(picture, axes);
+  io::RgbImage out(even(framed.width()), even(framed.height()));
+  for (int y = 0; y < framed.height(); ++y)
+    for (int x = 0; x < framed.width(); ++x) out.set_pixel(x, y, framed.pixel(x, y));
+  return out;
 }
 
 std::string format_seconds(double seconds) {

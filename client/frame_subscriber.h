@@ -67,6 +67,11 @@ std::vector<uint8_t> submerged_solids(const wire::MonitorFrame& frame);
 // initial depth h0.
 io::RgbImage render_frame(const wire::MonitorFrame& frame, int width);
 
+// render_frame inside axes in metres (mm, cm or m), with the time above it
+// and a scale bar, as the snapshots have (io/png_axes.h); padded to even
+// sizes. Every frame of one run gets the same size.
+io::RgbImage render_frame_with_axes(const wire::MonitorFrame& frame, int width);
+
 // "12.3 s", "4 min 05 s", "1 h 02 min".
 std::string format_seconds(double seconds);
 

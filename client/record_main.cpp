@@ -24,7 +24,7 @@ constexpr const char* kUsage =
 
 Writes every monitoring frame it receives as OUTDIR/frame_NNNNNN.png (water shaded by fill
 fraction, the free surface as a dark line, grains as sand-coloured discs, the initial depth
-as a dashed red line) and OUTDIR/frames.csv (frame,step,t,T,wall_s). When the run ends,
+as a dashed red line; axes in metres, the time and a scale bar) and OUTDIR/frames.csv (frame,step,t,T,wall_s). When the run ends,
 the stream stays silent, N frames are written or on Ctrl-C, it stops and, if ffmpeg is on
 PATH, encodes OUTDIR/run.mp4.
 
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%06ld.png", frames);
     std::string write_error;
-    if (!cosim::client::render_frame(*frame, options.width)
+    if (!cosim::client::render_frame_with_axes(*frame, options.width)
              .write_png((options.folder / name).string(), &write_error)) {
       std::fprintf(stderr, "cosim_record: %s\n", write_error.c_str());
       return 1;

@@ -68,6 +68,10 @@ struct Layout {
 Layout lay_out(const RgbImage& picture, const PictureAxes& axes) {
   if (!(axes.width_m > 0) || !(axes.height_m > 0))
     throw std::invalid_argument("frame_picture: the picture's extents must be positive");
+  if (axes.colour_bar &&
+      !(std::isfinite(axes.colour_bar->low) && std::isfinite(axes.colour_bar->high) &&
+        axes.colour_bar->low < axes.colour_bar->high))
+    throw std::invalid_argument("frame_picture: a colour bar needs finite low < high");
   Layout l;
   l.scale = picture.width() >= 800 ? 2 : 1;
   const int s = l.scale;
@@ -91,6 +95,22 @@ Layout lay_out(const RgbImage& picture, const PictureAxes& axes) {
   const std::string last = number(ticks(width_u, l.x_step).back(), l.x_step);
   l.right = std::max(8 * s, text_width(last, s) / 2 + 2 * s);
   return l;
+}
+
+// "label  low [ramp] high" on the caption's second line, ending at right_x.
+void draw_colour_bar(RgbImage& out, const ColourBar& bar, int right_x, int y, int s) {
+  const int line = kGlyphCapHeight * s, ramp = 90 * s, gap = 4 * s;
+  const double step = round_down((bar.high - bar.low) / 10);
+  const std::string low = number(bar.low, step), high = number(bar.high, step);
+  const int ramp_x = right_x - text_width(high, s) - gap - ramp;
+  for (int x = 0; x < ramp; ++x) {
+    const double t = (x + 0.5) / ramp;
+    out.fill_rect(ramp_x + x, y, ramp_x + x + 1, y + line, viridis(t));
+  }
+  draw_text(out, ramp_x + ramp + gap, y, high, s, kInk);
+  const int low_x = ramp_x - gap - text_width(low, s);
+  draw_text(out, low_x, y, low, s, kInk);
+  draw_text(out, low_x - 2 * gap - text_width(bar.label, s), y, bar.label, s, kInk);
 }
 
 }  // namespace
@@ -149,6 +169,7 @@ RgbImage frame_picture(const RgbImage& picture, const PictureAxes& axes) {
     draw_text(out, l.left + bar + 4 * s, y, number(length_u, length_u) + " " + l.unit.name, s,
               kInk);
   }
+  if (axes.colour_bar) draw_colour_bar(out, *axes.colour_bar, l.left + w, 4 * s + line + 5 * s, s);
   return out;
 }
 

@@ -5,23 +5,33 @@
 // figure that keeps only the left part of a snapshot keeps them too.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "io/png_image.h"
 
 namespace cosim::io {
 
+// What the picture's colours mean, when they map a quantity through viridis
+// (png_image.h): a ramp from `low` to `high` with its label and unit.
+struct ColourBar {
+  std::string label;  // e.g. "|u| (m/s)"
+  double low = 0, high = 1;
+};
+
 struct PictureAxes {
   // The picture spans [0, width_m] x [0, height_m], y up, with its bottom
   // row at y = 0.
   double width_m = 0;
   double height_m = 0;
-  std::string caption;  // printed above the picture, e.g. the time
+  std::string caption;                  // printed above the picture, e.g. the time
+  std::optional<ColourBar> colour_bar;  // drawn above the picture's right end
 };
 
 // The picture inside a white frame with the axes. The scale bar is drawn
 // only when both axes have the same metres per pixel (1 % tolerance).
-// Throws std::invalid_argument unless both extents are positive.
+// Throws std::invalid_argument unless both extents are positive, and unless
+// a colour bar's range is finite with low < high.
 RgbImage frame_picture(const RgbImage& picture, const PictureAxes& axes);
 
 // Where frame_picture puts the picture: its top-left pixel in the framed

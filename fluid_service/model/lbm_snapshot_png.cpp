@@ -74,8 +74,8 @@ bool write_lbm_snapshot_png(const LbmEngine& engine, const LatticeUnits& units,
   const double t = static_cast<double>(engine.step_count()) * units.dt;
   const double reference_time =
       units.h0 > 0 && units.gravity > 0 ? std::sqrt(units.h0 / units.gravity) : 0.0;
-  const io::PictureAxes axes{units.metres(nx), units.metres(ny),
-                             io::time_caption(t, reference_time)};
+  const io::PictureAxes axes{
+      units.metres(nx), units.metres(ny), io::time_caption(t, reference_time), {}};
   return io::frame_picture(image, axes).write_png(path);
 }
 

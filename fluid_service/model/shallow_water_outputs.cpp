@@ -48,8 +48,9 @@ bool write_shallow_water_snapshot_png(const ShallowWater1D& solver, double h0, d
       h0 > 0 && solver.gravity() > 0 ? std::sqrt(h0 / solver.gravity()) : 0.0;
   // The vertical scale differs from the horizontal one, so the frame draws
   // no scale bar: the axes carry the scales.
-  const io::PictureAxes axes{solver.length(), height / pixels_per_metre,
-                             io::time_caption(t_seconds, reference_time)};
+  io::PictureAxes axes{
+      solver.length(), height / pixels_per_metre, io::time_caption(t_seconds, reference_time), {}};
+  if (wave_speed > 0) axes.colour_bar = io::ColourBar{"speed (m/s)", 0.0, wave_speed};
   return io::frame_picture(image, axes).write_png(path);
 }
 

@@ -72,6 +72,27 @@ TEST(RenderFrame, GrainSamplesShowTheWaterAroundTheGrainNotSand) {
   EXPECT_EQ(under_water, water);
 }
 
+TEST(RenderFrame, RecordedFramesCarryAxesAndTheTimeAtOneEvenSize) {
+  wire::MonitorFrame early = frame_with_grains(1, 0);
+  early.set_t(0.01);
+  early.set_t_nondimensional(0.5);
+  wire::MonitorFrame late = early;
+  late.set_t(0.25);
+  late.set_t_nondimensional(12.5);
+  const io::RgbImage bare = render_frame(early, 300);
+  const io::RgbImage a = render_frame_with_axes(early, 300);
+  const io::RgbImage b = render_frame_with_axes(late, 300);
+  // Room for tick numbers, titles and the time around the picture; even
+  // sizes for the video encoder, the same for every frame of the run.
+  EXPECT_GT(a.width(), bare.width() + 20);
+  EXPECT_GT(a.height(), bare.height() + 20);
+  EXPECT_EQ(a.width() % 2, 0);
+  EXPECT_EQ(a.height() % 2, 0);
+  EXPECT_EQ(a.width(), b.width());
+  EXPECT_EQ(a.height(), b.height());
+  EXPECT_NE(a.data(), b.data()) << "the time stamp differs between the frames";
+}
+
 TEST(WebRunState, ANewRunOnTheSameEndpointClearsTheHistory) {
   WebRunState state;
   for (int k = 1; k <= 5; ++k) state.update(frame_with_grains(static_cast<uint64_t>(k), k * 10));

@@ -45,7 +45,7 @@ TEST(PngText, WidthsAndGlyphs) {
 TEST(PngAxes, FramesThePictureUnchangedWithTicksCaptionAndScaleBar) {
   RgbImage picture(400, 100, {40, 100, 180});
   picture.fill_rect(0, 50, 400, 100, {200, 150, 90});
-  const PictureAxes axes{0.4, 0.1, "t = 0.1000 s"};
+  const PictureAxes axes{0.4, 0.1, "t = 0.1000 s", {}};
   const RgbImage framed = frame_picture(picture, axes);
   const PictureOrigin at = framed_picture_origin(picture, axes);
   ASSERT_GT(at.x, 0);
@@ -63,10 +63,36 @@ TEST(PngAxes, FramesThePictureUnchangedWithTicksCaptionAndScaleBar) {
   EXPECT_GT(above, 50u);
   // The same picture stretched to twice the height in metres: no scale bar,
   // so less ink above it.
-  const RgbImage stretched = frame_picture(picture, {0.4, 0.2, "t = 0.1000 s"});
-  const PictureOrigin at2 = framed_picture_origin(picture, {0.4, 0.2, "t = 0.1000 s"});
+  const RgbImage stretched = frame_picture(picture, {0.4, 0.2, "t = 0.1000 s", {}});
+  const PictureOrigin at2 = framed_picture_origin(picture, {0.4, 0.2, "t = 0.1000 s", {}});
   EXPECT_LT(ink_in(stretched, 0, 0, stretched.width(), at2.y - 2), above);
-  EXPECT_THROW(frame_picture(picture, {0.0, 0.1, ""}), std::invalid_argument);
+  EXPECT_THROW(frame_picture(picture, {0.0, 0.1, "", {}}), std::invalid_argument);
+}
+
+size_t pixels_of(const RgbImage& image, Rgb colour, int y1) {
+  size_t n = 0;
+  for (int y = 0; y < std::min(image.height(), y1); ++y)
+    for (int x = 0; x < image.width(); ++x) n += image.pixel(x, y) == colour;
+  return n;
+}
+
+TEST(PngAxes, AColourBarShowsTheRampAboveThePictureWithItsRange) {
+  const RgbImage picture(400, 100, kWhite);
+  PictureAxes axes{0.4, 0.2, "t = 0.1000 s", {}};
+  const PictureOrigin at = framed_picture_origin(picture, axes);
+  const RgbImage plain = frame_picture(picture, axes);
+  axes.colour_bar = ColourBar{"speed (m/s)", 0.0, 0.64};
+  const RgbImage with_bar = frame_picture(picture, axes);
+  // Both ends of the ramp appear above the picture, and only with the bar.
+  for (const Rgb end : {viridis(0.5 / 90), viridis(1 - 0.5 / 90)}) {
+    EXPECT_EQ(pixels_of(plain, end, at.y - 2), 0u);
+    EXPECT_GE(pixels_of(with_bar, end, at.y - 2), static_cast<size_t>(kGlyphCapHeight));
+  }
+  // The label and the range's numbers add ink beyond the ramp itself.
+  EXPECT_GT(ink_in(with_bar, 0, 0, with_bar.width(), at.y - 2),
+            ink_in(plain, 0, 0, plain.width(), at.y - 2) + 90 * kGlyphCapHeight);
+  axes.colour_bar = ColourBar{"speed (m/s)", 1.0, 1.0};
+  EXPECT_THROW(frame_picture(picture, axes), std::invalid_argument);
 }
 
 TEST(PngAxes, TimeCaption) {

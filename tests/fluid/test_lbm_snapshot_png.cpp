@@ -69,7 +69,7 @@ fluid { model: LBM density: 1000 kinematic_viscosity: 1e-5 h0: 0.02
   // Where the picture sits: the frame depends only on its size and axes.
   const int scale = std::clamp(1600 / units.nx, 1, 8);
   const io::RgbImage picture(units.nx * scale, units.ny * scale);
-  const io::PictureAxes axes{units.metres(units.nx), units.metres(units.ny), ""};
+  const io::PictureAxes axes{units.metres(units.nx), units.metres(units.ny), "", {}};
   const io::PictureOrigin at = io::framed_picture_origin(picture, axes);
   const double px_per_m = scale / units.dx;
   auto pixel_at = [&](double x_m, double y_m) {
