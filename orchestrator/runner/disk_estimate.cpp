@@ -10,6 +10,7 @@
 #include "byte_units.h"
 #include "checkpoint.h"
 #include "grain_file.h"
+#include "output_schedule.h"
 #include "scene_validation.h"
 #include "units.h"
 
@@ -18,17 +19,18 @@ namespace cosim {
 namespace {
 
 // Sizes measured on the default scene (spl09, 2637 x 494 cells, two thirds
-// liquid; docs/outputs.md "Disk use"): a compressed .vti frame held 0.5, 12
-// and 17 bytes per liquid cell at T = 0, 0.25 and 0.5, growing as the
-// motion spreads (the velocity and pressure doubles of moving water hardly
-// compress): 20 is taken for a run's mean, extrapolated rather than
-// measured to T = 4; next to nothing per gas cell. A checkpoint holds the whole lattice
-// uncompressed: two sets of 9 distributions, fill twice and mass in double,
-// flag bytes (228 MB measured for spl09 in double).
-constexpr double kFrameBytesPerLiquidCell = 20.0;
+// liquid; docs/outputs.md "Disk use"), to T = 4: a compressed .vti frame
+// holds 0.5, 12 and 17 bytes per liquid cell at T = 0, 0.25 and 0.5 and
+// about 24 from T = 1 on, when the motion has spread (the velocity and
+// pressure doubles of moving water hardly compress); 21.4 over the run's
+// 18 frames. Next to nothing per gas cell. A checkpoint holds the whole
+// lattice uncompressed: one set of 9 distributions (streamed in place), fill
+// twice and mass in double, and flag bytes (133.7 MB for spl09 in double:
+// 102.6 bytes per cell).
+constexpr double kFrameBytesPerLiquidCell = 21.5;
 constexpr double kFrameBytesPerGasCell = 0.1;
-constexpr double kCheckpointDistributionsPerCell = 2 * 9;
-constexpr double kCheckpointBytesPerCell = 3 * 8 + 2 + 1;
+constexpr double kCheckpointDistributionsPerCell = 9;
+constexpr double kCheckpointBytesPerCell = 3 * 8 + 7;
 // A grain in a compressed .vtp frame (29 kB for spl09's 407 at T = 0.25),
 // and its row of grains.csv (some 11 numbers of up to 20 characters).
 constexpr double kVtpBytesPerGrain = 75.0;
@@ -36,6 +38,13 @@ constexpr double kCsvBytesPerGrain = 200.0;
 // A PNG snapshot, per pixel (flat colours compress well: 12 to 15 kB for
 // spl09's 2637 x 494).
 constexpr double kSnapshotBytesPerPixel = 0.02;
+
+// Frames at steps 0, every, 2 every, ... and one at the last step when it
+// falls between, as the output schedule writes them.
+int64_t frames_on_steps(int64_t total_steps, int64_t every) {
+  if (every <= 0 || total_steps <= 0) return 0;
+  return total_steps / every + 1 + (total_steps % every != 0 ? 1 : 0);
+}
 
 int64_t frames_over(double end, double interval) {
   if (!(interval > 0) || !(end > 0)) return 0;
@@ -98,6 +107,12 @@ DiskEstimate estimate_disk(const LoadedScene& loaded) {
   for (const auto& time : outputs.snapshots()) e.snapshots += to_seconds(time, scene) <= end;
   const bool lbm = scene.has_fluid() && scene.fluid().model() != scene::SHALLOW_WATER;
   const int64_t grains = scene.has_grains() ? grain_count(loaded) : 0;
+  if (lbm && has_time(outputs.field_interval())) {
+    // The lattice's step is the run's: count the frames on its step grid,
+    // where rounding the interval to whole steps can add one at the end.
+    const OutputSchedule schedule = make_output_schedule(scene, derive_lattice_units(scene).dt);
+    e.field_frames = frames_on_steps(schedule.total_steps, schedule.field_every);
+  }
 
   double cells = 0, liquid = 0;
   if (lbm) {

@@ -51,15 +51,20 @@ TEST(ProbeUnits, EveryColumnOfTheDamBreakHasItsUnit) {
 TEST(DiskEstimate, DefaultSceneCountsItsFramesCheckpointsAndSnapshots) {
   const auto loaded = cosim::load_scene(kScenes + "collapse/spl09.pbtxt", {});
   const cosim::DiskEstimate e = cosim::estimate_disk(loaded);
-  // To T = 4: frames every T = 0.25 from 0 (17), checkpoints every T = 0.5
-  // inside the run (7), snapshots at T = 0, 0.04, 0.08, 0.5, 1, 2, 4 (7).
-  EXPECT_EQ(e.field_frames, 17);
+  // To T = 4 (17960 steps): frames every 1122 steps (T = 0.25 rounded to
+  // whole steps) from 0, and one more at the last step (18, as the run
+  // writes them); checkpoints every T = 0.5 inside the run (7), snapshots
+  // at T = 0, 0.04, 0.08, 0.5, 1, 2, 4 (7).
+  EXPECT_EQ(e.field_frames, 18);
   EXPECT_EQ(e.checkpoints, 7);
   EXPECT_EQ(e.checkpoints_kept, 2);  // coupling/checkpoint.h keeps the newest two
   EXPECT_EQ(e.checkpoints_bytes, 2 * e.checkpoint_bytes);
   EXPECT_EQ(e.peak(), e.total() + e.checkpoint_bytes);
-  // A checkpoint of spl09 measured 228 MB (2637 x 494 cells in double).
-  EXPECT_NEAR(e.checkpoint_bytes / 228e6, 1.0, 0.05);
+  // A checkpoint of spl09 measured 133.7 MB (2637 x 494 cells in double,
+  // streamed in place) and its 18 frames to T = 4 334 MB (a run of
+  // 20 December 2026; this pins the estimate to those measurements).
+  EXPECT_NEAR(e.checkpoint_bytes / 133.7e6, 1.0, 0.05);
+  EXPECT_NEAR(e.fields_bytes / 334e6, 1.0, 0.10);
   EXPECT_EQ(e.snapshots, 7);
   EXPECT_GT(e.fields_bytes, 0);
   EXPECT_GT(e.grains_bytes, 0);
@@ -70,7 +75,7 @@ TEST(DiskEstimate, DefaultSceneCountsItsFramesCheckpointsAndSnapshots) {
       1.0);
   const std::string text = cosim::describe_disk(e, "runs/collapse_spl09", 1e12);
   EXPECT_NE(text.find("fields:"), std::string::npos) << text;
-  EXPECT_NE(text.find("(17 fluid frames"), std::string::npos) << text;
+  EXPECT_NE(text.find("(18 fluid frames"), std::string::npos) << text;
   EXPECT_NE(text.find("checkpoints:"), std::string::npos) << text;
   EXPECT_NE(text.find("; 1.0 TB free"), std::string::npos) << text;
 }
