@@ -199,18 +199,43 @@ void append_uint64(std::string& out, uint64_t value) {
   out.append(bytes, sizeof bytes);
 }
 
-// One compressed block as vtkZLibDataCompressor lays it out (see the encoding
-// notes in vtk.h).
+// Standard base64 (RFC 4648) with '=' padding, as VTK's readers decode it.
+void append_base64(std::string& out, const std::string& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  out.reserve(out.size() + (bytes.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 3 <= bytes.size(); i += 3) {
+    const uint32_t v = static_cast<uint32_t>(static_cast<unsigned char>(bytes[i])) << 16 |
+                       static_cast<uint32_t>(static_cast<unsigned char>(bytes[i + 1])) << 8 |
+                       static_cast<uint32_t>(static_cast<unsigned char>(bytes[i + 2]));
+    out += kAlphabet[v >> 18];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  const size_t left = bytes.size() - i;
+  if (left == 0) return;
+  uint32_t v = static_cast<uint32_t>(static_cast<unsigned char>(bytes[i])) << 16;
+  if (left == 2) v |= static_cast<uint32_t>(static_cast<unsigned char>(bytes[i + 1])) << 8;
+  out += kAlphabet[v >> 18];
+  out += kAlphabet[(v >> 12) & 63];
+  out += left == 2 ? kAlphabet[(v >> 6) & 63] : '=';
+  out += '=';
+}
+
+// One compressed array as vtkZLibDataCompressor lays it out (see the
+// encoding notes in vtk.h): the header and the zlib streams, each
+// base64-encoded on its own, as VTK's writer does.
 void append_compressed(std::string& out, const char* data, size_t size) {
   const size_t full = size / kCompressedBlockBytes;
   const size_t last = size % kCompressedBlockBytes;
   const size_t blocks = full + (last ? 1 : 0);
-  const size_t header_at = out.size();
-  append_uint64(out, blocks);
-  append_uint64(out, kCompressedBlockBytes);
-  append_uint64(out, last);
-  for (size_t b = 0; b < blocks; ++b) append_uint64(out, 0);  // sizes, filled in below
-  std::string buffer;
+  std::string header;
+  append_uint64(header, blocks);
+  append_uint64(header, kCompressedBlockBytes);
+  append_uint64(header, last);
+  std::string streams, buffer;
   for (size_t b = 0; b < blocks; ++b) {
     const size_t piece = (b == full) ? last : kCompressedBlockBytes;
     uLongf compressed = compressBound(static_cast<uLong>(piece));
@@ -220,11 +245,11 @@ void append_compressed(std::string& out, const char* data, size_t size) {
                                  static_cast<uLong>(piece), kZlibLevel);
     if (status != Z_OK)
       throw std::runtime_error("zlib compress2 failed: " + std::to_string(status));
-    out.append(buffer.data(), compressed);
-    const uint64_t compressed_size = compressed;
-    std::memcpy(out.data() + header_at + (3 + b) * sizeof(uint64_t), &compressed_size,
-                sizeof compressed_size);
+    streams.append(buffer.data(), compressed);
+    append_uint64(header, compressed);
   }
+  append_base64(out, header);
+  append_base64(out, streams);
 }
 
 std::string joined_strings(const std::vector<std::string>& strings) {
@@ -287,7 +312,7 @@ class DataArrayWriter {
 
   void finish(std::string& out) const {
     if (encoding_ != VtkEncoding::kAscii && !appended_.empty()) {
-      out += "  <AppendedData encoding=\"raw\">\n   _";
+      out += "  <AppendedData encoding=\"base64\">\n   _";
       out += appended_;
       out += "\n  </AppendedData>\n";
     }
@@ -300,8 +325,11 @@ class DataArrayWriter {
       append_compressed(appended_, data, bytes);
       return;
     }
-    append_uint64(appended_, bytes);
-    if (bytes) appended_.append(data, bytes);
+    // Uncompressed: the byte count and the values in one base64 run.
+    std::string block;
+    append_uint64(block, bytes);
+    if (bytes) block.append(data, bytes);
+    append_base64(appended_, block);
   }
 
   template <typename T>

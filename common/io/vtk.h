@@ -4,16 +4,21 @@
 // Encodings:
 //  - kZlibAppended (default): as ParaView itself writes (vtkZLibDataCompressor,
 //    header_type UInt64): every array is a block of one <AppendedData
-//    encoding="raw"> section; a block is the header [number of blocks,
+//    encoding="base64"> section; a block is the header [number of blocks,
 //    uncompressed block size (32 KiB), uncompressed size of the last partial
-//    block or 0, compressed size of each block], all UInt64, followed by the
-//    zlib streams of each 32 KiB piece of the values. Each DataArray's offset
-//    is its block's position after the '_' marker.
-//  - kRawAppended: the same section uncompressed: each block is a UInt64 byte
-//    count followed by the values in the machine's byte order (byte_order).
-//    The binary tail makes both appended forms not pure XML.
-//  - kAscii: values inline as text with round-trip precision; larger, pure
-//    XML, for debugging and for tools that parse the XML.
+//    block or 0, compressed size of each block], all UInt64, then the zlib
+//    streams of each 32 KiB piece of the values; the header and the streams
+//    are base64-encoded each on its own. Each DataArray's offset is its
+//    block's position (in base64 characters) after the '_' marker.
+//  - kUncompressedAppended: the same section uncompressed: each block is a
+//    UInt64 byte count followed by the values in the machine's byte order
+//    (byte_order), base64-encoded together.
+//    Base64 keeps both appended forms pure XML. Raw binary appended data is
+//    not: the expat of current Debian 12 (2.5.0-1+deb12u2, with reparse
+//    deferral) makes VTK 9.2's readers, ParaView 5.11's among them, refuse
+//    it ("not well-formed (invalid token)"). Base64 costs a third more bytes.
+//  - kAscii: values inline as text with round-trip precision; larger, for
+//    debugging and for tools that parse the XML.
 //
 // Every file is written atomically (io/atomic_file.h).
 //
@@ -30,7 +35,7 @@
 
 namespace cosim::io {
 
-enum class VtkEncoding { kZlibAppended, kRawAppended, kAscii };
+enum class VtkEncoding { kZlibAppended, kUncompressedAppended, kAscii };
 
 // A named array of tuples, stored interleaved (x0 y0 z0 x1 y1 z1 ...).
 struct VtkArray {

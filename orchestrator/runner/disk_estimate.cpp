@@ -19,21 +19,23 @@ namespace cosim {
 namespace {
 
 // Sizes measured on the default scene (spl09, 2637 x 494 cells, two thirds
-// liquid; docs/outputs.md "Disk use"), to T = 4: a compressed .vti frame
-// holds 0.5, 12 and 17 bytes per liquid cell at T = 0, 0.25 and 0.5 and
-// about 24 from T = 1 on, when the motion has spread (the velocity and
-// pressure doubles of moving water hardly compress); 21.4 over the run's
-// 18 frames. Next to nothing per gas cell. A checkpoint holds the whole
-// lattice uncompressed: one set of 9 distributions (streamed in place), fill
-// twice and mass in double, and flag bytes (133.7 MB for spl09 in double:
-// 102.6 bytes per cell).
-constexpr double kFrameBytesPerLiquidCell = 21.5;
+// liquid; docs/outputs.md "Disk use"), to T = 4: a compressed frame's zlib
+// streams hold 0.5, 12 and 17 bytes per liquid cell at T = 0, 0.25 and 0.5
+// and about 24 from T = 1 on, when the motion has spread (the velocity and
+// pressure doubles of moving water hardly compress); 21.4 over the run's 18
+// frames, and base64 (io/vtk.h) writes 4 characters for every 3 bytes: 28.5.
+// Next to nothing per gas cell. A checkpoint holds the whole lattice
+// uncompressed: one set of 9 distributions (streamed in place), fill twice
+// and mass in double, and flag bytes (133.7 MB for spl09 in double: 102.6
+// bytes per cell).
+constexpr double kFrameBytesPerLiquidCell = 28.5;
 constexpr double kFrameBytesPerGasCell = 0.1;
 constexpr double kCheckpointDistributionsPerCell = 9;
 constexpr double kCheckpointBytesPerCell = 3 * 8 + 7;
-// A grain in a compressed .vtp frame (29 kB for spl09's 407 at T = 0.25),
+// A grain in a compressed .vtp frame (29 kB for spl09's 407 at T = 0.25 with raw appended
+// data, 4/3 of it in base64),
 // and its row of grains.csv (some 11 numbers of up to 20 characters).
-constexpr double kVtpBytesPerGrain = 75.0;
+constexpr double kVtpBytesPerGrain = 100.0;
 constexpr double kCsvBytesPerGrain = 200.0;
 // A PNG snapshot, per pixel (flat colours compress well: 12 to 15 kB for
 // spl09's 2637 x 494).

@@ -4,8 +4,10 @@
 # hold the fluid's cell arrays and the fill fraction at the points, the
 # .vtp frames the grains; every frame's FieldData gives its time (TIME, T), step, scene and the unit of every
 # array; the .pvd series list each frame with the time the frame carries;
-# the frames are zlib-compressed; grains.csv holds the same grain states as
-# the .vtp frames, and every CSV starts with its units line.
+# the frames are zlib-compressed and, appended data included, well-formed
+# XML (raw binary appended data is not, and Debian 12's current expat makes
+# VTK refuse it); grains.csv holds the same grain states as the .vtp
+# frames, and every CSV starts with its units line.
 set -u
 source "$(dirname "$0")/cosim_common.bash"
 
@@ -64,6 +66,7 @@ for time, name in fluid:
     path = os.path.join(run, name)
     head = open(path, "rb").read(400).decode("latin-1")
     assert 'compressor="vtkZLibDataCompressor"' in head and 'header_type="UInt64"' in head, head
+    ET.parse(path)  # the whole file, appended section included, is XML
     r = vtkXMLImageDataReader()
     r.SetFileName(path)
     r.Update()
@@ -109,6 +112,7 @@ assert first == ("# units: step=1,t=s,T=1,id=1,x=m,y=m,angle=rad,vx=m/s,vy=m/s,o
 assert len(rows) == 2 * len(grains), len(rows)
 for k, (time, name) in enumerate(grains):
     r = vtkXMLPolyDataReader()
+    ET.parse(os.path.join(run, name))  # XML, as the fluid frames
     r.SetFileName(os.path.join(run, name))
     r.Update()
     poly = r.GetOutput()

@@ -1,9 +1,10 @@
 // VTK XML writers: the files parse as XML (a small strict reader below) with
 // the element structure ParaView expects (VTK file format documentation,
 // "VTK XML Formats"), and every array reads back with the right size and the
-// exact values, in the ASCII, raw appended and zlib-compressed appended
-// encodings (the compressed blocks decoded here with zlib's uncompress, as
-// the format documentation lays them out).
+// exact values, in the ASCII, uncompressed appended and zlib-compressed
+// appended encodings (the appended section base64 text, decoded here, and
+// the compressed blocks with zlib's uncompress, as the format documentation
+// lays them out). The whole file, appended section included, must be XML.
 #include <unistd.h>
 
 #include <cmath>
@@ -31,8 +32,8 @@ using cosim::io::VtkPolyData;
 namespace {
 
 // ---- a minimal strict XML reader: elements, attributes, text; throws on any
-// malformation. A raw <AppendedData> section is not parsed: its binary start
-// offset is recorded instead.
+// malformation. The start of an <AppendedData> section's data (after its
+// '_' marker) is recorded; the section is parsed as text like any other.
 struct Element {
   std::string name;
   std::map<std::string, std::string> attributes;
@@ -140,15 +141,10 @@ class XmlReader {
       if (!e->attributes.emplace(key, unescape(value)).second) fail("duplicate attribute");
       i_ = end + 1;
     }
-    if (e->name == "AppendedData" && e->attributes.count("encoding") &&
-        e->attributes.at("encoding") == "raw") {
+    if (e->name == "AppendedData") {
       const size_t marker = s_.find('_', i_);
       if (marker == std::string::npos) fail("no _ in AppendedData");
       appended_start_ = marker + 1;
-      const size_t close = s_.rfind("</AppendedData>");
-      if (close == std::string::npos || close < marker) fail("unterminated AppendedData");
-      i_ = close + std::strlen("</AppendedData>");
-      return e;
     }
     for (;;) {
       const size_t start = i_;
@@ -200,41 +196,78 @@ size_t type_size(const std::string& type) {
   throw std::runtime_error("unexpected type " + type);
 }
 
-uint64_t uint64_at(const std::string& text, size_t at) {
-  if (at + 8 > text.size()) throw std::runtime_error("header runs past the end of the file");
+// Standard base64 with '=' padding: `chars` characters from `at`, a
+// multiple of 4.
+std::string base64_decoded(const std::string& text, size_t at, size_t chars) {
+  if (chars % 4 != 0 || at + chars > text.size())
+    throw std::runtime_error("base64 run past the end of the file or not whole quads");
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+') return 62;
+    if (c == '/') return 63;
+    throw std::runtime_error(std::string("not a base64 character: ") + c);
+  };
+  std::string out;
+  for (size_t q = at; q < at + chars; q += 4) {
+    const int a = value(text[q]), b = value(text[q + 1]);
+    out += static_cast<char>(a << 2 | b >> 4);
+    if (text[q + 2] == '=') break;
+    const int c = value(text[q + 2]);
+    out += static_cast<char>((b & 15) << 4 | c >> 2);
+    if (text[q + 3] == '=') break;
+    out += static_cast<char>((c & 3) << 6 | value(text[q + 3]));
+  }
+  return out;
+}
+
+size_t base64_chars(size_t bytes) {
+  return (bytes + 2) / 3 * 4;
+}
+
+uint64_t uint64_at(const std::string& bytes, size_t at) {
+  if (at + 8 > bytes.size()) throw std::runtime_error("header runs past its end");
   uint64_t v;
-  std::memcpy(&v, text.data() + at, sizeof v);
+  std::memcpy(&v, bytes.data() + at, sizeof v);
   return v;
 }
 
-// The bytes of the appended block at offset, decompressed if the file names
-// the zlib compressor.
+// The bytes of the appended block at offset (in base64 characters after the
+// '_'), decompressed if the file names the zlib compressor.
 std::string appended_bytes(const XmlReader& reader, size_t offset) {
   const std::string& text = reader.text();
   const size_t start = reader.appended_start() + offset;
+  EXPECT_NE(text.find("<AppendedData encoding=\"base64\">"), std::string::npos);
   const bool compressed =
       text.substr(0, reader.appended_start()).find("compressor=\"vtkZLibDataCompressor\"") !=
       std::string::npos;
   if (!compressed) {
-    const uint64_t bytes = uint64_at(text, start);
-    if (start + 8 + bytes > text.size())
-      throw std::runtime_error("block runs past the end of the file");
-    return text.substr(start + 8, bytes);
+    // The byte count and the values, encoded together.
+    const uint64_t bytes = uint64_at(base64_decoded(text, start, 12), 0);
+    return base64_decoded(text, start, base64_chars(8 + bytes)).substr(8);
   }
-  const uint64_t blocks = uint64_at(text, start);
-  const uint64_t block_size = uint64_at(text, start + 8);
-  const uint64_t last_size = uint64_at(text, start + 16);
+  // The header first, encoded on its own (its first 24 bytes are 32
+  // characters), then the streams.
+  const uint64_t blocks = uint64_at(base64_decoded(text, start, 32), 0);
+  const size_t header_chars = base64_chars(24 + 8 * blocks);
+  const std::string header = base64_decoded(text, start, header_chars);
+  const uint64_t block_size = uint64_at(header, 8);
+  const uint64_t last_size = uint64_at(header, 16);
+  uint64_t stream_bytes = 0;
+  for (uint64_t b = 0; b < blocks; ++b) stream_bytes += uint64_at(header, 24 + 8 * b);
+  const std::string streams =
+      base64_decoded(text, start + header_chars, base64_chars(stream_bytes));
+  if (streams.size() != stream_bytes) throw std::runtime_error("streams shorter than stated");
   std::string out;
-  size_t at = start + 24 + 8 * blocks;
+  size_t at = 0;
   for (uint64_t b = 0; b < blocks; ++b) {
-    const uint64_t compressed_size = uint64_at(text, start + 24 + 8 * b);
-    if (at + compressed_size > text.size())
-      throw std::runtime_error("compressed block runs past the end of the file");
+    const uint64_t compressed_size = uint64_at(header, 24 + 8 * b);
     uLongf expected = (b + 1 == blocks && last_size != 0) ? last_size : block_size;
     std::string piece(expected, '\0');
     uLongf got = expected;
     if (uncompress(reinterpret_cast<Bytef*>(piece.data()), &got,
-                   reinterpret_cast<const Bytef*>(text.data() + at), compressed_size) != Z_OK ||
+                   reinterpret_cast<const Bytef*>(streams.data() + at), compressed_size) != Z_OK ||
         got != expected)
       throw std::runtime_error("a compressed block does not inflate to its stated size");
     out += piece;
@@ -393,13 +426,13 @@ TEST_P(VtkEncodings, PolyDataOfDiscsReadsBack) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothEncodings, VtkEncodings,
-                         ::testing::Values(VtkEncoding::kZlibAppended, VtkEncoding::kRawAppended,
-                                           VtkEncoding::kAscii),
+                         ::testing::Values(VtkEncoding::kZlibAppended,
+                                           VtkEncoding::kUncompressedAppended, VtkEncoding::kAscii),
                          [](const ::testing::TestParamInfo<VtkEncoding>& param_info) {
                            switch (param_info.param) {
                              case VtkEncoding::kAscii:
                                return "Ascii";
-                             case VtkEncoding::kRawAppended:
+                             case VtkEncoding::kUncompressedAppended:
                                return "RawAppended";
                              default:
                                return "ZlibAppended";
@@ -518,8 +551,8 @@ TEST(Vtk, WriteToAMissingFolderFailsCleanly) {
   const fs::path folder = fresh_folder("missing");
   VtkImageData image({1, 1, 1}, {0, 0, 0}, {1, 1, 1});
   std::string error;
-  EXPECT_FALSE(
-      image.write((folder / "nope" / "a.vti").string(), VtkEncoding::kRawAppended, &error));
+  EXPECT_FALSE(image.write((folder / "nope" / "a.vti").string(), VtkEncoding::kUncompressedAppended,
+                           &error));
   EXPECT_FALSE(error.empty());
   EXPECT_EQ(files_in(folder), 0u);
   fs::remove_all(folder);

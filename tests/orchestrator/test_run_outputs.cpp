@@ -61,10 +61,11 @@ TEST(DiskEstimate, DefaultSceneCountsItsFramesCheckpointsAndSnapshots) {
   EXPECT_EQ(e.checkpoints_bytes, 2 * e.checkpoint_bytes);
   EXPECT_EQ(e.peak(), e.total() + e.checkpoint_bytes);
   // A checkpoint of spl09 measured 133.7 MB (2637 x 494 cells in double,
-  // streamed in place) and its 18 frames to T = 4 334 MB (a run of
-  // 20 December 2026; this pins the estimate to those measurements).
+  // streamed in place), and its 18 frames to T = 4 334 MB with raw appended
+  // data, so 4/3 of that, 445 MB, in base64 (runs of 20 December 2026; this
+  // pins the estimate to those measurements).
   EXPECT_NEAR(e.checkpoint_bytes / 133.7e6, 1.0, 0.05);
-  EXPECT_NEAR(e.fields_bytes / 334e6, 1.0, 0.10);
+  EXPECT_NEAR(e.fields_bytes / 445e6, 1.0, 0.10);
   EXPECT_EQ(e.snapshots, 7);
   EXPECT_GT(e.fields_bytes, 0);
   EXPECT_GT(e.grains_bytes, 0);

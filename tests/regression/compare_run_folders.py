@@ -19,6 +19,7 @@ What must match, and how:
 Files only in the current folder are allowed when they are new outputs
 (grains.csv); a file only in the reference is a difference.
 """
+import base64
 import json
 import os
 import re
@@ -35,14 +36,25 @@ VOLATILE = re.compile(r"^(scene_file|time_split|wall_time_s|steps_per_second|mlu
                       r"|.*_wall_seconds|.*_seconds_per_step|.*_compute_s)$")
 
 
+def base64_run(text, at, nbytes):
+    """nbytes decoded from the base64 run that starts at character `at`."""
+    chars = 4 * ((nbytes + 2) // 3)
+    return base64.b64decode(text[at:at + chars])[:nbytes]
+
+
 def vtk_arrays(path):
-    """{(section, name): bytes} for every DataArray outside FieldData."""
+    """{(section, name): bytes} for every DataArray outside FieldData. The
+    appended section may be raw (the reference build) or base64 (now): the
+    decoded values are compared, not the encoding."""
     data = open(path, "rb").read()
     marker = data.find(b"<AppendedData")
     head = data if marker < 0 else data[:marker]
     appended = b""
+    encoded = False
     if marker >= 0:
-        start = data.index(b"_", data.index(b">", marker)) + 1
+        tag_end = data.index(b">", marker)
+        encoded = b'encoding="base64"' in data[marker:tag_end]
+        start = data.index(b"_", tag_end) + 1
         appended = data[start:]
     root = ET.fromstring(head.decode("latin-1") + ("" if marker < 0 else "</VTKFile>"))
     compressed = root.get("compressor") == "vtkZLibDataCompressor"
@@ -59,19 +71,33 @@ def vtk_arrays(path):
             else:
                 walk(child, child.tag)
 
+    def raw_block(offset):
+        """The block at offset as raw bytes: header(s) then payload."""
+        if not encoded:
+            return appended[offset:]
+        if not compressed:
+            (n,) = struct.unpack_from("<Q", base64_run(appended, offset, 8))
+            return base64_run(appended, offset, 8 + n)
+        (blocks,) = struct.unpack_from("<Q", base64_run(appended, offset, 8))
+        header_bytes = 24 + 8 * blocks
+        header = base64_run(appended, offset, header_bytes)
+        sizes = struct.unpack_from("<%dQ" % blocks, header, 24)
+        streams = base64_run(appended, offset + 4 * ((header_bytes + 2) // 3), sum(sizes))
+        return header + streams
+
     def array_bytes(array):
         if array.get("format") == "ascii":
             return " ".join((array.text or "").split()).encode()
-        offset = int(array.get("offset"))
+        block = raw_block(int(array.get("offset")))
         if not compressed:
-            (n,) = struct.unpack_from("<Q", appended, offset)
-            return appended[offset + 8:offset + 8 + n]
-        blocks, _, _ = struct.unpack_from("<QQQ", appended, offset)
-        sizes = struct.unpack_from("<%dQ" % blocks, appended, offset + 24)
-        at = offset + 24 + 8 * blocks
+            (n,) = struct.unpack_from("<Q", block, 0)
+            return block[8:8 + n]
+        blocks, _, _ = struct.unpack_from("<QQQ", block, 0)
+        sizes = struct.unpack_from("<%dQ" % blocks, block, 24)
+        at = 24 + 8 * blocks
         pieces = []
         for size in sizes:
-            pieces.append(zlib.decompress(appended[at:at + size]))
+            pieces.append(zlib.decompress(block[at:at + size]))
             at += size
         return b"".join(pieces)
 
