@@ -90,13 +90,16 @@ if [ "$waited_code" -eq 0 ] && [ "$frames" -ge 3 ]; then
 else
   fail "cosim_record exit $waited_code, $frames frames: $(cat "$work/record.txt")"
 fi
-# 960 px across a 0.399 m x 0.0855 m domain: 205.7, rounded to the even 206.
+# 960 px across a 0.399 m x 0.0855 m domain: 205.7, rounded to the even 206;
+# framed by the axes, the time and the scale bar (io/png_axes.h): 1032 x 330,
+# the same for every frame (this pins the layout of this code's frames).
 for png in "$work/frames/frame_000001.png" "$(find "$work/frames" -name 'frame_*.png' | sort | tail -1)"; do
-  if /usr/bin/python3 "$png_check" size "$png" 960 206 >/dev/null &&
-    /usr/bin/python3 "$png_check" colour "$png" 46 112 186 2000 >/dev/null; then
-    pass "$(basename "$png") decodes at 960x206 and shows water"
+  if /usr/bin/python3 "$png_check" size "$png" 1032 330 >/dev/null &&
+    /usr/bin/python3 "$png_check" colour "$png" 46 112 186 2000 >/dev/null &&
+    /usr/bin/python3 "$png_check" colour "$png" 20 20 20 300 0,0,1032,60 >/dev/null; then
+    pass "$(basename "$png") decodes at 1032x330, shows water, and its time above the picture"
   else
-    fail "$(basename "$png"): $(/usr/bin/python3 "$png_check" size "$png" 960 206 2>&1)"
+    fail "$(basename "$png"): $(/usr/bin/python3 "$png_check" size "$png" 1032 330 2>&1)"
   fi
 done
 [ "$(wc -l <"$work/frames/frames.csv")" -eq $((frames + 1)) ] ||
