@@ -102,6 +102,7 @@ set(TEST_KINDS
     orchestrator/test_run_outputs=behaviour
     orchestrator/test_progress_line=behaviour
     cosim/test_service_process=behaviour
+    cosim/test_stop_signal=behaviour
     cosim/test_untrusted_peers=behaviour
     monitor/test_monitor_field=behaviour
     monitor/test_monitor_stream=behaviour

@@ -27,7 +27,12 @@ extern "C" void on_stop_signal(int signal_number) {
 void install_stop_signal_handlers() {
   struct sigaction action {};
   action.sa_handler = on_stop_signal;
+  // Both blocked while either handler runs: with SIGINT and SIGTERM pending
+  // together, the kernel would otherwise start SIGTERM's handler on top of
+  // SIGINT's before that one had recorded anything.
   sigemptyset(&action.sa_mask);
+  sigaddset(&action.sa_mask, SIGINT);
+  sigaddset(&action.sa_mask, SIGTERM);
   action.sa_flags = 0;
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);

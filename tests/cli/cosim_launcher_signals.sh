@@ -55,7 +55,8 @@ for case in TERM/ipc/fluid TERM/tcp/fluid INT/ipc/fluid TERM/ipc/grain INT/in-pr
   ls "${TMPDIR:-/tmp}/cosim-$launcher_pid-"* >/dev/null 2>&1 && fail "$case: ipc files left"
   valid_probes_csv "$out/probes.csv" || fail "$case: probes.csv invalid"
   summary_status_is "$out/summary.json" interrupted || fail "$case: summary.json status"
-  grep -q "interrupted by SIG$signal" "$out/summary.json" || fail "$case: summary lacks the reason"
+  grep -q "interrupted by SIG$signal" "$out/summary.json" ||
+    fail "$case: summary lacks the reason: $(grep -o "\"failure\": *\"[^\"]*\"" "$out/summary.json")"
   pass "$case: stopped in $seconds s, none of $children left"
 done
 # kill -9 of the orchestrator (remote and in-process): no summary.json from
