@@ -120,6 +120,8 @@ set(TEST_KINDS
     cli/cosim_lost_service=behaviour
     cli/cosim_resume=behaviour
     cli/lammps_ranks_long=validation
+    cli/lammps_wave=validation
+    cli/lammps_wave_long=validation
     cli/make_samples_further=behaviour
     cli/monitor_clients=behaviour
     cli/monitor_web=behaviour
