@@ -119,6 +119,7 @@ set(TEST_KINDS
     cli/cosim_launcher_signals=behaviour
     cli/cosim_lost_service=behaviour
     cli/cosim_resume=behaviour
+    cli/lammps_ranks=validation
     cli/lammps_ranks_long=validation
     cli/lammps_wave=validation
     cli/lammps_wave_long=validation
