@@ -142,13 +142,15 @@ int main(int argc, char** argv) {
   struct Case {
     int count, columns;
     double warm_time;
-    int dem_steps, box2d_steps, lammps_steps, max_warm_steps;
+    int dem_steps, box2d_steps, lammps_steps, max_warm_steps, box2d_max_warm_steps;
   };
   // 100,000 grains: a short warm-up (the column barely starts to move), as
-  // LAMMPS takes about 2 us per grain-step.
-  const Case cases[] = {{400, 10, 0.03, 20000, 2000, 2000, 1 << 30},
-                        {10000, 50, 0.03, 2000, 100, 200, 1 << 30},
-                        {100000, 200, 0.03, 100, 20, 25, 200}};
+  // LAMMPS takes about 2 us per grain-step; Box2D, at up to 80 us per
+  // grain-step on a loaded machine, warms up over 10 steps and is timed over
+  // 10 (its cost is per step).
+  const Case cases[] = {{400, 10, 0.03, 20000, 2000, 2000, 1 << 30, 1 << 30},
+                        {10000, 50, 0.03, 2000, 100, 200, 1 << 30, 1 << 30},
+                        {100000, 200, 0.03, 100, 10, 25, 200, 10}};
   for (const Case& c : cases) {
     const Column column = make_column(sample, c.count, c.columns / 10);
     const Timing lammps = run("lammps", column, c.warm_time, c.lammps_steps, c.max_warm_steps);
@@ -162,7 +164,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     if (ranks > 1) continue;
     const Timing dem = run("dem", column, c.warm_time, c.dem_steps, c.max_warm_steps);
-    const Timing box2d = run("box2d", column, c.warm_time, c.box2d_steps, c.max_warm_steps);
+    const Timing box2d = run("box2d", column, c.warm_time, c.box2d_steps, c.box2d_max_warm_steps);
     std::printf("n=%d column_width_m=%.4f column_height_m=%.4f warm_time_s=%g\n", c.count,
                 c.columns * 1e-3, column.height, c.warm_time);
     const double dem_us = dem.seconds / (dem.steps * double(c.count)) * 1e6;
