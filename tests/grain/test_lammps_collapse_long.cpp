@@ -3,11 +3,12 @@
 // (about 18 sqrt(H/g)), DEM step 0.1 of the critical step (27 steps per
 // contact). Measured: run-out -1.6 %, deposit height +3.3 %, the front's
 // settling time +15 % (0.99 s against 0.86 s). Within 5 %, 5 % and 20 %.
-// The settling time misses the 10 % asked of it: LAMMPS's dashpot sees the
-// half-step velocity and dissipates more per impact at this step
-// (test_lammps_engine.cpp), and the front of discs rolling on a flat floor
-// without rolling resistance is sensitive to it: the DEM's own run-out moves
-// by +18 % and its settling time by -12 % when its step is halved.
+// The settling time misses the 10 % asked of it. With this contact law
+// (no tangential spring, no rolling resistance) the pile creeps and discs
+// roll on and off its front, so the measure follows the run's end; the
+// DEM's own run-out moves by +18 % and its settling time by -12 % when its
+// step is halved, and the gap does not close steadily with the step
+// (docs/grains.md, the settling-time study).
 #include "lammps_collapse_support.h"
 
 namespace cosim::grain {

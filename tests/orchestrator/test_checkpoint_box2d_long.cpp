@@ -7,7 +7,10 @@
 // domain, the departure shrinking the later the resume (the restored state
 // is the saved one; only the lost contact cache perturbs it, and the
 // perturbation has less time to grow), and below a tenth of a grain
-// diameter on average for the late resume (measured: 0.04).
+// diameter on average for the late resume (measured: 0.04). LAMMPS is
+// measured and checked as Box2D (its state bytes hold no contact history;
+// this scene's law keeps none): measured 2.3, 0.60 and 9.2e-6 diameters on
+// average for the resumes at 0.05, 0.15 and 0.35 s.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -144,6 +147,10 @@ TEST(CheckpointBox2d, ResumedRunDepartureIsMeasured) {
 
 TEST(CheckpointBox2d, DemOnTheSameSceneDepartsByZero) {
   measure("dem");
+}
+
+TEST(CheckpointBox2d, LammpsResumedRunDepartureIsMeasured) {
+  measure("lammps");
 }
 
 }  // namespace
