@@ -3,9 +3,9 @@
 # 1 and 2 ranks. Before the collapse has amplified the ranks' different
 # force summation order, the two runs must agree to round-off: measured
 # worst 1.9e-12 d at 0.01 s and 3.2e-9 d at 0.02 s (the growth is about a
-# thousandfold per 0.01 s then). Within 1e-9 d and 1e-6 d: a force lost or
-# counted twice at the boundary between the ranks' domains, or a grain
-# whose id moves to another, departs by far more.
+# thousandfold per 0.01 s then). Within 1e-9 d and 1e-6 d: round-off
+# agreement with a margin of about 500 and 300, and far below the contacts'
+# overlaps (up to 1e-2 d).
 set -u
 ranks_end=0.02
 ranks_drift_limits="0.01:1e-9 0.02:1e-6"
