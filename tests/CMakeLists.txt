@@ -120,7 +120,10 @@ set(TEST_KINDS
     cli/cosim_launcher_signals=behaviour
     cli/cosim_lost_service=behaviour
     cli/cosim_resume=behaviour
+    cli/lammps_ranks=validation
     cli/lammps_ranks_long=validation
+    cli/lammps_wave=validation
+    cli/lammps_wave_long=validation
     cli/make_samples_further=behaviour
     cli/monitor_clients=behaviour
     cli/monitor_web=behaviour
