@@ -8,7 +8,8 @@
 // neighbours sent it and what it sent them (mass exchange, velocity,
 // interpolated links): values whose places a neighbour's update overwrites.
 // So the sweep runs every update_cell first, keeping its results aside,
-// and then the bulk runs and the kept results in place.
+// and then the bulk runs, each kept result written in place as the scan
+// meets its cell again.
 #pragma once
 
 #include <algorithm>
@@ -43,11 +44,12 @@ struct TileOutput {
   std::vector<GrainLinkLoad> grain_links;
   std::vector<int64_t> to_fluid;
   std::vector<int64_t> to_gas;
-  // The general kernel's results, written in place once every cell has read
-  // the old state (its neighbours' old values are places the bulk kernel
-  // overwrites): the cells, and nine distributions each.
-  std::vector<size_t> general_cells;
+  // The general kernel's nine results per cell, in the order the sweep
+  // meets its cells, written in place once every cell has read the old
+  // state (its neighbours' old values are places the bulk kernel
+  // overwrites); how many the bulk pass has written back so far.
   std::vector<double> general_f;
+  size_t general_written = 0;
 };
 
 // Per-step scratch of the sweep: the tiles holding liquid (in index order),
@@ -202,7 +204,6 @@ void StreamCollideSweep<Real>::update_cell(size_t c, TileOutput& out) {
   }
 
   const CellMoments m = collide<Op, Smag>(f, parameters_.relaxation);
-  out.general_cells.push_back(c);
   out.general_f.insert(out.general_f.end(), f, f + kQ);
   out.inflow += inflow;
   ++out.updates;
@@ -259,8 +260,8 @@ void StreamCollideSweep<Real>::run() {
     out.updates = 0;
     out.to_fluid.clear();
     out.to_gas.clear();
-    out.general_cells.clear();
     out.general_f.clear();
+    out.general_written = 0;
   }
   const int64_t band_count = static_cast<int64_t>(bands.size());
   const bool parallel =
@@ -298,19 +299,21 @@ void StreamCollideSweep<Real>::run() {
         }
       });
     }
-    // Then the bulk runs, and the general cells' results written in place.
+    // Then the bulk runs, and the general cells' results written in place
+    // where the scan meets them again (same order as the first pass), while
+    // the bulk has their lines in the cache.
 #pragma omp for schedule(dynamic, 1)
     for (int64_t b = 0; b < band_count; ++b) {
-      const auto [first, last] = bands[static_cast<size_t>(b)];
-      for (size_t t = first; t < last; ++t) {
-        const TileOutput& out = tile_out[tiles[t]];
-        for (size_t k = 0; k < out.general_cells.size(); ++k)
-          for (int q = 0; q < d2q9::kQ; ++q)
-            lat.store_shifted(nb, q, out.general_cells[k], out.general_f[k * d2q9::kQ + q]);
-      }
       for_rows(b, [&](size_t row_tile, size_t row_begin, size_t c, size_t row_end) {
         while (c < row_end) {
-          if (lat.node[c] != kBulkFluid) {
+          const uint8_t node = lat.node[c];
+          if (node != kBulkFluid) {
+            if (is_liquid(node)) {
+              TileOutput& out = tile_out[row_tile + (c - row_begin) / kTileX];
+              const double* kept = &out.general_f[out.general_written * d2q9::kQ];
+              for (int q = 0; q < d2q9::kQ; ++q) lat.store_shifted(nb, q, c, kept[q]);
+              ++out.general_written;
+            }
             ++c;
             continue;
           }
