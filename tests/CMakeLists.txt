@@ -44,6 +44,7 @@ set(TEST_KINDS
     fluid/test_lbm_wet_dam_break=validation
     fluid/test_lbm_wet_dam_break_long=validation
     fluid/test_shallow_water=validation
+    fluid/test_slab_plan=behaviour
     fluid/test_shallow_water:ShallowWaterStep.*=behaviour
     fluid/test_shallow_water_model=behaviour
     fluid/test_shallow_water_model:ShallowWaterModel.ProbesFollowTheExactSolution=validation
