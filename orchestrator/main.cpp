@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -30,6 +31,7 @@
 #include "results_listing.h"
 #include "run_folder.h"
 #include "scene_loader.h"
+#include "slab_plan_from_scene.h"
 #include "stability_guard.h"
 #include "stop_signal.h"
 #include "units.h"
@@ -39,6 +41,7 @@ namespace {
 
 constexpr const char* kUsage = R"(usage:
   orchestrator check    SCENE [--out DIR] [--set path=value]... [--accuracy 1%|3%|10%]
+                        [--fluid-ranks N]
   orchestrator run      SCENE [--out DIR] [--set path=value]... [--grain-engine dem|box2d|lammps]
                         [--accuracy 1%|3%|10%]
                         [--fluid-endpoint E] [--grain-endpoint E] [--in-process] [--quiet]
@@ -52,6 +55,8 @@ constexpr const char* kUsage = R"(usage:
 check     validates a scene and prints the derived lattice, DEM and memory figures
           (with --accuracy, first the choice and why) and the disk the run will write
           into DIR (--out); refuses (exit 2) when DIR's disk has not that much free.
+          With --fluid-ranks N, also the fluid's slabs along x for N MPI ranks (sized
+          by the initial liquid): columns, cells and memory per rank, halo bytes per step.
 run       runs a scene and writes its outputs into DIR (default runs/<scene name>/).
 services  prints the services the scene needs, one a line: fluid, grain.
 run-folder
@@ -114,6 +119,7 @@ struct CommandLine {
   std::string resume;
   std::string accuracy;
   std::string accuracy_table = "docs/figures/accuracy_choices.csv";
+  int fluid_ranks = 0;  // 0: not given
 };
 
 CommandLine parse_command_line(int argc, char** argv) {
@@ -153,6 +159,14 @@ CommandLine parse_command_line(int argc, char** argv) {
       cl.accuracy = value("--accuracy");
     } else if (a == "--accuracy-table") {
       cl.accuracy_table = value("--accuracy-table");
+    } else if (a == "--fluid-ranks") {
+      // The launcher's rule for --grain-ranks: 1 to 9999, digits only.
+      const std::string n = value("--fluid-ranks");
+      const bool digits =
+          n.size() <= 4 && n[0] != '0' && n.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits)
+        throw cosim::BadInput("--fluid-ranks " + n + ": give a number of ranks from 1 to 9999");
+      cl.fluid_ranks = std::stoi(n);
     } else if (a == "--in-process") {
       cl.in_process = true;
     } else if (a == "--transport") {
@@ -191,6 +205,11 @@ CommandLine parse_command_line(int argc, char** argv) {
     throw cosim::BadInput("accuracy-overrides: give --accuracy 1%, 3% or 10%");
   }
   if (cl.scene.empty()) throw cosim::BadInput(cl.command + ": no scene file given");
+  if (cl.fluid_ranks > 0 && cl.command != "check") {
+    throw cosim::BadInput(
+        "--fluid-ranks: the fluid service runs on one process so far; `check SCENE "
+        "--fluid-ranks N` prints the decomposition it would use");
+  }
   // A service's heartbeat listens on the port after its own, so a service
   // port stops one short of the last.
   for (const auto& [flag, endpoint, max_port] :
@@ -211,7 +230,49 @@ CommandLine parse_command_line(int argc, char** argv) {
   return cl;
 }
 
-void print_check(const cosim::LoadedScene& loaded) {
+// The fluid's slabs for `ranks` MPI ranks (slab_plan_from_scene.h), planned
+// before check prints anything, so that a refusal comes alone.
+cosim::fluid::decomposition::SlabPlan plan_fluid_ranks(const cosim::LoadedScene& loaded,
+                                                       int ranks) {
+  const cosim::DerivedParameters d = cosim::derive_parameters(loaded);
+  if (!d.lattice)
+    throw cosim::BadInput("--fluid-ranks: the scene has no lattice Boltzmann fluid to decompose");
+  const double bytes_per_cell =
+      d.memory_bytes / (static_cast<double>(d.lattice->nx) * d.lattice->ny);
+  try {
+    return cosim::fluid::slab_plan_from_scene(loaded.scene, ranks, bytes_per_cell);
+  } catch (const std::invalid_argument& e) {
+    throw cosim::BadInput("--fluid-ranks " + std::to_string(ranks) + ": " + e.what());
+  }
+}
+
+void print_fluid_ranks(const cosim::fluid::decomposition::SlabPlan& plan) {
+  const size_t ranks = plan.blocks.size();
+  int64_t liquid = 0;
+  for (const auto& block : plan.blocks) liquid += block.liquid_cells;
+  std::printf(
+      "fluid ranks: %d %s along x%s, sized by the %lld liquid and interface cells of the "
+      "initial state (largest slab over the mean: %.3f)\n",
+      static_cast<int>(ranks), ranks == 1 ? "slab" : "slabs",
+      plan.periodic_x ? " (periodic: the last and the first are neighbours)" : "",
+      static_cast<long long>(liquid), plan.liquid_imbalance);
+  for (size_t k = 0; k < plan.blocks.size(); ++k) {
+    const auto& b = plan.blocks[k];
+    std::printf(
+        "  rank %zu: columns [%d, %d) (%d), %lld cells, %lld liquid, memory %.1f MiB, halo "
+        "%lld bytes in %lld messages sent per step\n",
+        k, b.x_begin, b.x_end, b.width(), static_cast<long long>(b.cells),
+        static_cast<long long>(b.liquid_cells), b.memory_bytes / (1024.0 * 1024.0),
+        static_cast<long long>(b.halo_bytes_sent_per_step),
+        static_cast<long long>(b.halo_messages_sent_per_step));
+  }
+  std::printf("halo per step: %lld bytes in %lld messages (every rank's sends)\n",
+              static_cast<long long>(plan.halo_bytes_per_step),
+              static_cast<long long>(plan.halo_messages_per_step));
+}
+
+void print_check(const cosim::LoadedScene& loaded,
+                 const std::optional<cosim::fluid::decomposition::SlabPlan>& fluid_plan) {
   const auto& scene = loaded.scene;
   const cosim::DerivedParameters d = cosim::derive_parameters(loaded);
   std::printf("scene: %s (%s)\n", scene.name().c_str(), loaded.path.c_str());
@@ -231,6 +292,7 @@ void print_check(const cosim::LoadedScene& loaded) {
         u.mach);
     std::printf("hydrostatic density variation over h0: %.4g%%\n", 100 * u.hydrostatic_variation);
     std::printf("memory estimate: %.1f MiB\n", d.memory_bytes / (1024.0 * 1024.0));
+    if (fluid_plan) print_fluid_ranks(*fluid_plan);
   } else if (scene.has_fluid()) {
     std::printf("fluid: shallow-water model, %d cells\n", scene.fluid().shallow_water_cells());
   }
@@ -363,7 +425,9 @@ int main(int argc, char** argv) {
     const cosim::DiskEstimate disk = cosim::estimate_disk(loaded);
     const double free_bytes = cosim::free_bytes_at(run_folder);
     if (cl.command == "check") {
-      print_check(loaded);
+      std::optional<cosim::fluid::decomposition::SlabPlan> fluid_plan;
+      if (cl.fluid_ranks > 0) fluid_plan = plan_fluid_ranks(loaded, cl.fluid_ranks);
+      print_check(loaded, fluid_plan);
       std::fputs(cosim::describe_disk(disk, run_folder, free_bytes).c_str(), stdout);
       cosim::check_free_space(disk, run_folder, free_bytes);
       std::printf("scene is valid\n");

@@ -87,4 +87,30 @@ for item in summary.json probes.csv scene.pbtxt fluid.pvd "fields/ (" "profiles/
   grep -qF "$item" <<<"$results" || { fail "results line lacks $item: $results"; all_listed=0; }
 done
 [ "$all_listed" -eq 0 ] || pass "$results"
+
+# check --fluid-ranks N: the fluid's slabs for N ranks, sized by the initial
+# liquid (the dam break's column holds all of it: the slabs share its
+# columns, the last takes the dry tank); refused values exit 2 alone.
+(cd "$work" && "$launcher" check dam_break --fluid-ranks 3 >"$work/ranks.txt" 2>&1)
+code=$?
+if [ "$code" -eq 0 ] && [ "$(grep -c '^  rank [0-2]: columns' "$work/ranks.txt")" -eq 3 ] &&
+  grep -q '^  rank 0: columns \[0, 20) (20), .* 1200 liquid' "$work/ranks.txt" &&
+  grep -q '^halo per step: [1-9][0-9]* bytes in 8 messages' "$work/ranks.txt" &&
+  grep -q "scene is valid" "$work/ranks.txt"; then
+  pass "check dam_break --fluid-ranks 3: $(grep -c 'rank' "$work/ranks.txt") slab lines"
+else
+  fail "check --fluid-ranks 3: exit $code, $(head -c 600 "$work/ranks.txt")"
+fi
+for bad in "check dam_break --fluid-ranks 0" "check dam_break --fluid-ranks 2x" \
+  "check dam_break --fluid-ranks 5000" "run dam_break --fluid-ranks 2"; do
+  code=0
+  # shellcheck disable=SC2086
+  (cd "$work" && "$launcher" $bad --out "$work/ranks_run" >"$work/bad_ranks.out" 2>"$work/bad_ranks.err") || code=$?
+  if [ "$code" -eq 2 ] && grep -q "fluid-ranks" "$work/bad_ranks.err" && [ ! -s "$work/bad_ranks.out" ] &&
+    [ ! -e "$work/ranks_run" ]; then
+    pass "$bad: $(head -1 "$work/bad_ranks.err")"
+  else
+    fail "$bad: exit $code, $(head -c 300 "$work/bad_ranks.err") $(head -c 300 "$work/bad_ranks.out")"
+  fi
+done
 finish_test
