@@ -46,6 +46,8 @@ find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
+# Open MPI: the decomposed fluid (cosim_fluid_mpi) and its tests under mpirun.
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 enable_testing()
 

@@ -2,9 +2,19 @@
 # in their own units, with no scene types and no ZeroMQ. Rooms live in engine/
 # subfolders (lattice/, free_surface/, particle_coupling/).
 file(GLOB_RECURSE FLUID_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
+list(FILTER FLUID_ENGINE_SOURCES EXCLUDE REGEX "/engine/decomposition/")
 cosim_library(cosim_fluid SOURCES ${FLUID_ENGINE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine
               LINK cosim_common OpenMP::OpenMP_CXX)
+
+# The engine decomposed over MPI ranks (engine/decomposition): its own
+# library, the only fluid target linking MPI, so that the single-process
+# engine, the models and the service do not. Its planner (slab_plan.h) is a
+# header that needs nothing.
+file(GLOB FLUID_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/decomposition/*.cpp)
+cosim_library(cosim_fluid_mpi SOURCES ${FLUID_MPI_SOURCES}
+              INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/engine
+              LINK cosim_fluid MPI::MPI_CXX)
 
 # The hydraulic-radius rule alone, header-only: the stability guard in
 # cosim_common links it, so that the guard, `cosim check` and the fluid
@@ -27,10 +37,12 @@ cosim_library(cosim_fluid_service SOURCES ${FLUID_SERVICE_SOURCES}
               INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/service
               LINK cosim_fluid_model cosim_common)
 
-# The engine and the models share their compile options: the models' SI
-# arithmetic (load conversion, buoyancy) must round the same way as it
-# always has, and -march=native lets the compiler fuse multiply-adds.
-foreach(fluid_target cosim_fluid cosim_fluid_model)
+# The engine, its decomposed form and the models share their compile
+# options: the models' SI arithmetic (load conversion, buoyancy) must round
+# the same way as it always has, the decomposed sweep as the single-process
+# one (bit-identical results), and -march=native lets the compiler fuse
+# multiply-adds.
+foreach(fluid_target cosim_fluid cosim_fluid_mpi cosim_fluid_model)
   get_target_property(fluid_target_type ${fluid_target} TYPE)
   if(fluid_target_type STREQUAL "INTERFACE_LIBRARY")
     continue()

@@ -53,6 +53,7 @@ set(TEST_KINDS
     fluid/test_stability_maps=validation
     fluid/test_stability_maps:StabilityMaps.TrtStableRegionStrictlyContainsBgkOnTheShearWave=behaviour
     fluid/test_stability_maps_regression=regression
+    fluid_mpi/decomposed_lbm_ranks=behaviour
     # grain
     grain/test_box2d_engine=behaviour
     grain/test_box2d_engine:Box2dRestitution.MatchesRequestedAboveVelocityThreshold=validation
@@ -231,6 +232,26 @@ endforeach()
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_labels.cmake "${TEST_LABEL_SCRIPT}")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
                                        ${CMAKE_CURRENT_BINARY_DIR}/test_labels.cmake)
+
+# MPI tests: tests/fluid_mpi/<name>.cpp, an executable with its own main
+# (MPI_Init), run by ctest under mpirun on 2 ranks and on 3 (the machine
+# has 2 cores: oversubscribed), as root in a container needs. Labels: the
+# area, "mpi" and the kind.
+file(GLOB MPI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fluid_mpi/*.cpp)
+foreach(source ${MPI_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  set(target fluid_mpi_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE cosim_fluid_mpi GTest::gtest)
+  test_kind(fluid_mpi/${name} kind exceptions)
+  foreach(ranks 2 3)
+    add_test(NAME ${target}_${ranks}_ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --bind-to none
+                     --mca mpi_yield_when_idle 1 -n ${ranks} $<TARGET_FILE:${target}>)
+    set_tests_properties(${target}_${ranks}_ranks PROPERTIES LABELS "fluid;mpi;${kind}"
+                                                             TIMEOUT 300)
+  endforeach()
+endforeach()
 
 # Shell-level tests (bad-scene corpus, launcher) live in tests/cli; *_long.sh
 # ones carry the label "long".

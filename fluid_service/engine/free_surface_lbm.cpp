@@ -37,9 +37,9 @@
 #include "particle_coupling/grain_coupling.h"
 #include "particle_coupling/grain_mapping.h"
 #include "stream_collide.h"
+#include "sweep_parameters.h"
 
 namespace cosim::fluid {
-namespace {
 
 const LbmConfig& validated(const LbmConfig& config) {
   if (config.nx < 2 || config.ny < 2)
@@ -89,6 +89,8 @@ SweepParameters sweep_parameters(const LbmConfig& config) {
   p.parallel_min_cells = config.parallel_min_cells;
   return p;
 }
+
+namespace {
 
 // The engine: owns the lattice and the coupling state, and runs the rooms
 // in the step's order.

@@ -23,16 +23,16 @@ namespace cosim::fluid::decomposition {
 // and (-1,1) into the neighbour's column, so of the three distributions
 // that cross an edge each way per row, some travel as pushed values handed
 // to their home and the others as copies of the neighbour's edge column:
-// three per row and direction either way. Rows are the ny real rows plus
-// the top ghost row (pushed diagonals land there); node bytes, fill and
-// mass also carry the bottom ghost row.
+// three per row and direction either way, each over the ny rows a real
+// cell sends from and a real cell reads; node bytes, fill and mass also
+// carry both ghost rows (the corners' kinds close the edge cells' links).
 struct HaloContents {
   static constexpr int kDistributionsPerRow = 3;
   static constexpr int kNodeBytes = 1;  // kind and neighbourhood flags
   static constexpr int kFillBytes = 8;  // fill fraction of the current state
   static constexpr int kMassBytes = 8;  // interface mass
 
-  static int64_t distribution_rows(int ny) { return static_cast<int64_t>(ny) + 1; }
+  static int64_t distribution_rows(int ny) { return ny; }
   static int64_t scalar_rows(int ny) { return static_cast<int64_t>(ny) + 2; }
   // Bytes one side of an edge sends in one step (the other side sends as many).
   static int64_t bytes_per_edge_direction(int ny, int real_bytes) {

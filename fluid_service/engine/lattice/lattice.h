@@ -113,6 +113,10 @@ struct Lattice {
   void refresh_all_flags();
 
   int nx, ny;
+  // Ghost columns that mirror the edge columns of a neighbouring block (a
+  // lattice decomposed along x, lattice/halo.h): resolve() takes them for
+  // real cells, as the cells they mirror are.
+  bool halo_low = false, halo_high = false;
   size_t width = 0, height = 0, cells = 0;
   size_t plane = 0;  // stride between the distributions' planes (cells padded)
   int tiles_x = 0, tiles_y = 0;
@@ -137,7 +141,7 @@ template <typename Real>
 int64_t Lattice<Real>::resolve(size_t c) const {
   int x = cell_x(c);
   int y = cell_y(c);
-  if (x < 0 || x >= nx) {
+  if ((x < 0 && !halo_low) || (x >= nx && !halo_high)) {
     if (!periodic_x) return -1;
     x = (x + nx) % nx;
   }
