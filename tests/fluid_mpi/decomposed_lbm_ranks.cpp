@@ -4,7 +4,8 @@
 // single-process engine's at the same cell. Run under mpirun on 2 and 3
 // ranks (tests/CMakeLists.txt); every rank runs the small single-process
 // reference itself and compares its own slab. Slabs planned by liquid
-// (slab_plan.h) and lopsided ones with a slab one column wide.
+// (slab_plan.h) and lopsided ones with a slab one column wide. The fields
+// gathered on rank 0 are the single-process engine's.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -135,6 +136,10 @@ int64_t differing_cells(const DecomposedLbm& slab, const LbmEngine& reference,
   return differing;
 }
 
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
 int64_t summed_over_ranks(int64_t value) {
   long long local = value, total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
@@ -164,6 +169,19 @@ void expect_bit_identical(const std::string& name, const LbmConfig& config,
             summed_over_ranks(differing_cells<Real>(*slab, *reference, config, single, label)), 0)
             << label << ": after step " << k;
       }
+    }
+    // The fields gathered on rank 0 are the single-process engine's.
+    const DecomposedLbm::Fields fields = slab->gather_fields();
+    if (world_rank() == 0) {
+      std::vector<double> density, ux, uy;
+      reference->macroscopic_fields(density, ux, uy);
+      EXPECT_TRUE(same_bits(fields.fill, reference->fill_field())) << label;
+      EXPECT_TRUE(fields.types == reference->type_field()) << label;
+      EXPECT_TRUE(same_bits(fields.density, density) && same_bits(fields.ux, ux) &&
+                  same_bits(fields.uy, uy))
+          << label;
+    } else {
+      EXPECT_TRUE(fields.fill.empty() && fields.density.empty()) << label;
     }
     EXPECT_EQ(slab->step_count(), steps);
     EXPECT_EQ(slab->active_cells(), reference->active_cells()) << label;

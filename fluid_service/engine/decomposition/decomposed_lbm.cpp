@@ -57,6 +57,7 @@ class SlabLbm final : public DecomposedLbm {
   double peak_speed() const override;
   int64_t active_cells() const override;
   HaloTraffic traffic() const override { return traffic_; }
+  Fields gather_fields() const override;
 
  private:
   static int rank_of(MPI_Comm comm) {
@@ -76,6 +77,7 @@ class SlabLbm final : public DecomposedLbm {
   MPI_Comm comm_;
   int rank_ = 0;
   SlabBlock block_;
+  std::vector<SlabBlock> plan_blocks_;
   int low_rank_ = MPI_PROC_NULL, high_rank_ = MPI_PROC_NULL;
   LbmConfig slab_;
   SweepParameters parameters_;
@@ -92,6 +94,7 @@ SlabLbm<Real>::SlabLbm(const LbmConfig& config, const SlabPlan& plan, MPI_Comm c
       comm_(comm),
       rank_(rank_of(comm)),
       block_(plan.blocks.at(static_cast<size_t>(rank_))),
+      plan_blocks_(plan.blocks),
       slab_(slab_config(config_, block_, rank_ == 0,
                         rank_ + 1 == static_cast<int>(plan.blocks.size()),
                         plan.blocks.size() == 1)),
@@ -265,6 +268,73 @@ int64_t SlabLbm<Real>::active_cells() const {
   long long local = state_.counters.active_cells, total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_LONG_LONG, MPI_SUM, comm_);
   return total;
+}
+
+template <typename Real>
+DecomposedLbm::Fields SlabLbm<Real>::gather_fields() const {
+  // Five values per cell of the slab, one slab after the other in x order:
+  // the same arithmetic per cell as the single-process engine's fields.
+  const Lattice<Real>& lattice = state_.lattice;
+  const int width = lattice.nx, ny = lattice.ny;
+  const size_t cells = static_cast<size_t>(width) * ny;
+  constexpr int kValues = 5;  // fill, type, density, ux, uy
+  std::vector<double> local(kValues * cells, 0.0);
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t c = lattice.index(x, y);
+      const size_t k = static_cast<size_t>(y) * width + x;
+      const uint8_t kind = lattice.kind(c);
+      local[k] =
+          kind == kNodeFluid ? 1.0 : (kind == kNodeInterface ? lattice.fill[lattice.cur][c] : 0.0);
+      local[cells + k] = kind;
+      if (!is_liquid(lattice.node[c])) continue;
+      const CellMoments m = lattice.moments(lattice.cur, c);
+      local[2 * cells + k] = m.rho;
+      local[3 * cells + k] = m.ux;
+      local[4 * cells + k] = m.uy;
+    }
+  }
+  int ranks = 1;
+  MPI_Comm_size(comm_, &ranks);
+  std::vector<int> counts, displacements;
+  std::vector<double> all;
+  if (rank_ == 0) {
+    counts.resize(static_cast<size_t>(ranks));
+    displacements.resize(static_cast<size_t>(ranks));
+    for (int k = 0; k < ranks; ++k) {
+      const SlabBlock& b = plan_blocks_[static_cast<size_t>(k)];
+      counts[static_cast<size_t>(k)] = kValues * b.width() * ny;
+      displacements[static_cast<size_t>(k)] = kValues * b.x_begin * ny;
+    }
+    all.resize(static_cast<size_t>(kValues) * config_.nx * ny);
+  }
+  MPI_Gatherv(local.data(), static_cast<int>(local.size()), MPI_DOUBLE, all.data(), counts.data(),
+              displacements.data(), MPI_DOUBLE, 0, comm_);
+  Fields fields;
+  if (rank_ != 0) return fields;
+  const int nx = config_.nx;
+  const size_t n = static_cast<size_t>(nx) * ny;
+  fields.fill.assign(n, 0.0);
+  fields.types.assign(n, CellType::kGas);
+  fields.density.assign(n, 0.0);
+  fields.ux.assign(n, 0.0);
+  fields.uy.assign(n, 0.0);
+  for (const SlabBlock& b : plan_blocks_) {
+    const size_t slab_cells = static_cast<size_t>(b.width()) * ny;
+    const double* from = all.data() + static_cast<size_t>(kValues) * b.x_begin * ny;
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < b.width(); ++x) {
+        const size_t k = static_cast<size_t>(y) * b.width() + x;
+        const size_t g = static_cast<size_t>(y) * nx + (b.x_begin + x);
+        fields.fill[g] = from[k];
+        fields.types[g] = static_cast<CellType>(static_cast<int>(from[slab_cells + k]));
+        fields.density[g] = from[2 * slab_cells + k];
+        fields.ux[g] = from[3 * slab_cells + k];
+        fields.uy[g] = from[4 * slab_cells + k];
+      }
+    }
+  }
+  return fields;
 }
 
 }  // namespace

@@ -59,6 +59,16 @@ class DecomposedLbm {
   virtual double peak_speed() const = 0;     // collective: the largest over ranks
   virtual int64_t active_cells() const = 0;  // collective: summed over ranks
   virtual HaloTraffic traffic() const = 0;   // this rank's
+
+  // Collective: the whole lattice's fields gathered on rank 0 from the
+  // slabs, as LbmEngine's fill_field, type_field and macroscopic_fields give
+  // them (x fastest); left empty on the other ranks.
+  struct Fields {
+    std::vector<double> fill;
+    std::vector<CellType> types;
+    std::vector<double> density, ux, uy;
+  };
+  virtual Fields gather_fields() const = 0;
 };
 
 // Collective over comm, whose size must be the plan's number of slabs; every
