@@ -130,3 +130,20 @@ TEST(DependencyDirection, EnginesKnowNoSceneGuardOrWire) {
       offending_includes({"fluid_service/engine", "grain_service/engine"}, forbidden, true);
   EXPECT_TRUE(offending.empty()) << joined(offending);
 }
+
+TEST(DependencyDirection, OnlyTheDecomposedFluidAndTheLammpsRanksIncludeMpi) {
+  // MPI stays in the targets of its own (cosim_fluid_mpi, cosim_grain_lammps),
+  // so that the single-process engines, models, services and the
+  // orchestrator build and run without it. The slab planner, which `cosim
+  // check` uses, is MPI-free although it lives beside the decomposed engine.
+  const std::set<std::string> allowed = {"fluid_service/engine/decomposition/decomposed_lbm.h",
+                                         "fluid_service/engine/decomposition/decomposed_lbm.cpp",
+                                         "grain_service/engine/lammps/lammps_ranks.cpp"};
+  std::vector<std::string> offending;
+  for (const auto& line :
+       offending_includes({"common", "fluid_service", "grain_service", "orchestrator", "client"},
+                          {"mpi.h"}, false)) {
+    if (allowed.count(line.substr(0, line.find(':'))) == 0) offending.push_back(line);
+  }
+  EXPECT_TRUE(offending.empty()) << joined(offending);
+}
