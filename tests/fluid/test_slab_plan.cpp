@@ -109,10 +109,10 @@ TEST(SlabPlan, ADryLatticeIsCutByWidth) {
 }
 
 TEST(SlabPlan, HaloBytesCountThreeDistributionsAndTheScalarsOfEachRowEachWay) {
-  // ny = 10: 10 rows of three distributions, 12 rows of node byte, fill and
-  // mass (with both ghost rows), per edge and direction.
-  const int64_t per_edge_double = 3 * 10 * 8 + 12 * (1 + 8 + 8);
-  const int64_t per_edge_float = 3 * 10 * 4 + 12 * (1 + 8 + 8);
+  // ny = 10: 10 rows of three distributions and one more, 12 rows of node
+  // byte, fill and mass (with both ghost rows), per edge and direction.
+  const int64_t per_edge_double = 31 * 8 + 12 * (1 + 8 + 8);
+  const int64_t per_edge_float = 31 * 4 + 12 * (1 + 8 + 8);
   EXPECT_EQ(HaloContents::bytes_per_edge_direction(10, 8), per_edge_double);
   EXPECT_EQ(HaloContents::bytes_per_edge_direction(10, 4), per_edge_float);
 

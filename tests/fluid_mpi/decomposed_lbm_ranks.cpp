@@ -217,10 +217,12 @@ TEST(DecomposedLbm, PeriodicChannelAroundObstaclesIsBitIdentical) {
 }
 
 TEST(DecomposedLbm, ClosedBoxInFloatIsBitIdentical) {
-  // Walls all round (a free-slip right wall), gravity and a sideways force
-  // stirring the water about the obstacles; BGK in float storage.
+  // Walls all round (free-slip on the right and the bottom: mirrored links
+  // read across a slab edge), gravity and a sideways force stirring the
+  // water about the obstacles; BGK in float storage.
   LbmConfig config = base_config(48, 18);
   config.right = BoundaryKind::kFreeSlip;
+  config.bottom = BoundaryKind::kFreeSlip;
   config.collision = CollisionKind::kBgk;
   config.gravity = 1e-4;
   config.body_force_x = 3e-5;

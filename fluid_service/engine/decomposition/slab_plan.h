@@ -18,25 +18,26 @@
 
 namespace cosim::fluid::decomposition {
 
-// What one step moves across one slab edge in one direction, per ghost row.
-// The in-place layout (lattice/lattice.h) pushes the values of +x, (1,1)
-// and (-1,1) into the neighbour's column, so of the three distributions
-// that cross an edge each way per row, some travel as pushed values handed
-// to their home and the others as copies of the neighbour's edge column:
-// three per row and direction either way, each over the ny rows a real
-// cell sends from and a real cell reads; node bytes, fill and mass also
-// carry both ghost rows (the corners' kinds close the edge cells' links).
+// What one step moves across one slab edge in one direction. The in-place
+// layout (lattice/lattice.h) pushes the values of +x, (1,1) and (-1,1) into
+// the neighbour's column, so of the three distributions that cross an edge
+// each way per row, some travel as pushed values handed to their home and
+// the others as copies of the neighbour's edge column: three per row and
+// direction either way, over the ny rows a real cell sends from and a real
+// cell reads, plus one (row 0 of the copied diagonal pointing down, which a
+// cell beside a free-slip bed reads as a mirrored link). Node bytes, fill
+// and mass carry both ghost rows too (the corners' kinds close the edge
+// cells' links).
 struct HaloContents {
-  static constexpr int kDistributionsPerRow = 3;
   static constexpr int kNodeBytes = 1;  // kind and neighbourhood flags
   static constexpr int kFillBytes = 8;  // fill fraction of the current state
   static constexpr int kMassBytes = 8;  // interface mass
 
-  static int64_t distribution_rows(int ny) { return ny; }
+  static int64_t distribution_values(int ny) { return 3 * static_cast<int64_t>(ny) + 1; }
   static int64_t scalar_rows(int ny) { return static_cast<int64_t>(ny) + 2; }
   // Bytes one side of an edge sends in one step (the other side sends as many).
   static int64_t bytes_per_edge_direction(int ny, int real_bytes) {
-    return kDistributionsPerRow * distribution_rows(ny) * real_bytes +
+    return distribution_values(ny) * real_bytes +
            scalar_rows(ny) * (kNodeBytes + kFillBytes + kMassBytes);
   }
   // Messages per edge and direction in one step: the pushed values, then the

@@ -15,8 +15,10 @@
 //   flags), fill and mass (the "copies" message).
 // Each direction carries the ny rows whose value a real cell sent and a real
 // cell reads (a pushed diagonal from the top row lands in the top ghost row,
-// which a periodic edge along y hands to row 0); node bytes, fill and mass
-// carry the ghost rows too (a corner's kind closes links of the edge cells).
+// which a periodic edge along y hands to row 0; a copied diagonal pointing
+// down adds row 0 for the mirror of a free-slip bed): 3 ny + 1 values each
+// way. Node bytes, fill and mass carry the ghost rows too (a corner's kind
+// closes links of the edge cells).
 // The sizes are HaloContents' in decomposition/slab_plan.h.
 //
 // A step from state b: the pushed values both ways, then the local periodic
@@ -28,6 +30,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "lattice/d2q9.h"
@@ -63,17 +66,30 @@ class LatticeHalo {
   static int ghost_column(const Lattice<Real>& lattice, HaloSide side) {
     return side == HaloSide::kLow ? -1 : lattice.nx;
   }
+  // Rows [first, last) of the column that direction q's values are taken
+  // from. Pushed: the ny rows a real cell pushed into. Copies: the ny rows a
+  // real cell of the neighbour reads along q, and for a diagonal pointing
+  // down also row 0, which a cell beside a free-slip bed reads as the
+  // mirror of the link from the bed ghost.
+  static std::pair<int, int> rows(int q, bool pushed, int ny) {
+    const int cy = d2q9::kCy[q];
+    if (pushed) return {std::max(0, cy), std::max(0, cy) + ny};
+    return {0, cy < 0 ? ny + 1 : ny};
+  }
+  static size_t distribution_values(int ny, HaloSide side, bool pushed) {
+    size_t values = 0;
+    for (const int q : directions_toward(side, pushed)) {
+      const auto [first, last] = rows(q, pushed, ny);
+      values += static_cast<size_t>(last - first);
+    }
+    return values;
+  }
   static size_t pushed_bytes(int ny, HaloSide side) {
-    return directions_toward(side, true).size() * static_cast<size_t>(ny) * sizeof(Real);
+    return distribution_values(ny, side, true) * sizeof(Real);
   }
   static size_t copies_bytes(int ny, HaloSide side) {
-    return directions_toward(side, false).size() * static_cast<size_t>(ny) * sizeof(Real) +
+    return distribution_values(ny, side, false) * sizeof(Real) +
            (static_cast<size_t>(ny) + 2) * (sizeof(uint8_t) + 2 * sizeof(double));
-  }
-  // Rows of the column a direction's values are taken from: those a real
-  // cell pushed into (pushed) or a real cell of the neighbour reads (copies).
-  static int first_row(int q, bool pushed) {
-    return pushed ? std::max(0, d2q9::kCy[q]) : std::max(0, -d2q9::kCy[q]);
   }
 
   // The values of state b this block's edge cells pushed across `side`.
@@ -84,8 +100,8 @@ class LatticeHalo {
     const int x = ghost_column(lattice, side);
     for (const int q : directions_toward(side, true)) {
       const size_t plane = static_cast<size_t>(Lattice<Real>::slot(b, q)) * lattice.plane;
-      const int y0 = first_row(q, true);
-      for (int y = y0; y < y0 + lattice.ny; ++y) put(p, lattice.f[plane + lattice.index(x, y)]);
+      const auto [first, last] = rows(q, true, lattice.ny);
+      for (int y = first; y < last; ++y) put(p, lattice.f[plane + lattice.index(x, y)]);
     }
   }
 
@@ -96,8 +112,8 @@ class LatticeHalo {
     const int x = edge_column(lattice, side);
     for (const int q : directions_toward(opposite(side), true)) {
       const size_t plane = static_cast<size_t>(Lattice<Real>::slot(b, q)) * lattice.plane;
-      const int y0 = first_row(q, true);
-      for (int y = y0; y < y0 + lattice.ny; ++y) {
+      const auto [first, last] = rows(q, true, lattice.ny);
+      for (int y = first; y < last; ++y) {
         const size_t n = lattice.index(x, y);
         const int64_t home = lattice.resolve(n);
         get(in, lattice.f[plane + (home >= 0 ? static_cast<size_t>(home) : n)]);
@@ -113,8 +129,8 @@ class LatticeHalo {
     const int x = edge_column(lattice, side);
     for (const int q : directions_toward(side, false)) {
       const size_t plane = static_cast<size_t>(Lattice<Real>::slot(b, q)) * lattice.plane;
-      const int y0 = first_row(q, false);
-      for (int y = y0; y < y0 + lattice.ny; ++y) put(p, lattice.f[plane + lattice.index(x, y)]);
+      const auto [first, last] = rows(q, false, lattice.ny);
+      for (int y = first; y < last; ++y) put(p, lattice.f[plane + lattice.index(x, y)]);
     }
     for (int y = -1; y <= lattice.ny; ++y) {
       const size_t c = lattice.index(x, y);
@@ -129,8 +145,8 @@ class LatticeHalo {
     const int x = ghost_column(lattice, side);
     for (const int q : directions_toward(opposite(side), false)) {
       const size_t plane = static_cast<size_t>(Lattice<Real>::slot(b, q)) * lattice.plane;
-      const int y0 = first_row(q, false);
-      for (int y = y0; y < y0 + lattice.ny; ++y) get(in, lattice.f[plane + lattice.index(x, y)]);
+      const auto [first, last] = rows(q, false, lattice.ny);
+      for (int y = first; y < last; ++y) get(in, lattice.f[plane + lattice.index(x, y)]);
     }
     for (int y = -1; y <= lattice.ny; ++y) {
       const size_t c = lattice.index(x, y);
