@@ -173,9 +173,13 @@ std::string describe_disk(const DiskEstimate& e, const std::string& folder, doub
   if (e.peak() > e.total()) out += " (" + format_bytes(e.peak()) + " at most while it runs)";
   if (free_bytes >= 0) out += "; " + format_bytes(free_bytes) + " free";
   out += "\n";
-  std::snprintf(line, sizeof line, "  fields:      %s (%lld fluid frames, zlib-compressed .vti)\n",
-                format_bytes(e.fields_bytes).c_str(), static_cast<long long>(e.field_frames));
-  out += line;
+  // A dry scene writes no fluid frames: its frames are the grains' below.
+  if (e.fields_bytes > 0) {
+    std::snprintf(line, sizeof line,
+                  "  fields:      %s (%lld fluid frames, zlib-compressed .vti)\n",
+                  format_bytes(e.fields_bytes).c_str(), static_cast<long long>(e.field_frames));
+    out += line;
+  }
   if (e.grains_bytes > 0) {
     std::snprintf(line, sizeof line, "  grains:      %s (%lld frames of .vtp and grains.csv)\n",
                   format_bytes(e.grains_bytes).c_str(), static_cast<long long>(e.field_frames));
