@@ -19,6 +19,7 @@
 
 #include "accuracy_choice.h"
 #include "bad_input.h"
+#include "curve.h"
 #include "disk_estimate.h"
 #include "endpoint_form.h"
 #include "in_process_participant.h"
@@ -47,6 +48,7 @@ constexpr const char* kUsage = R"(usage:
   orchestrator services SCENE [--set path=value]... [--accuracy 1%|3%|10%]
   orchestrator run-folder SCENE [--out DIR] [--resume DIR] [--set path=value]...
   orchestrator accuracy-overrides SCENE --accuracy 1%|3%|10% [--set path=value]...
+  orchestrator curve-keypair
   orchestrator --version
 
 check     validates a scene and prints the derived lattice, DEM and memory figures
@@ -60,6 +62,10 @@ run-folder
 accuracy-overrides
           prints the --set assignments --accuracy chooses, one a line (the launcher
           passes them to the services); the choice and why go to stderr.
+curve-keypair
+          prints a fresh CURVE key pair, public then secret key (Z85), for the
+          launcher: over tcp the services and the orchestrator authenticate each
+          other with a pair per run, given in the environment (docs/security.md).
 
 --set path=value       override any scalar field, e.g. --set fluid.resolution.mach=0.05
                        or --set outputs.probes[0].x=0.2; enum values by name. An index
@@ -182,6 +188,10 @@ CommandLine parse_command_line(int argc, char** argv) {
     }
   }
   if (cl.command.empty()) throw cosim::BadInput("no command given (see --help)");
+  if (cl.command == "curve-keypair") {
+    if (!cl.scene.empty()) throw cosim::BadInput("curve-keypair takes no scene");
+    return cl;
+  }
   if (cl.command != "check" && cl.command != "run" && cl.command != "services" &&
       cl.command != "run-folder" && cl.command != "accuracy-overrides") {
     throw cosim::BadInput("unknown command '" + cl.command +
@@ -273,6 +283,8 @@ cosim::Participants make_remote_participants(const cosim::LoadedScene& loaded,
   // The launcher's session token: every request carries it, and the services
   // serve no other peer.
   const std::string session_token = cosim::transport::take_session_token_from_environment();
+  // Over tcp, the launcher's CURVE keys: the services admit only this client.
+  const auto curve = cosim::transport::CurveClientEnvironment::take();
   auto remote = [&](const char* role, const std::string& endpoint) {
     if (endpoint.empty()) {
       throw cosim::BadInput(std::string("run: the scene needs the ") + role + " service: give --" +
@@ -282,8 +294,8 @@ cosim::Participants make_remote_participants(const cosim::LoadedScene& loaded,
     const auto deadlines = cosim::transport::request_deadlines(loaded, role);
     liveness.step_reply_deadline = deadlines.step;
     liveness.other_reply_deadline = deadlines.other;
-    return std::make_unique<cosim::transport::RemoteParticipant>(role, endpoint, liveness,
-                                                                 session_token);
+    return std::make_unique<cosim::transport::RemoteParticipant>(
+        role, endpoint, liveness, session_token, curve.for_role(role));
   };
   if (loaded.scene.has_fluid()) participants.fluid = remote("fluid", cl.fluid_endpoint);
   if (loaded.scene.has_grains()) participants.grain = remote("grain", cl.grain_endpoint);
@@ -318,6 +330,11 @@ int main(int argc, char** argv) {
     }
     if (cl.command == "version") {
       std::printf("%s\n", cosim::version_line().c_str());
+      return cosim::kExitDone;
+    }
+    if (cl.command == "curve-keypair") {
+      const auto pair = cosim::transport::make_curve_key_pair();
+      std::printf("%s %s\n", pair.public_key.c_str(), pair.secret_key.c_str());
       return cosim::kExitDone;
     }
     // --accuracy becomes --set overrides ahead of the user's own, so that

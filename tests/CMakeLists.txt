@@ -119,6 +119,7 @@ set(TEST_KINDS
     cli/cosim_launcher_signals=behaviour
     cli/cosim_lost_service=behaviour
     cli/cosim_resume=behaviour
+    cli/cosim_strangers=behaviour
     cli/lammps_ranks_long=validation
     cli/make_samples_further=behaviour
     cli/monitor_clients=behaviour

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <functional>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include <zmq.hpp>
 
 #include "bad_input.h"
+#include "curve.h"
 #include "endpoint.h"
 #include "frame.h"
 #include "request_gate.h"
@@ -47,11 +49,13 @@ zmq::socket_t bound_socket(
 // answers to a peer that does not read them (a small high-water mark).
 class HeartbeatResponder {
  public:
-  HeartbeatResponder(zmq::context_t& context, const std::string& endpoint, const std::string& role)
+  HeartbeatResponder(zmq::context_t& context, const std::string& endpoint, const std::string& role,
+                     const std::optional<CurveServerKeys>& curve)
       : socket_(bound_socket(context, zmq::socket_type::router, endpoint, role,
-                             kMaxSmallMessageBytes, [](zmq::socket_t& socket) {
+                             kMaxSmallMessageBytes, [&curve](zmq::socket_t& socket) {
                                socket.set(zmq::sockopt::sndhwm, kHeartbeatHighWaterMark);
                                socket.set(zmq::sockopt::linger, 0);
+                               if (curve) make_curve_server(socket, *curve);
                              })) {
     thread_ = std::thread([this] { respond(); });
   }
@@ -132,12 +136,18 @@ class IpcFileRemover {
 ServeEnd serve_loop(const CoreBuilder& build_core, const std::string& requests_endpoint,
                     const std::string& beats_endpoint, const ServeOptions& options) {
   zmq::context_t context(1);
-  zmq::socket_t socket = bound_socket(context, zmq::socket_type::rep, requests_endpoint,
-                                      options.role, options.max_request_bytes);
+  // Before the sockets bind, and closed after them.
+  std::optional<CurveAuthenticator> authenticator;
+  if (options.curve) authenticator.emplace(context, options.curve->client_public_key);
+  zmq::socket_t socket =
+      bound_socket(context, zmq::socket_type::rep, requests_endpoint, options.role,
+                   options.max_request_bytes, [&options](zmq::socket_t& s) {
+                     if (options.curve) make_curve_server(s, *options.curve);
+                   });
   // Long enough for the last reply (to Finish) to leave before the process
   // ends; a peer that has gone cannot hold the exit up for longer.
   socket.set(zmq::sockopt::linger, 1000);
-  HeartbeatResponder heartbeat(context, beats_endpoint, options.role);
+  HeartbeatResponder heartbeat(context, beats_endpoint, options.role, options.curve);
   // Built only now, with the heartbeat running: building a grain sample can
   // take longer than a client waits for a silent service, but not for one it
   // hears. Requests that arrive meanwhile wait in the socket.

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
+#include "curve.h"
 #include "frame.h"
 #include "liveness.h"
 #include "service_core.h"
@@ -20,6 +22,8 @@ struct ServeOptions {
   bool handle_stop_signals = true;  // SIGTERM and SIGINT stop serving
   // Non-empty: every request must carry it (RequestGate).
   std::string session_token;
+  // Set: both sockets are CURVE servers that admit only the client key.
+  std::optional<CurveServerKeys> curve;
 };
 
 enum class ServeEnd {

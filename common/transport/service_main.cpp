@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "bad_input.h"
+#include "curve.h"
 #include "endpoint.h"
 #include "request_gate.h"
 #include "serve.h"
@@ -49,9 +50,11 @@ void print_usage(const std::string& program) {
       "--allow-unstable      as the orchestrator's: the stability guard only warns\n"
       "\n"
       "Stops after the orchestrator's Finish, or on SIGTERM/SIGINT. With %s set in its\n"
-      "environment, it serves only requests that carry that session token.\n"
+      "environment, it serves only requests that carry that session token; with %s\n"
+      "and %s (Z85 keys), its sockets are CURVE servers that admit that client key only.\n"
       "Exit codes: 0 done, 2 bad input, 3 failure.\n",
-      program.c_str(), program.c_str(), kDefaultBindAddress, kSessionTokenVariable);
+      program.c_str(), program.c_str(), kDefaultBindAddress, kSessionTokenVariable,
+      kCurveSecretKeyVariable, kCurveClientKeyVariable);
 }
 
 ServiceCommandLine parse(int argc, char** argv) {
@@ -129,6 +132,7 @@ int service_main(int argc, char** argv, const std::string& role, const CoreFacto
     ServeOptions options;
     options.role = role;
     options.session_token = take_session_token_from_environment();
+    options.curve = take_curve_server_keys_from_environment();
     serve(
         [&]() -> ServiceCore& {
           core = make_core(loaded, cl.run_folder);

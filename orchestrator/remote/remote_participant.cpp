@@ -22,7 +22,8 @@ std::string seconds_text(std::chrono::milliseconds duration) {
 }  // namespace
 
 RemoteParticipant::RemoteParticipant(std::string name, const std::string& endpoint,
-                                     Liveness liveness, const std::string& session_token)
+                                     Liveness liveness, const std::string& session_token,
+                                     const std::optional<CurveClientKeys>& curve)
     : name_(std::move(name)),
       endpoint_(connect_endpoint(endpoint)),
       liveness_(liveness),
@@ -38,6 +39,10 @@ RemoteParticipant::RemoteParticipant(std::string name, const std::string& endpoi
   // larger message is disconnected before its bytes are buffered.
   requests_.set(zmq::sockopt::maxmsgsize, kMaxMessageBytes);
   heartbeats_.set(zmq::sockopt::maxmsgsize, kMaxSmallMessageBytes);
+  if (curve) {
+    make_curve_client(requests_, *curve);
+    make_curve_client(heartbeats_, *curve);
+  }
   requests_.connect(endpoint_);
   heartbeats_.connect(heartbeat_endpoint(endpoint_));
   connected_at_ = Clock::now();

@@ -11,6 +11,7 @@
 
 #include <zmq.hpp>
 
+#include "curve.h"
 #include "liveness.h"
 #include "participant.h"
 
@@ -20,9 +21,11 @@ class RemoteParticipant : public coupling::Participant {
  public:
   // `name` is the role ("fluid" or "grain"); throws BadInput for a malformed
   // endpoint. A non-empty session token goes with every request (the
-  // service refuses requests without its run's token).
+  // service refuses requests without its run's token). With `curve`, both
+  // sockets are CURVE clients of the service's key.
   RemoteParticipant(std::string name, const std::string& endpoint, Liveness liveness = {},
-                    const std::string& session_token = "");
+                    const std::string& session_token = "",
+                    const std::optional<CurveClientKeys>& curve = std::nullopt);
   // Asks a service that accepted the handshake and waits for work to finish
   // (after another one was lost, say), so that it exits cleanly; a lost one,
   // or one that refused the handshake, is left to the launcher.

@@ -4,8 +4,11 @@
 // heartbeat lives.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <unistd.h>
 
+#include <sys/socket.h>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -18,6 +21,7 @@
 
 #include "bad_input.h"
 #include "checkpoint_file.h"
+#include "curve.h"
 #include "fluid_service_core.h"
 #include "frame.h"
 #include "grain_service_core.h"
@@ -366,4 +370,150 @@ TEST(UntrustedPeers, AFloodOnTheHeartbeatEndpointKeepsMemoryBounded) {
   // The run goes on, its heartbeat heard.
   fluid.exchange(step_request(1), reply);
   EXPECT_TRUE(reply.has_step()) << reply.ShortDebugString();
+}
+
+namespace {
+
+// Opens a plain TCP connection to 127.0.0.1:port, sends `bytes` and keeps it
+// open (a peer that does not speak ZMTP, or speaks it badly).
+class RawTcpPeer {
+ public:
+  RawTcpPeer(int port, const std::string& bytes) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    address.sin_port = htons(static_cast<uint16_t>(port));
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+    if (connected_) (void)::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+  }
+  ~RawTcpPeer() { close(fd_); }
+  RawTcpPeer(const RawTcpPeer&) = delete;
+  RawTcpPeer& operator=(const RawTcpPeer&) = delete;
+  bool connected() const { return connected_; }
+
+ private:
+  int fd_;
+  bool connected_ = false;
+};
+
+}  // namespace
+
+// Over tcp a service is a CURVE server admitting only the orchestrator's
+// key: raw junk, a ZeroMQ client without keys, and one with the server's key
+// but another client key all get nothing (before CURVE, a keyless client
+// was answered, and 12 bytes of junk could make libzmq drop a reply), and
+// the run steps on to its Finish undisturbed.
+TEST(UntrustedPeers, OverTcpOnlyTheOrchestratorsCurveKeyIsAdmitted) {
+  if (!cosim::transport::curve_available()) GTEST_SKIP() << "this libzmq has no CURVE";
+  const auto server = cosim::transport::make_curve_key_pair();
+  const auto client = cosim::transport::make_curve_key_pair();
+  const auto stranger_keys = cosim::transport::make_curve_key_pair();
+  const int port = cosim::testing_support::free_port_pair();
+  const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(port);
+  CountingCore core;
+  cosim::transport::ServeOptions options;
+  options.role = "fluid";
+  options.curve = cosim::transport::CurveServerKeys{server.secret_key, client.public_key};
+  ServedInThread served(core, endpoint, options);
+  cosim::transport::RemoteParticipant fluid(
+      "fluid", endpoint, {}, "",
+      cosim::transport::CurveClientKeys{client.secret_key, client.public_key, server.public_key});
+  cosim::wire::Reply reply;
+  fluid.exchange(hello_request(), reply);
+  ASSERT_TRUE(reply.has_hello()) << reply.ShortDebugString();
+
+  constexpr int kSteps = 20;
+  std::optional<RawTcpPeer> junk;
+  std::optional<RawTcpPeer> heartbeat_junk;
+  std::optional<std::optional<cosim::wire::Reply>> keyless_reply;
+  std::optional<std::optional<cosim::wire::Reply>> wrong_key_reply;
+  std::thread keyless([&] {
+    RawClient stranger(endpoint);
+    keyless_reply = stranger.exchange(step_request(99), std::chrono::milliseconds(1500));
+  });
+  std::thread wrong_key([&] {
+    zmq::context_t context(1);
+    zmq::socket_t socket(context, zmq::socket_type::req);
+    socket.set(zmq::sockopt::linger, 0);
+    cosim::transport::make_curve_client(
+        socket, {stranger_keys.secret_key, stranger_keys.public_key, server.public_key});
+    socket.connect(endpoint);
+    zmq::message_t frame;
+    cosim::transport::encode_frame(step_request(98), frame);
+    socket.send(frame, zmq::send_flags::none);
+    zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::poll(items, 1, std::chrono::milliseconds(1500));
+    zmq::message_t message;
+    if (socket.recv(message, zmq::recv_flags::dontwait)) {
+      cosim::wire::Reply got;
+      (void)cosim::transport::decode_frame(message.data(), message.size(), got);
+      wrong_key_reply = std::optional<cosim::wire::Reply>(got);
+    } else {
+      wrong_key_reply = std::optional<cosim::wire::Reply>();
+    }
+  });
+  for (int step = 1; step <= kSteps; ++step) {
+    if (step == 3) {
+      junk.emplace(port, "\x01\x02junk-bytes");
+      heartbeat_junk.emplace(port + 1, "\xff\x00\x00\x00\x00\x00\x00\x00\x01\x7f\x03\x00");
+      EXPECT_TRUE(junk->connected());
+      EXPECT_TRUE(heartbeat_junk->connected());
+    }
+    fluid.exchange(step_request(step), reply);
+    ASSERT_TRUE(reply.has_step()) << "step " << step << ": " << reply.ShortDebugString();
+    EXPECT_EQ(reply.step().step(), step);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  keyless.join();
+  wrong_key.join();
+  ASSERT_TRUE(keyless_reply.has_value());
+  EXPECT_FALSE(keyless_reply->has_value())
+      << "a client without keys was answered: " << (*keyless_reply)->ShortDebugString();
+  ASSERT_TRUE(wrong_key_reply.has_value());
+  EXPECT_FALSE(wrong_key_reply->has_value())
+      << "a client with another key was answered: " << (*wrong_key_reply)->ShortDebugString();
+  fluid.exchange(finish_request(), reply);
+  EXPECT_TRUE(reply.has_finish()) << reply.ShortDebugString();
+  EXPECT_EQ(core.steps, kSteps) << "a stranger's step reached the core";
+}
+
+// Keys in the environment are taken once and checked: a malformed one is
+// refused naming its variable (never echoing it), one without the other too.
+TEST(UntrustedPeers, CurveKeysFromTheEnvironmentAreCheckedAndRemoved) {
+  if (!cosim::transport::curve_available()) GTEST_SKIP() << "this libzmq has no CURVE";
+  const auto pair = cosim::transport::make_curve_key_pair();
+  EXPECT_EQ(cosim::transport::curve_public_key_of(pair.secret_key), pair.public_key);
+  setenv(cosim::transport::kCurveSecretKeyVariable, pair.secret_key.c_str(), 1);
+  setenv(cosim::transport::kCurveClientKeyVariable, pair.public_key.c_str(), 1);
+  const auto keys = cosim::transport::take_curve_server_keys_from_environment();
+  ASSERT_TRUE(keys.has_value());
+  EXPECT_EQ(keys->secret_key, pair.secret_key);
+  EXPECT_EQ(getenv(cosim::transport::kCurveSecretKeyVariable), nullptr);
+  EXPECT_EQ(getenv(cosim::transport::kCurveClientKeyVariable), nullptr);
+  EXPECT_FALSE(cosim::transport::take_curve_server_keys_from_environment().has_value());
+
+  setenv(cosim::transport::kCurveSecretKeyVariable, "not-a-key", 1);
+  setenv(cosim::transport::kCurveClientKeyVariable, pair.public_key.c_str(), 1);
+  try {
+    (void)cosim::transport::take_curve_server_keys_from_environment();
+    ADD_FAILURE() << "a malformed key was taken";
+  } catch (const cosim::BadInput& e) {
+    EXPECT_NE(std::string(e.what()).find(cosim::transport::kCurveSecretKeyVariable),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("not-a-key"), std::string::npos) << e.what();
+  }
+  setenv(cosim::transport::kCurveClientKeyVariable, pair.public_key.c_str(), 1);
+  EXPECT_THROW((void)cosim::transport::take_curve_server_keys_from_environment(), cosim::BadInput);
+
+  setenv(cosim::transport::curve_server_key_variable("fluid").c_str(), pair.public_key.c_str(), 1);
+  EXPECT_THROW((void)cosim::transport::CurveClientEnvironment::take(), cosim::BadInput)
+      << "a service key without the orchestrator's secret key";
+  setenv(cosim::transport::kCurveSecretKeyVariable, pair.secret_key.c_str(), 1);
+  setenv(cosim::transport::curve_server_key_variable("fluid").c_str(), pair.public_key.c_str(), 1);
+  const auto client = cosim::transport::CurveClientEnvironment::take();
+  ASSERT_TRUE(client.for_role("fluid").has_value());
+  EXPECT_EQ(client.for_role("fluid")->server_public_key, pair.public_key);
+  EXPECT_FALSE(client.for_role("grain").has_value());
+  EXPECT_EQ(getenv("COSIM_CURVE_FLUID_KEY"), nullptr);
 }
