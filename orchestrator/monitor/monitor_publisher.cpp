@@ -1,5 +1,7 @@
 #include "monitor_publisher.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -95,19 +97,8 @@ MonitorPublisher::MonitorPublisher(const LoadedScene& loaded, PublisherOptions o
   latest_.set_has_fluid(scene.has_fluid());
   latest_.set_has_grains(scene.has_grains());
 
-  socket_ = zmq::socket_t(context_, zmq::socket_type::pub);
-  socket_.set(zmq::sockopt::sndhwm, kSendHighWaterMark);
-  socket_.set(zmq::sockopt::sndbuf, options_.socket_send_buffer_bytes);
-  socket_.set(zmq::sockopt::linger, static_cast<int>(options_.linger.count()));
-  // Subscribers only send subscriptions: a few bytes. Set before bind, where
-  // it takes effect.
-  socket_.set(zmq::sockopt::maxmsgsize, kMaxSubscriptionBytes);
-  if (!options_.curve_secret_key.empty()) {
-    socket_.set(zmq::sockopt::curve_server, true);
-    socket_.set(zmq::sockopt::curve_secretkey, options_.curve_secret_key);
-  }
   try {
-    socket_.bind(options_.endpoint);
+    socket_ = open_socket(options_.endpoint);
   } catch (const zmq::error_t& e) {
     throw BadInput("monitor: cannot publish on " + options_.endpoint + ": " + e.what());
   }
@@ -211,7 +202,81 @@ void MonitorPublisher::hand_over(const wire::MonitorFrame& frame) {
   wake_.notify_one();
 }
 
+zmq::socket_t MonitorPublisher::open_socket(const std::string& endpoint) {
+  // XPUB, not PUB: the same stream to SUB viewers, but the subscriptions
+  // come up to this thread, which counts the distinct ones (see
+  // read_subscriptions).
+  zmq::socket_t socket(context_, zmq::socket_type::xpub);
+  socket.set(zmq::sockopt::sndhwm, kSendHighWaterMark);
+  // Subscriptions waiting in a connection's queue: libzmq adds a queue's
+  // whole content to its subscription tree at once, so this bounds what one
+  // reading can add.
+  socket.set(zmq::sockopt::rcvhwm, kSubscriptionQueue);
+  socket.set(zmq::sockopt::sndbuf, options_.socket_send_buffer_bytes);
+  socket.set(zmq::sockopt::linger, static_cast<int>(options_.linger.count()));
+  // Subscribers only send subscriptions: a few bytes. Set before bind, where
+  // it takes effect.
+  socket.set(zmq::sockopt::maxmsgsize, kMaxSubscriptionBytes);
+  if (!options_.curve_secret_key.empty()) {
+    socket.set(zmq::sockopt::curve_server, true);
+    socket.set(zmq::sockopt::curve_secretkey, options_.curve_secret_key);
+  }
+  socket.bind(endpoint);
+  return socket;
+}
+
+void MonitorPublisher::read_subscriptions() {
+  // libzmq keeps every distinct subscription of a connected peer (about
+  // 1.6 kB each) and passes each new one up once; viewers send one (the
+  // empty topic). Past kMaxSubscriptions some peer is flooding: the socket
+  // is closed, which frees them all, and bound again; viewers reconnect and
+  // subscribe afresh on their own.
+  zmq::message_t message;
+  try {
+    while (socket_.recv(message, zmq::recv_flags::dontwait)) {
+      const auto* bytes = static_cast<const unsigned char*>(message.data());
+      if (message.size() == 0) continue;
+      if (bytes[0] == 1) {
+        ++subscriptions_;
+      } else if (bytes[0] == 0 && subscriptions_ > 0) {
+        --subscriptions_;
+      }
+      if (subscriptions_ > kMaxSubscriptions) {
+        reopen();
+        return;
+      }
+    }
+  } catch (const zmq::error_t&) {
+    // EINTR: the next round reads on.
+  }
+}
+
+void MonitorPublisher::reopen() {
+  ++reopenings_;
+  subscriptions_ = 0;
+  socket_.set(zmq::sockopt::linger, 0);
+  socket_.close();
+  // libzmq closes the old listener from its I/O thread, a moment later: the
+  // address is busy until then.
+  const auto give_up = std::chrono::steady_clock::now() + kRebindPatience;
+  for (;;) {
+    try {
+      socket_ = open_socket(bound_endpoint_);
+      return;
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EADDRINUSE || std::chrono::steady_clock::now() > give_up) {
+        // Taken by another program meanwhile: the run goes on unwatched.
+        std::fprintf(stderr, "monitor: stopped publishing after a subscription flood: %s: %s\n",
+                     bound_endpoint_.c_str(), e.what());
+        return;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
 void MonitorPublisher::send(const std::string& bytes) {
+  if (!socket_) return;
   // PUB never blocks: a subscriber at its high-water mark loses the frame.
   try {
     if (socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) ++frames_sent_;
@@ -227,10 +292,11 @@ void MonitorPublisher::send_loop() {
     bool closing = false;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [this] { return mailbox_ != nullptr || closing_; });
+      wake_.wait_for(lock, kSubscriptionCheck, [this] { return mailbox_ != nullptr || closing_; });
       frame = std::move(mailbox_);
       closing = closing_;
     }
+    if (socket_) read_subscriptions();
     if (frame) {
       frame->SerializeToString(&bytes);
       send(bytes);

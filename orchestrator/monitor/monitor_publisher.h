@@ -1,14 +1,15 @@
 // The monitoring publisher: a RunObserver that turns the run's progress into
 // MonitorFrame messages (proto/cosim.proto) and publishes them on a ZeroMQ
-// PUB socket for the clients in client/.
+// XPUB socket for the SUB clients in client/.
 //
 // Why it cannot slow the run: the orchestrator's thread only decides whether
 // a frame is due (a clock read) and, a few times a second, copies a small
 // down-sampled field into a one-slot mailbox, replacing any frame not yet
-// sent. A background thread serialises and sends without blocking; the PUB
+// sent. A background thread serialises and sends without blocking; the
 // socket has a small high-water mark and drops frames for a subscriber that
-// does not read. Nothing is ever received on the socket, so no client can
-// change the run through it.
+// does not read. All it receives are subscriptions, which that thread counts
+// and drops (bounding what a flood of them can make libzmq hold), so no
+// client can change the run through it.
 #pragma once
 
 #include <atomic>
@@ -34,6 +35,15 @@ inline constexpr int kSendHighWaterMark = 4;
 // Subscribers send subscriptions, a few bytes (CURVE handshakes a few
 // hundred): larger messages drop the connection.
 inline constexpr int64_t kMaxSubscriptionBytes = 4096;
+// Distinct subscriptions held before the socket is closed and bound afresh
+// (a viewer sends one); the queue of subscriptions per connection (one: each
+// reading of the socket takes a queue's whole content into libzmq's tree,
+// and a queue of 64 let a flood put tens of MB there before it was seen);
+// how often the sender thread reads them.
+inline constexpr int64_t kMaxSubscriptions = 256;
+inline constexpr int kSubscriptionQueue = 1;
+inline constexpr std::chrono::milliseconds kSubscriptionCheck{20};
+inline constexpr std::chrono::milliseconds kRebindPatience{2000};
 // The final frame is sent this many more times, this far apart (see send_loop).
 inline constexpr int kFinalFrameRepeats = 3;
 inline constexpr std::chrono::milliseconds kFinalFrameRepeatInterval{100};
@@ -92,11 +102,16 @@ class MonitorPublisher final : public RunObserver {
   const std::string& endpoint() const { return bound_endpoint_; }
   uint64_t frames_built() const { return frames_built_; }
   uint64_t frames_sent() const { return frames_sent_.load(); }
+  // Times a subscription flood made the publisher close and bind again.
+  uint64_t reopenings() const { return reopenings_.load(); }
 
  private:
   void hand_over(const wire::MonitorFrame& frame);
   void send_loop();
   void send(const std::string& bytes);
+  zmq::socket_t open_socket(const std::string& endpoint);
+  void read_subscriptions();
+  void reopen();
 
   PublisherOptions options_;
   std::chrono::steady_clock::duration period_;
@@ -117,6 +132,8 @@ class MonitorPublisher final : public RunObserver {
   std::unique_ptr<wire::MonitorFrame> mailbox_;  // guarded by mutex_
   bool closing_ = false;                         // guarded by mutex_
   std::atomic<uint64_t> frames_sent_{0};
+  int64_t subscriptions_ = 0;  // distinct ones held by the socket; the sender thread's
+  std::atomic<uint64_t> reopenings_{0};
   std::thread sender_;
 };
 

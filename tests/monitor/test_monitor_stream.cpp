@@ -22,6 +22,7 @@
 #include "monitor_publisher.h"
 #include "monitor_test_support.h"
 #include "scene_loader.h"
+#include "subscription_flood.h"
 
 using namespace cosim::monitor_test;
 
@@ -258,4 +259,63 @@ TEST(MonitorEndpoint, KeyFilesMustHoldAZ85SecretKey) {
   EXPECT_EQ(cosim::monitor::read_curve_secret_key(good.string()), std::string(secret_key));
   EXPECT_THROW(cosim::monitor::read_curve_secret_key(bad.string()), cosim::BadInput);
   EXPECT_THROW(cosim::monitor::read_curve_secret_key("/nonexistent/monitor.key"), cosim::BadInput);
+}
+
+// A flood of distinct subscriptions (60,000 random 40-byte topics) grew the
+// PUB socket's subscription tree by about 100 MB, never freed while the
+// flooder stayed connected. The publisher keeps memory bounded, and a viewer
+// that subscribed before the flood gets frames again after it.
+TEST(MonitorStream, ASubscriptionFloodKeepsMemoryBoundedAndViewersServed) {
+  const auto loaded = dam_break(20, 1.0);
+  PublisherOptions options;
+  const int port = cosim::testing_support::free_port_pair();
+  options.endpoint = "tcp://127.0.0.1:" + std::to_string(port);
+  options.frame_rate_hz = 20;
+  MonitorPublisher publisher(loaded, options);
+  std::atomic<bool> stop{false};
+  // Frames by hand, 20 a second, as a run would hand them over.
+  std::thread frames;
+  struct Joiner {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    ~Joiner() {
+      stop.store(true);
+      if (thread.joinable()) thread.join();
+    }
+  } joiner{stop, frames};
+  frames = std::thread([&] {
+    for (int64_t step = 1; !stop.load(); ++step) {
+      cosim::StepObservation observation;
+      observation.step = step;
+      observation.total_steps = 1000000000;
+      if (publisher.monitor_field_stride(step) != 0) publisher.observe(observation);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  zmq::context_t context(1);
+  auto viewer = subscriber(context, publisher.endpoint());
+  viewer.set(zmq::sockopt::rcvtimeo, 5000);
+  zmq::message_t message;
+  ASSERT_TRUE(viewer.recv(message)) << "no frame before the flood";
+  const int64_t before = cosim::testing_support::resident_bytes();
+  int64_t sent = 0;
+  for (int flood = 0; flood < 2; ++flood) {
+    sent += cosim::testing_support::flood_subscriptions(port, 60000, 40,
+                                                        std::chrono::milliseconds(1500));
+  }
+  const int64_t grown = cosim::testing_support::resident_bytes() - before;
+  std::printf(
+      "resident memory grew by %.1f MB under two floods (%lld subscriptions sent, the socket "
+      "bound afresh %llu times)\n",
+      static_cast<double>(grown) / 1e6, static_cast<long long>(sent),
+      static_cast<unsigned long long>(publisher.reopenings()));
+  // Frames queued before and during the flood are drained; a fresh one must come.
+  const uint64_t sent_before = publisher.frames_sent();
+  bool fresh = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!fresh && std::chrono::steady_clock::now() < deadline) {
+    fresh = viewer.recv(message).has_value() && publisher.frames_sent() > sent_before;
+  }
+  EXPECT_LT(grown, int64_t{20} << 20);
+  EXPECT_TRUE(fresh) << "the viewer got no frame after the flood";
 }
