@@ -4,11 +4,13 @@
 // its height follows from the compaction. h0 (the paper's water depth) is one
 // value for all five, stated below and in docs/grains.md; the tool prints the
 // resulting hc/h0 against the paper's.
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -139,27 +141,52 @@ int main(int argc, char** argv) {
   double target_aspect = 0, target_height = 0;
   for (int k = 1; k < argc; ++k) {
     const std::string arg = argv[k];
+    // Every refusal names the option and exits 2.
+    auto refuse = [](const char* option, const char* expected) {
+      std::fprintf(stderr, "grain_make_samples: %s needs %s\n", option, expected);
+      std::exit(2);
+    };
+    auto text = [&](const char* option) -> std::string {
+      if (k + 1 >= argc || argv[k + 1][0] == '\0') refuse(option, "a value");
+      return argv[++k];
+    };
     auto number = [&](const char* option) {
+      const std::string value = text(option);
       char* end = nullptr;
-      const double v = k + 1 < argc ? std::strtod(argv[k + 1], &end) : 0;
-      if (k + 1 >= argc || *end != '\0' || !(v > 0)) {
-        std::fprintf(stderr, "grain_make_samples: %s needs a positive number\n", option);
-        std::exit(2);
+      const double v = std::strtod(value.c_str(), &end);
+      if (*end != '\0' || !std::isfinite(v) || !(v > 0)) {
+        refuse(option, "a positive finite number");
       }
-      ++k;
+      return v;
+    };
+    // A whole number from 1 to `most`: a count or a seed, never rounded.
+    auto whole = [&](const char* option, unsigned long long most) {
+      const std::string value = text(option);
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long v = std::strtoull(value.c_str(), &end, 10);
+      if (value[0] == '-' || *end != '\0' || errno != 0 || v < 1 || v > most) {
+        refuse(option, ("a whole number from 1 to " + std::to_string(most)).c_str());
+      }
       return v;
     };
     if (arg == "--help" || arg == "-h") {
       print_help();
       return 0;
-    } else if (arg == "--out-dir" && k + 1 < argc) {
-      out_dir = argv[++k];
-    } else if (arg == "--only" && k + 1 < argc) {
-      only = argv[++k];
-    } else if (arg == "--name" && k + 1 < argc) {
-      custom_name = argv[++k];
+    } else if (arg == "--out-dir") {
+      out_dir = text("--out-dir");
+    } else if (arg == "--only") {
+      only = text("--only");
+    } else if (arg == "--name") {
+      custom_name = text("--name");
+      // It becomes a file name in the output folder.
+      const bool plain =
+          custom_name[0] != '.' && custom_name.find_first_not_of(
+                                       "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                       "0123456789._+-") == std::string::npos;
+      if (!plain) refuse("--name", "a plain name (letters, digits, . _ + -, not leading .)");
     } else if (arg == "--count") {
-      custom.count = static_cast<int>(number("--count"));
+      custom.count = static_cast<int>(whole("--count", 10000000));
     } else if (arg == "--width") {
       custom.width = number("--width");
     } else if (arg == "--beta-a") {
@@ -171,7 +198,7 @@ int main(int argc, char** argv) {
     } else if (arg == "--d-max") {
       custom.distribution.d_max = number("--d-max");
     } else if (arg == "--seed") {
-      custom.seed = static_cast<uint64_t>(number("--seed"));
+      custom.seed = whole("--seed", std::numeric_limits<uint64_t>::max());
     } else if (arg == "--aspect") {
       target_aspect = number("--aspect");
     } else if (arg == "--height") {

@@ -6,6 +6,8 @@
 //                           [--seeds K] [--mu-r a,b,c,...]
 // Prints a CSV: engine,model,mu_r,seed,grains,angle_deg,fit_rms_m,fit_bins,
 // peak_height_m,half_base_m,max_speed_m_s,lost.
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -14,6 +16,38 @@
 #include <vector>
 
 #include "repose.h"
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& option, const std::string& value,
+                         const char* expected) {
+  std::fprintf(stderr, "grain_repose_sweep: %s: '%s' is not %s\n", option.c_str(), value.c_str(),
+               expected);
+  std::exit(2);
+}
+
+// A whole number from 1 to `most`, all of the text.
+int whole_number(const std::string& option, const std::string& text, long most) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || v < 1 || v > most) {
+    refuse(option, text, ("a whole number from 1 to " + std::to_string(most)).c_str());
+  }
+  return static_cast<int>(v);
+}
+
+// A finite number >= 0, all of the text.
+double coefficient(const std::string& option, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0) {
+    refuse(option, text, "a finite number >= 0");
+  }
+  return v;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cosim::grain;
@@ -29,6 +63,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "grain_repose_sweep: %s needs a value\n", arg.c_str());
         std::exit(2);
       }
+      if (argv[i + 1][0] == '\0') refuse(arg, "", "a value (it is empty)");
       return argv[++i];
     };
     if (arg == "--help" || arg == "-h") {
@@ -40,10 +75,13 @@ int main(int argc, char** argv) {
       return 0;
     } else if (arg == "--engine") {
       settings.engine = value();
+      if (settings.engine != "dem" && settings.engine != "box2d") {
+        refuse(arg, settings.engine, "dem or box2d");
+      }
     } else if (arg == "--grains") {
-      settings.grains = std::atoi(value().c_str());
+      settings.grains = whole_number(arg, value(), 1000000);
     } else if (arg == "--seeds") {
-      seeds = std::atoi(value().c_str());
+      seeds = whole_number(arg, value(), 10000);
     } else if (arg == "--model") {
       model = value();
       if (model != "constant" && model != "epsd") {
@@ -54,7 +92,8 @@ int main(int argc, char** argv) {
       mu_r.clear();
       std::stringstream list(value());
       std::string item;
-      while (std::getline(list, item, ',')) mu_r.push_back(std::atof(item.c_str()));
+      while (std::getline(list, item, ',')) mu_r.push_back(coefficient(arg, item));
+      if (mu_r.empty()) refuse(arg, "", "a list of numbers");
     } else {
       std::fprintf(stderr, "grain_repose_sweep: unknown argument %s (see --help)\n", arg.c_str());
       return 2;

@@ -92,5 +92,22 @@ refused web_bind_empty "--bind: the value is empty" "$build/client/cosim_web" --
 refused fuzz_runs_empty "--runs needs a value" "$root/scripts/fuzz" --runs ""
 refused fuzz_runs_not_a_number "--runs: '1e6' is not a whole number" "$root/scripts/fuzz" --runs 1e6
 
+# The grain tools: counts and seeds are whole numbers (a --count of 1e300
+# was cast to int, 2.5 rounded down), numbers finite, names plain.
+samples="$build/grain_service/grain_make_samples"
+refused samples_count_fraction "--count needs a whole number" "$samples" --name x --count 2.5
+refused samples_count_huge "--count needs a whole number" "$samples" --name x --count 1e300
+refused samples_width_inf "--width needs a positive finite number" "$samples" --name x --width inf
+refused samples_seed_negative "--seed needs a whole number" "$samples" --name x --seed -3
+refused samples_name_path "--name needs a plain name" "$samples" --name ../x --count 10
+refused samples_out_dir_empty "--out-dir needs a value" "$samples" --out-dir ""
+refused samples_out_dir_missing "--out-dir needs a value" "$samples" --out-dir
+sweep="$build/grain_service/grain_repose_sweep"
+refused sweep_grains_junk "--grains: '12x' is not a whole number" "$sweep" --grains 12x
+refused sweep_grains_zero "--grains: '0' is not a whole number" "$sweep" --grains 0
+refused sweep_seeds_empty "--seeds: '' is not a value" "$sweep" --seeds ""
+refused sweep_mu_r_nan "--mu-r: 'nan' is not a finite number" "$sweep" --mu-r 0.1,nan
+refused sweep_engine "--engine: 'lamps' is not dem or box2d" "$sweep" --engine lamps
+
 echo "$((cases - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]
