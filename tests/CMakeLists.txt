@@ -254,3 +254,26 @@ endif()
 if(TEST cli_paraview_state)
   set_tests_properties(cli_paraview_state PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# A short run of each libFuzzer harness (tests/fuzz) in the default test run.
+# The harnesses need clang and their own build (COSIM_FUZZ=ON, sanitizers):
+# a fixture configures and builds it inside this build folder, then each
+# harness runs a few thousand inputs. Without clang++-14 they are skipped
+# with a message saying what to install; scripts/fuzz does the long runs.
+set(COSIM_FUZZ_CTEST_RUNS 4000 CACHE STRING "Inputs per harness in the default test run")
+set(COSIM_FUZZ_CTEST_SECONDS 25 CACHE STRING "Time limit per harness in the default test run")
+set(FUZZ_BUILD_DIR ${PROJECT_BINARY_DIR}/fuzz)
+add_test(NAME fuzz_build COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --build-only --fuzz-build
+                                 ${FUZZ_BUILD_DIR})
+set_tests_properties(fuzz_build PROPERTIES LABELS "fuzz;behaviour" TIMEOUT 3000
+                                           FIXTURES_SETUP fuzz_harnesses SKIP_RETURN_CODE 77)
+foreach(harness frame_decoder grain_file scene fluid_service grain_service)
+  add_test(NAME fuzz_short_${harness}
+           COMMAND bash -c "command -v clang++-14 >/dev/null || { echo 'fuzz: skipped: \
+clang++-14 is not installed (scripts/bootstrap installs it)'; exit 77; }; exec \"$0\" \"$@\""
+                   ${PROJECT_SOURCE_DIR}/scripts/fuzz --build ${FUZZ_BUILD_DIR} --runs
+                   ${COSIM_FUZZ_CTEST_RUNS} --seconds ${COSIM_FUZZ_CTEST_SECONDS} ${harness})
+  set_tests_properties(fuzz_short_${harness} PROPERTIES LABELS "fuzz;behaviour" TIMEOUT 300
+                                                        FIXTURES_REQUIRED fuzz_harnesses
+                                                        SKIP_RETURN_CODE 77)
+endforeach()

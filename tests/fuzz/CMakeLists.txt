@@ -5,8 +5,8 @@ set(FUZZ_HARNESSES frame_decoder grain_file scene fluid_service grain_service)
 set(FUZZ_LINK_frame_decoder cosim_transport)
 set(FUZZ_LINK_grain_file cosim_common)
 set(FUZZ_LINK_scene cosim_common)
-set(FUZZ_LINK_fluid_service cosim_fluid_service)
-set(FUZZ_LINK_grain_service cosim_grain_service)
+set(FUZZ_LINK_fluid_service cosim_fluid_service cosim_transport)
+set(FUZZ_LINK_grain_service cosim_grain_service cosim_transport)
 
 # Inputs of the short run in ctest: enough to pass every seed and mutate a
 # while, small enough for the default test run.

@@ -58,5 +58,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       [&](const std::string& folder) {
         return std::make_unique<cosim::FluidServiceCore>(loaded, folder);
       },
-      hello, data, size);
+      "fluid", hello, data, size);
 }

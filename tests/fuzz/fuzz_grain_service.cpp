@@ -48,5 +48,5 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       [&](const std::string& folder) {
         return std::make_unique<cosim::GrainServiceCore>(loaded, folder);
       },
-      hello, data, size);
+      "grain", hello, data, size);
 }

@@ -1,8 +1,10 @@
-// The request handlers of a service core on raw request bytes, in process:
-// each input is a fresh core that has answered a good Hello, then up to 16
-// requests as they would arrive off the wire. What a request could do to
-// the machine rather than to the core (output labels) is pinned first;
-// everything else reaches the handler as sent.
+// The request handlers of a service core on raw request bytes, in process,
+// through the RequestGate the serve loop puts in front of the core (the path
+// real bytes take): each input is a fresh core whose gate has passed a good
+// Hello, then up to 16 messages as they would arrive off the wire. A message
+// that parses as a Request has what it could do to the machine rather than
+// to the core (output labels) pinned, and goes framed; one that does not
+// goes to the gate as it is, to be refused.
 #pragma once
 
 #include <cstddef>
@@ -16,7 +18,9 @@
 
 #include "cosim.pb.h"
 #include "fuzz_support.h"
+#include "frame.h"
 #include "handshake.h"
+#include "request_gate.h"
 #include "scene_loader.h"
 #include "service_core.h"
 
@@ -44,22 +48,34 @@ inline wire::Request hello_for(const LoadedScene& loaded, const std::string& eng
 
 using CoreMaker = std::function<std::unique_ptr<ServiceCore>(const std::string& folder)>;
 
-inline int run_requests(const CoreMaker& make_core, const wire::Request& hello, const uint8_t* data,
-                        size_t size) {
+inline int run_requests(const CoreMaker& make_core, const std::string& role,
+                        const wire::Request& hello, const uint8_t* data, size_t size) {
   const std::string folder = (scratch_folder() / "run").string();
   std::unique_ptr<ServiceCore> core = make_core(folder);
+  transport::RequestGate gate(*core, role, "");
+  zmq::message_t frame;
+  zmq::message_t reply_frame;
+  transport::encode_frame(hello, frame);
+  (void)gate.answer(frame.data(), frame.size(), reply_frame);
   wire::Reply reply;
-  core->handle(hello, reply);
-  if (!reply.has_hello()) {
+  if (!transport::decode_frame(reply_frame.data(), reply_frame.size(), reply).empty() ||
+      !reply.has_hello()) {
     std::fprintf(stderr, "fuzz: the harness's own Hello was refused: %s\n",
                  reply.error().message().c_str());
     std::abort();
   }
   wire::Request request;
   for (const auto bytes : split_messages(data, size, kRequestsPerInput)) {
-    if (!request.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) continue;
-    pin_labels(request);
-    core->handle(request, reply);
+    bool finished = false;
+    if (request.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+      pin_labels(request);
+      transport::encode_frame(request, frame);
+      finished = gate.answer(frame.data(), frame.size(), reply_frame);
+    } else {
+      finished = gate.answer(bytes.data(), bytes.size(), reply_frame);
+    }
+    // The serve loop ends after answering a Finish.
+    if (finished) break;
   }
   return 0;
 }
