@@ -50,6 +50,8 @@ void FluidServiceCore::handle(const wire::Request& request, wire::Reply& reply) 
         step(request.step(), *reply.mutable_step());
         return;
       case wire::Request::kFinish: {
+        // The facts of a failed model describe no run (as the grain core).
+        if (failed_) throw RunFailure("the fluid model failed earlier: nothing to finish");
         auto* finish = reply.mutable_finish();
         for (const auto& [key, value] : model_->summary_facts()) {
           auto* fact = finish->add_facts();

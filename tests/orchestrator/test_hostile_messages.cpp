@@ -89,7 +89,8 @@ TEST(HostileMessages, ANonFiniteGrainStateIsRefusedByTheFluidServiceNamingTheGra
 // Finite but absurd numbers, found by tests/fuzz: a grain state far from the
 // tank once reached an undefined int conversion in the fluid's grain
 // mapping, and a huge load carried a grain through the walls to -1.7e36 m,
-// where the deposit analysis indexed its bins by it.
+// where the deposit analysis indexed its bins by it. The failed core then
+// refuses a Finish (it once answered it with the failed model's facts).
 TEST(HostileMessages, AGrainStateADomainAwayIsRefusedByTheFluidServiceNamingTheGrain) {
   const auto loaded =
       cosim::load_scene(kScenes + "settling/settling_grain.pbtxt",
@@ -113,6 +114,13 @@ TEST(HostileMessages, AGrainStateADomainAwayIsRefusedByTheFluidServiceNamingTheG
     const std::string message = reply.error().message();
     EXPECT_NE(message.find("grain 7"), std::string::npos) << message;
     EXPECT_NE(message.find("a domain away from the tank"), std::string::npos) << message;
+    // A failed model has nothing to finish: no facts of a broken state.
+    cosim::wire::Request finish;
+    finish.mutable_finish()->set_step(0);
+    const auto finished = send(core, finish);
+    ASSERT_TRUE(finished.has_error()) << finished.ShortDebugString();
+    EXPECT_NE(finished.error().message().find("failed earlier"), std::string::npos)
+        << finished.error().message();
   }
 }
 
