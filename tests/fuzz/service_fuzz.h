@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "cosim.pb.h"
-#include "fuzz_support.h"
 #include "frame.h"
+#include "fuzz_support.h"
 #include "handshake.h"
 #include "request_gate.h"
 #include "scene_loader.h"
