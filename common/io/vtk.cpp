@@ -487,11 +487,15 @@ PvdSeries::PvdSeries(std::string pvd_path) : pvd_path_(std::move(pvd_path)) {}
 
 bool PvdSeries::add(double time, const std::string& dataset_path, std::string* error) {
   namespace fs = std::filesystem;
+  // ParaView resolves a DataSet's file against the .pvd's own folder, so the
+  // entry is the dataset's path from there, whether the two paths were given
+  // absolute or relative to the working folder.
   std::string file = dataset_path;
-  const fs::path dataset(dataset_path);
-  if (dataset.is_absolute()) {
-    std::error_code ignored;
-    const fs::path folder = fs::absolute(fs::path(pvd_path_), ignored).parent_path();
+  std::error_code failed;
+  const fs::path dataset = fs::absolute(fs::path(dataset_path), failed).lexically_normal();
+  const fs::path folder =
+      fs::absolute(fs::path(pvd_path_), failed).lexically_normal().parent_path();
+  if (!failed) {
     const fs::path relative = dataset.lexically_relative(folder);
     if (!relative.empty()) file = relative.generic_string();
   }

@@ -563,8 +563,10 @@ TEST(Pvd, SeriesIsRewrittenReadablyAfterEveryFrame) {
   PvdSeries series((folder / "fields.pvd").string());
   for (int k = 0; k < 3; ++k) {
     const std::string name = "fields_" + std::to_string(k) + ".vti";
-    // The first frame by a relative name, the others by absolute paths.
-    const std::string dataset = k == 0 ? name : (folder / name).string();
+    // The first frame by its path from the working folder, the others by
+    // absolute paths.
+    const std::string dataset =
+        k == 0 ? fs::relative(folder / name).string() : (folder / name).string();
     std::string error;
     ASSERT_TRUE(series.add(0.125 * k, dataset, &error)) << error;
     // After each frame the file on disk is a complete series of k + 1 frames.
@@ -579,6 +581,26 @@ TEST(Pvd, SeriesIsRewrittenReadablyAfterEveryFrame) {
     }
     EXPECT_EQ(files_in(folder), 1u);  // no temporary left beside it
   }
+  fs::remove_all(folder);
+}
+
+TEST(Pvd, EntriesAreRelativeToThePvdFolderWhenBothPathsAreRelative) {
+  // A run folder given relative to the working folder (the default
+  // runs/<scene>/): ParaView reads each entry from the .pvd's folder.
+  const fs::path folder = fresh_folder("pvd_relative");
+  const fs::path before = fs::current_path();
+  fs::current_path(folder);
+  fs::create_directories("runs/tank/fields");
+  PvdSeries series("runs/tank/fluid.pvd");
+  std::string error;
+  const bool added = series.add(0.5, "runs/tank/fields/fluid_00000010.vti", &error);
+  fs::current_path(before);
+  ASSERT_TRUE(added) << error;
+  XmlReader reader(read_all(folder / "runs/tank/fluid.pvd"));
+  const auto root = reader.parse();
+  const auto datasets = root->child("Collection").all("DataSet");
+  ASSERT_EQ(datasets.size(), 1u);
+  EXPECT_EQ(datasets[0]->attribute("file"), "fields/fluid_00000010.vti");
   fs::remove_all(folder);
 }
 
