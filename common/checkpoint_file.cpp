@@ -202,8 +202,12 @@ std::unique_ptr<io::PvdSeries> restore_series(const std::string& pvd_path,
   // PvdSeries rewrites its file on every add: a few hundred frames at most.
   auto series = std::make_unique<io::PvdSeries>(pvd_path);
   std::string error;
+  // Saved entries are paths from the .pvd's folder; add() takes a frame's
+  // path as written.
+  const std::filesystem::path folder = std::filesystem::path(pvd_path).parent_path();
   for (const auto& entry : state.series()) {
-    if (!series->add(entry.time(), entry.file(), &error)) throw RunFailure(error);
+    if (!series->add(entry.time(), (folder / entry.file()).string(), &error))
+      throw RunFailure(error);
   }
   return series;
 }
