@@ -181,7 +181,7 @@ std::string file_header(const char* type, VtkEncoding encoding) {
   out += "\" version=\"1.0\" byte_order=\"";
   out += byte_order();
   out += "\" header_type=\"UInt64\"";
-  if (encoding == VtkEncoding::kZlibAppended) out += " compressor=\"vtkZLibDataCompressor\"";
+  if (encoding == VtkEncoding::kZlibBinary) out += " compressor=\"vtkZLibDataCompressor\"";
   out += ">\n";
   return out;
 }
@@ -261,8 +261,8 @@ std::string joined_strings(const std::vector<std::string>& strings) {
   return bytes;
 }
 
-// Emits DataArray elements, inline (ASCII) or as blocks of the appended
-// section, which finish() closes the file with.
+// Emits DataArray elements, their values inline: as text (ASCII) or as
+// base64 binary.
 class DataArrayWriter {
  public:
   explicit DataArrayWriter(VtkEncoding encoding) : encoding_(encoding) {}
@@ -282,18 +282,23 @@ class DataArrayWriter {
     out += " NumberOfComponents=\"" + std::to_string(array.components) + '"';
     if (field) out += " NumberOfTuples=\"" + std::to_string(array.tuples()) + '"';
     if (encoding_ != VtkEncoding::kAscii) {
-      out += " format=\"appended\" offset=\"" + std::to_string(appended_.size()) + "\"/>\n";
+      out += " format=\"binary\">\n";
+      out += indent;
+      out += "  ";
       if (array.is_string()) {
         const std::string bytes = joined_strings(array.strings);
-        append_block(bytes.data(), bytes.size());
+        append_block(out, bytes.data(), bytes.size());
       } else {
         std::visit(
-            [this](const auto& v) {
-              append_block(reinterpret_cast<const char*>(v.data()),
+            [&](const auto& v) {
+              append_block(out, reinterpret_cast<const char*>(v.data()),
                            v.size() * sizeof(typename std::decay_t<decltype(v)>::value_type));
             },
             array.values);
       }
+      out += '\n';
+      out += indent;
+      out += "</DataArray>\n";
     } else {
       out += " format=\"ascii\">\n";
       if (array.is_string()) {
@@ -310,26 +315,19 @@ class DataArrayWriter {
     }
   }
 
-  void finish(std::string& out) const {
-    if (encoding_ != VtkEncoding::kAscii && !appended_.empty()) {
-      out += "  <AppendedData encoding=\"base64\">\n   _";
-      out += appended_;
-      out += "\n  </AppendedData>\n";
-    }
-    out += "</VTKFile>\n";
-  }
+  static void finish(std::string& out) { out += "</VTKFile>\n"; }
 
  private:
-  void append_block(const char* data, size_t bytes) {
-    if (encoding_ == VtkEncoding::kZlibAppended) {
-      append_compressed(appended_, data, bytes);
+  void append_block(std::string& out, const char* data, size_t bytes) const {
+    if (encoding_ == VtkEncoding::kZlibBinary) {
+      append_compressed(out, data, bytes);
       return;
     }
     // Uncompressed: the byte count and the values in one base64 run.
     std::string block;
     append_uint64(block, bytes);
     if (bytes) block.append(data, bytes);
-    append_base64(appended_, block);
+    append_base64(out, block);
   }
 
   template <typename T>
@@ -352,7 +350,6 @@ class DataArrayWriter {
   }
 
   VtkEncoding encoding_;
-  std::string appended_;
 };
 
 std::string triple(const std::array<double, 3>& v) {

@@ -2,21 +2,21 @@
 // point sets such as discs, and a PVD collection (.pvd) of time frames.
 //
 // Encodings:
-//  - kZlibAppended (default): as ParaView itself writes (vtkZLibDataCompressor,
-//    header_type UInt64): every array is a block of one <AppendedData
-//    encoding="base64"> section; a block is the header [number of blocks,
+//  - kZlibBinary (default): as ParaView writes with its data mode "Binary"
+//    (vtkZLibDataCompressor, header_type UInt64): every DataArray holds its
+//    values inline (format="binary") as the header [number of blocks,
 //    uncompressed block size (32 KiB), uncompressed size of the last partial
 //    block or 0, compressed size of each block], all UInt64, then the zlib
 //    streams of each 32 KiB piece of the values; the header and the streams
-//    are base64-encoded each on its own. Each DataArray's offset is its
-//    block's position (in base64 characters) after the '_' marker.
-//  - kUncompressedAppended: the same section uncompressed: each block is a
-//    UInt64 byte count followed by the values in the machine's byte order
-//    (byte_order), base64-encoded together.
-//    Base64 keeps both appended forms pure XML. Raw binary appended data is
-//    not: the expat of current Debian 12 (2.5.0-1+deb12u2, with reparse
-//    deferral) makes VTK 9.2's readers, ParaView 5.11's among them, refuse
-//    it ("not well-formed (invalid token)"). Base64 costs a third more bytes.
+//    are base64-encoded each on its own.
+//  - kUncompressedBinary: the same uncompressed: a UInt64 byte count then the
+//    values in the machine's byte order (byte_order), base64-encoded
+//    together.
+//    Both are well-formed XML. No <AppendedData> section: the expat of a
+//    current Debian 12 (2.5.0-1+deb12u2, with reparse deferral) makes VTK
+//    9.2's readers, Debian's ParaView 5.11 among them, refuse appended data,
+//    raw or base64 ("not well-formed (invalid token)"), while they read
+//    inline binary. Base64 costs a third more bytes than raw appended data.
 //  - kAscii: values inline as text with round-trip precision; larger, for
 //    debugging and for tools that parse the XML.
 //
@@ -35,7 +35,7 @@
 
 namespace cosim::io {
 
-enum class VtkEncoding { kZlibAppended, kUncompressedAppended, kAscii };
+enum class VtkEncoding { kZlibBinary, kUncompressedBinary, kAscii };
 
 // A named array of tuples, stored interleaved (x0 y0 z0 x1 y1 z1 ...).
 struct VtkArray {
@@ -131,8 +131,8 @@ class VtkImageData {
   const VtkFieldData& field_data() const { return field_data_; }
   std::array<int, 3> cells() const { return cells_; }
 
-  std::string to_string(VtkEncoding encoding = VtkEncoding::kZlibAppended) const;
-  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kZlibAppended,
+  std::string to_string(VtkEncoding encoding = VtkEncoding::kZlibBinary) const;
+  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kZlibBinary,
              std::string* error = nullptr) const;
 
  private:
@@ -158,8 +158,8 @@ class VtkPolyData {
   const VtkFieldData& field_data() const { return field_data_; }
   size_t points() const { return point_data_.tuples(); }
 
-  std::string to_string(VtkEncoding encoding = VtkEncoding::kZlibAppended) const;
-  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kZlibAppended,
+  std::string to_string(VtkEncoding encoding = VtkEncoding::kZlibBinary) const;
+  bool write(const std::string& path, VtkEncoding encoding = VtkEncoding::kZlibBinary,
              std::string* error = nullptr) const;
 
  private:

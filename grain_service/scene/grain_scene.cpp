@@ -310,7 +310,7 @@ bool write_grain_vtp(const std::string& path, const BodyStates& states,
   io::add_frame_stamp(data.field_data(), stamp,
                       {"radius=m", "velocity=m/s", "angular_velocity=rad/s", "angle=rad",
                        "contact_force=N/m", "id=1"});
-  return data.write(path, io::VtkEncoding::kZlibAppended, error);
+  return data.write(path, io::VtkEncoding::kZlibBinary, error);
 }
 
 namespace {

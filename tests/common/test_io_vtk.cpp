@@ -1,10 +1,10 @@
 // VTK XML writers: the files parse as XML (a small strict reader below) with
 // the element structure ParaView expects (VTK file format documentation,
 // "VTK XML Formats"), and every array reads back with the right size and the
-// exact values, in the ASCII, uncompressed appended and zlib-compressed
-// appended encodings (the appended section base64 text, decoded here, and
-// the compressed blocks with zlib's uncompress, as the format documentation
-// lays them out). The whole file, appended section included, must be XML.
+// exact values, in the ASCII, uncompressed binary and zlib-compressed binary
+// encodings (each DataArray's base64 text decoded here, and the compressed
+// blocks with zlib's uncompress, as the format documentation lays them out).
+// The whole file must be XML, without an appended section.
 #include <unistd.h>
 
 #include <cmath>
@@ -32,8 +32,8 @@ using cosim::io::VtkPolyData;
 namespace {
 
 // ---- a minimal strict XML reader: elements, attributes, text; throws on any
-// malformation. The start of an <AppendedData> section's data (after its
-// '_' marker) is recorded; the section is parsed as text like any other.
+// malformation. An <AppendedData> section is refused: the writers put every
+// value inline.
 struct Element {
   std::string name;
   std::map<std::string, std::string> attributes;
@@ -75,7 +75,6 @@ class XmlReader {
     if (i_ != s_.size()) fail("content after the root element");
     return root;
   }
-  size_t appended_start() const { return appended_start_; }
   const std::string& text() const { return s_; }
 
  private:
@@ -141,11 +140,7 @@ class XmlReader {
       if (!e->attributes.emplace(key, unescape(value)).second) fail("duplicate attribute");
       i_ = end + 1;
     }
-    if (e->name == "AppendedData") {
-      const size_t marker = s_.find('_', i_);
-      if (marker == std::string::npos) fail("no _ in AppendedData");
-      appended_start_ = marker + 1;
-    }
+    if (e->name == "AppendedData") fail("an AppendedData section");
     for (;;) {
       const size_t start = i_;
       while (i_ < s_.size() && s_[i_] != '<') ++i_;
@@ -165,7 +160,6 @@ class XmlReader {
 
   std::string s_;
   size_t i_ = 0;
-  size_t appended_start_ = std::string::npos;
 };
 
 std::string read_all(const fs::path& path) {
@@ -233,31 +227,33 @@ uint64_t uint64_at(const std::string& bytes, size_t at) {
   return v;
 }
 
-// The bytes of the appended block at offset (in base64 characters after the
-// '_'), decompressed if the file names the zlib compressor.
-std::string appended_bytes(const XmlReader& reader, size_t offset) {
-  const std::string& text = reader.text();
-  const size_t start = reader.appended_start() + offset;
-  EXPECT_NE(text.find("<AppendedData encoding=\"base64\">"), std::string::npos);
+// The bytes of a binary DataArray (its base64 text, blanks around it
+// ignored), decompressed if the file names the zlib compressor.
+std::string binary_bytes(const Element& array, const XmlReader& reader) {
+  const size_t first = array.text.find_first_not_of(" \n");
+  const size_t last = array.text.find_last_not_of(" \n");
+  const std::string text =
+      first == std::string::npos ? std::string() : array.text.substr(first, last - first + 1);
   const bool compressed =
-      text.substr(0, reader.appended_start()).find("compressor=\"vtkZLibDataCompressor\"") !=
-      std::string::npos;
+      reader.text().find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos;
   if (!compressed) {
     // The byte count and the values, encoded together.
-    const uint64_t bytes = uint64_at(base64_decoded(text, start, 12), 0);
-    return base64_decoded(text, start, base64_chars(8 + bytes)).substr(8);
+    const uint64_t bytes = uint64_at(base64_decoded(text, 0, 12), 0);
+    if (base64_chars(8 + bytes) != text.size()) throw std::runtime_error("stray base64 text");
+    return base64_decoded(text, 0, text.size()).substr(8);
   }
   // The header first, encoded on its own (its first 24 bytes are 32
   // characters), then the streams.
-  const uint64_t blocks = uint64_at(base64_decoded(text, start, 32), 0);
+  const uint64_t blocks = uint64_at(base64_decoded(text, 0, 32), 0);
   const size_t header_chars = base64_chars(24 + 8 * blocks);
-  const std::string header = base64_decoded(text, start, header_chars);
+  const std::string header = base64_decoded(text, 0, header_chars);
   const uint64_t block_size = uint64_at(header, 8);
   const uint64_t last_size = uint64_at(header, 16);
   uint64_t stream_bytes = 0;
   for (uint64_t b = 0; b < blocks; ++b) stream_bytes += uint64_at(header, 24 + 8 * b);
-  const std::string streams =
-      base64_decoded(text, start + header_chars, base64_chars(stream_bytes));
+  if (header_chars + base64_chars(stream_bytes) != text.size())
+    throw std::runtime_error("stray base64 text");
+  const std::string streams = base64_decoded(text, header_chars, base64_chars(stream_bytes));
   if (streams.size() != stream_bytes) throw std::runtime_error("streams shorter than stated");
   std::string out;
   size_t at = 0;
@@ -286,9 +282,8 @@ std::vector<double> array_values(const Element& array, const XmlReader& reader) 
     while (in >> v) out.push_back(v);
     return out;
   }
-  EXPECT_EQ(array.attribute("format"), "appended");
-  const size_t offset = std::stoul(array.attribute("offset"));
-  const std::string bytes_read = appended_bytes(reader, offset);
+  EXPECT_EQ(array.attribute("format"), "binary");
+  const std::string bytes_read = binary_bytes(array, reader);
   const uint64_t bytes = bytes_read.size();
   const size_t size = type_size(type);
   if (bytes % size != 0) throw std::runtime_error("block size not a multiple of the type");
@@ -426,20 +421,20 @@ TEST_P(VtkEncodings, PolyDataOfDiscsReadsBack) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothEncodings, VtkEncodings,
-                         ::testing::Values(VtkEncoding::kZlibAppended,
-                                           VtkEncoding::kUncompressedAppended, VtkEncoding::kAscii),
+                         ::testing::Values(VtkEncoding::kZlibBinary,
+                                           VtkEncoding::kUncompressedBinary, VtkEncoding::kAscii),
                          [](const ::testing::TestParamInfo<VtkEncoding>& param_info) {
                            switch (param_info.param) {
                              case VtkEncoding::kAscii:
                                return "Ascii";
-                             case VtkEncoding::kUncompressedAppended:
-                               return "RawAppended";
+                             case VtkEncoding::kUncompressedBinary:
+                               return "UncompressedBinary";
                              default:
-                               return "ZlibAppended";
+                               return "ZlibBinary";
                            }
                          });
 
-// Strings of a String DataArray: NUL-terminated bytes (appended) or their
+// Strings of a String DataArray: NUL-terminated bytes (binary) or their
 // byte codes closed by 0 (ASCII).
 std::vector<std::string> string_values(const Element& array, const XmlReader& reader) {
   const auto codes = array_values(array, reader);
@@ -479,7 +474,7 @@ TEST_P(VtkEncodings, FieldDataPointDataAndLargeArraysReadBack) {
 
   XmlReader reader(image.to_string(GetParam()));
   const auto root = reader.parse();
-  if (GetParam() == VtkEncoding::kZlibAppended) {
+  if (GetParam() == VtkEncoding::kZlibBinary) {
     EXPECT_EQ(root->attribute("compressor"), "vtkZLibDataCompressor");
   } else {
     EXPECT_EQ(root->attributes.count("compressor"), 0u);
@@ -551,8 +546,8 @@ TEST(Vtk, WriteToAMissingFolderFailsCleanly) {
   const fs::path folder = fresh_folder("missing");
   VtkImageData image({1, 1, 1}, {0, 0, 0}, {1, 1, 1});
   std::string error;
-  EXPECT_FALSE(image.write((folder / "nope" / "a.vti").string(), VtkEncoding::kUncompressedAppended,
-                           &error));
+  EXPECT_FALSE(
+      image.write((folder / "nope" / "a.vti").string(), VtkEncoding::kUncompressedBinary, &error));
   EXPECT_FALSE(error.empty());
   EXPECT_EQ(files_in(folder), 0u);
   fs::remove_all(folder);

@@ -71,24 +71,29 @@ def vtk_arrays(path):
             else:
                 walk(child, child.tag)
 
-    def raw_block(offset):
-        """The block at offset as raw bytes: header(s) then payload."""
-        if not encoded:
+    def raw_block(offset, text=None):
+        """The block at offset as raw bytes: header(s) then payload. From the
+        appended section, or from a DataArray's base64 text (format binary)."""
+        if text is None and not encoded:
             return appended[offset:]
+        source = appended if text is None else text
         if not compressed:
-            (n,) = struct.unpack_from("<Q", base64_run(appended, offset, 8))
-            return base64_run(appended, offset, 8 + n)
-        (blocks,) = struct.unpack_from("<Q", base64_run(appended, offset, 8))
+            (n,) = struct.unpack_from("<Q", base64_run(source, offset, 8))
+            return base64_run(source, offset, 8 + n)
+        (blocks,) = struct.unpack_from("<Q", base64_run(source, offset, 8))
         header_bytes = 24 + 8 * blocks
-        header = base64_run(appended, offset, header_bytes)
+        header = base64_run(source, offset, header_bytes)
         sizes = struct.unpack_from("<%dQ" % blocks, header, 24)
-        streams = base64_run(appended, offset + 4 * ((header_bytes + 2) // 3), sum(sizes))
+        streams = base64_run(source, offset + 4 * ((header_bytes + 2) // 3), sum(sizes))
         return header + streams
 
     def array_bytes(array):
         if array.get("format") == "ascii":
             return " ".join((array.text or "").split()).encode()
-        block = raw_block(int(array.get("offset")))
+        if array.get("format") == "binary":
+            block = raw_block(0, "".join((array.text or "").split()).encode())
+        else:
+            block = raw_block(int(array.get("offset")))
         if not compressed:
             (n,) = struct.unpack_from("<Q", block, 0)
             return block[8:8 + n]
