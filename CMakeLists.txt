@@ -78,3 +78,16 @@ add_subdirectory(orchestrator)
 add_subdirectory(client)
 add_subdirectory(bench)
 add_subdirectory(tests)
+
+# The 100,000-grain column of scenes/dry_collapse_100k.pbtxt, made from the
+# committed spl09 sample (generated data: not tracked, made at build time).
+set(COLUMN_100K ${PROJECT_SOURCE_DIR}/scenes/samples/column_100k.csv)
+add_custom_command(
+  OUTPUT ${COLUMN_100K}
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/tile_sample.py
+          ${PROJECT_SOURCE_DIR}/scenes/samples/spl09.csv --wide 20 --count 100000
+          --block-width 0.01 > ${COLUMN_100K}.tmp
+  COMMAND ${CMAKE_COMMAND} -E rename ${COLUMN_100K}.tmp ${COLUMN_100K}
+  DEPENDS ${PROJECT_SOURCE_DIR}/scripts/tile_sample.py ${PROJECT_SOURCE_DIR}/scenes/samples/spl09.csv
+  COMMENT "Tiling scenes/samples/column_100k.csv")
+add_custom_target(tiled_samples ALL DEPENDS ${COLUMN_100K})

@@ -13,6 +13,7 @@ in the sample itself. Exit 2 on bad options or a bad sample.
 """
 import argparse
 import csv
+import os
 import sys
 
 
@@ -46,7 +47,7 @@ def main():
               for by in range(high) for bx in range(a.wide) for x, y, r in block]
     grains.sort(key=lambda g: g[1])
     out = csv.writer(sys.stdout, lineterminator="\n")
-    print(f"# {a.count} grains: {a.sample} tiled {a.wide} wide (every {a.block_width:g} m) and "
+    print(f"# {a.count} grains: {os.path.basename(a.sample)} tiled {a.wide} wide (every {a.block_width:g} m) and "
           f"{high} high (every {top:.6g} m), the lowest kept: scripts/tile_sample.py")
     out.writerow(["id", "x", "y", "r"])
     for k, (x, y, r) in enumerate(grains[:a.count]):

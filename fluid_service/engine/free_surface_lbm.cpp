@@ -208,19 +208,10 @@ void FreeSurfaceLbm<Real>::step() {
   Lattice<Real>& lattice = state_.lattice;
   StepCounters& counters = state_.counters;
   GrainCoupling& grains = state_.grains;
-  active_.tiles.clear();
-  for (size_t t = 0; t < lattice.tile_liquid.size(); ++t)
-    if (lattice.tile_liquid[t] > 0) active_.tiles.push_back(t);
+  active_.list(lattice.tile_liquid);
 
-  const bool bgk = config_.collision == CollisionKind::kBgk;
-  if (bgk && config_.smagorinsky)
-    sweep<CollisionKind::kBgk, true>();
-  else if (bgk)
-    sweep<CollisionKind::kBgk, false>();
-  else if (config_.smagorinsky)
-    sweep<CollisionKind::kTrt, true>();
-  else
-    sweep<CollisionKind::kTrt, false>();
+  dispatch_collision(config_.collision, config_.smagorinsky,
+                     [this]<CollisionKind Op, bool Smag>() { sweep<Op, Smag>(); });
 
   double peak2 = 0;
   int64_t updates = 0;

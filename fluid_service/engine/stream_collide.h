@@ -59,7 +59,29 @@ struct ActiveTiles {
   std::vector<size_t> tiles;
   std::vector<TileOutput> out;
   std::vector<std::pair<size_t, size_t>> bands;
+
+  // The tiles holding liquid, in index order.
+  void list(const std::vector<int>& tile_liquid) {
+    tiles.clear();
+    for (size_t t = 0; t < tile_liquid.size(); ++t)
+      if (tile_liquid[t] > 0) tiles.push_back(t);
+  }
 };
+
+// Calls sweep.template operator()<Op, Smag>() for the configured collision:
+// the sweep is compiled once per operator and Smagorinsky choice.
+template <typename Sweep>
+void dispatch_collision(CollisionKind collision, bool smagorinsky, Sweep&& sweep) {
+  const bool bgk = collision == CollisionKind::kBgk;
+  if (bgk && smagorinsky)
+    sweep.template operator()<CollisionKind::kBgk, true>();
+  else if (bgk)
+    sweep.template operator()<CollisionKind::kBgk, false>();
+  else if (smagorinsky)
+    sweep.template operator()<CollisionKind::kTrt, true>();
+  else
+    sweep.template operator()<CollisionKind::kTrt, false>();
+}
 
 // What the sweep needs besides the lattice, fixed by the config.
 struct SweepParameters {

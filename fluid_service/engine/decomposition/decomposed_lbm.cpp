@@ -201,18 +201,9 @@ void SlabLbm<Real>::step() {
   sync_periodic_ghosts(lattice, edges_, b);
   exchange(false, b);
 
-  active_.tiles.clear();
-  for (size_t t = 0; t < lattice.tile_liquid.size(); ++t)
-    if (lattice.tile_liquid[t] > 0) active_.tiles.push_back(t);
-  const bool bgk = config_.collision == CollisionKind::kBgk;
-  if (bgk && config_.smagorinsky)
-    sweep<CollisionKind::kBgk, true>();
-  else if (bgk)
-    sweep<CollisionKind::kBgk, false>();
-  else if (config_.smagorinsky)
-    sweep<CollisionKind::kTrt, true>();
-  else
-    sweep<CollisionKind::kTrt, false>();
+  active_.list(lattice.tile_liquid);
+  dispatch_collision(config_.collision, config_.smagorinsky,
+                     [this]<CollisionKind Op, bool Smag>() { sweep<Op, Smag>(); });
 
   double peak2 = 0;
   int64_t updates = 0;
